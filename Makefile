@@ -1,0 +1,54 @@
+# The commands the README names. Everything Python lives in .venv (created on demand).
+# `make test` is what CI runs (.ci/run).
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.hearth-setup-v1
+# Release build of the extension by default (benchmarks and the slow tests need it);
+# `make build PROFILE=` gives a quicker debug build while developing.
+PROFILE ?= --release
+DEMO_OUT ?= out/demo
+
+.PHONY: setup build test test-rust test-py lint fmt demo bench clean-venv
+
+setup: $(STAMP)
+
+$(STAMP):
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet "maturin==1.16.*" numpy pytest ruff
+	touch $(STAMP)
+
+build: setup
+	VIRTUAL_ENV=$(abspath $(VENV)) PATH="$(abspath $(BIN)):$$PATH" \
+		$(BIN)/maturin develop --quiet $(PROFILE)
+
+test-rust:
+	cargo test --workspace --exclude hearth-py
+
+test-py: build
+	$(BIN)/python -m pytest -q tests
+
+test: setup build test-rust test-py
+
+lint: setup
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	$(BIN)/ruff check python tests
+	$(BIN)/ruff format --check python tests
+
+fmt: setup
+	cargo fmt --all
+	$(BIN)/ruff format python tests
+	$(BIN)/ruff check --fix python tests
+
+demo: build
+	$(BIN)/python -m hearth demo --out $(DEMO_OUT)
+
+bench: build
+	cargo bench -p hearth-env
+	$(BIN)/python -m hearth bench
+
+clean-venv:
+	rm -rf $(VENV)

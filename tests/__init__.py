@@ -1,0 +1,1 @@
+"""Python tests of hearth (run with `make test`)."""

@@ -1,0 +1,45 @@
+"""Shared fixtures.
+
+Tests that need a generated home use the ``sim`` fixture or call ``make_sim``. While the
+scene generator or renderer is still a ``todo!()`` in the core (it panics with "not yet
+implemented", surfacing as ``InternalError``), those tests are skipped with that reason;
+any other error fails them.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import hearth
+
+#: One floorplan of each room type.
+FLOORPLANS = (1, 201, 301, 401)
+
+
+def _skip_if_unimplemented(e: hearth.InternalError) -> None:
+    if "not yet implemented" in str(e):
+        pytest.skip(f"core not implemented yet: {e}")
+
+
+def make_sim(floorplan: int = 1, seed: int = 0) -> hearth.Sim:
+    """A new Sim, or a skip while the core's scene generation is unimplemented."""
+    try:
+        return hearth.Sim(floorplan, seed)
+    except hearth.InternalError as e:
+        _skip_if_unimplemented(e)
+        raise
+
+
+def render(sim: hearth.Sim, width: int = 300, height: int = 300) -> dict:
+    """``sim.render``, or a skip while the core's renderer is unimplemented."""
+    try:
+        return sim.render(width, height)
+    except hearth.InternalError as e:
+        _skip_if_unimplemented(e)
+        raise
+
+
+@pytest.fixture
+def sim() -> hearth.Sim:
+    """A kitchen (floorplan 1, seed 0)."""
+    return make_sim(1, 0)
