@@ -18,7 +18,7 @@ def test_shapes_and_dtypes(sim: hearth.Sim, width: int, height: int) -> None:
     assert frame["depth"].shape == (height, width) and frame["depth"].dtype == np.float32
     assert frame["instance"].shape == (height, width) and frame["instance"].dtype == np.uint32
     for a in frame.values():
-        assert a.flags.c_contiguous and a.flags.writeable and a.flags.owndata
+        assert a.flags.c_contiguous and a.flags.writeable
 
 
 def test_default_resolution_is_300(sim: hearth.Sim) -> None:

@@ -76,7 +76,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     """Plays a few actions in one home of each room type and writes pictures."""
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    script = ["Look Down", "Turn Right", "Forward", "Turn Left", "Turn Left"]
+    script = ["Look Down", "Turn Right", "Turn Right", "Turn Right", "Turn Right"]
     summary = []
     for room, floorplan in DEMO_FLOORPLANS:
         sim = hearth.Sim(floorplan, args.seed)
@@ -86,16 +86,31 @@ def cmd_demo(args: argparse.Namespace) -> int:
             f"{state['room']['width']:.2f} x {state['room']['depth']:.2f} m, "
             f"{sum(o['alive'] for o in state['objects'])} objects"
         )
+        # Look down at the counters, then turn until a pickupable object is in view.
+        point = None
         for name in script:
             print(f"  step {sim.steps + 1:2d} {_describe(sim, sim.step(_action_id(name)))}")
-        point = _pickup_point(sim)
+            point = _pickup_point(sim)
+            if point is not None:
+                break
         if point is None:
             result = sim.step(PICKUP, 0.5, 0.5)
-            where = "image centre (no pickupable object in view)"
+            where = "the image centre (no pickupable object in view)"
         else:
             result = sim.step(PICKUP, *point)
             where = f"({point[0]:.2f}, {point[1]:.2f})"
-        print(f"  step {sim.steps:2d} at {where}: {_describe(sim, result)}")
+        print(f"  step {sim.steps:2d} {_describe(sim, result)} [at {where}]")
+        # Too far: walk towards it (a few steps at most) and try again.
+        for _ in range(4):
+            if result["failure"] != "too_far" or sim.done:
+                break
+            print(f"  step {sim.steps + 1:2d} {_describe(sim, sim.step(_action_id('Forward')))}")
+            point = _pickup_point(sim)
+            if point is None:
+                break
+            result = sim.step(PICKUP, *point)
+            where = f"({point[0]:.2f}, {point[1]:.2f})"
+            print(f"  step {sim.steps:2d} {_describe(sim, result)} [at {where}]")
         ego = write_png(out / f"{room}_ego.png", sim.render(300, 300)["rgb"])
         top = write_png(out / f"{room}_topdown.png", sim.top_down(40.0))
         held = sim.state()["agent"]["held"]
@@ -152,14 +167,15 @@ def _random_player(
 
 def _rate(play: Callable[[int], int], seconds: float) -> float:
     """Steps per second of ``play`` over about ``seconds`` of wall time."""
-    play(50)  # warm up
-    done, batch, start = 0, 64, time.perf_counter()
+    play(5)  # warm up
+    done, batch, start = 0, 8, time.perf_counter()
     while True:
         done += play(batch)
         elapsed = time.perf_counter() - start
         if elapsed >= seconds:
             return done / elapsed
-        batch = min(batch * 2, 8192)
+        # Aim the next batch at the time left, so slow cases do not overshoot much.
+        batch = max(1, min(8192, int(done / elapsed * (seconds - elapsed)) + 1))
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -238,3 +254,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except hearth.HearthError as e:
         print(f"hearth {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # Output piped into a program that stopped reading (e.g. `| head`): not an error.
+        sys.stderr.close()
+        return 0
