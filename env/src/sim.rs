@@ -315,7 +315,12 @@ impl Sim {
 
     fn held_collides(&self, a: &crate::world::Agent) -> bool {
         match (a.held, self.held_box(a)) {
-            (Some(h), Some(b)) => self.physics.box_collides(&self.world, &b, &[h]),
+            (Some(h), Some(b)) => {
+                let r = &self.world.room;
+                let outside =
+                    b.min.x < 0.0 || b.min.z < 0.0 || b.max.x > r.width || b.max.z > r.depth;
+                outside || self.physics.box_collides(&self.world, &b, &[h])
+            }
             _ => false,
         }
     }
@@ -514,5 +519,288 @@ impl Sim {
             ActionKind::Pour => Failure::InvalidPourTarget,
             _ => Failure::NoTarget,
         }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::catalog::ObjectType;
+    use crate::scene::RoomType;
+    use crate::world::{Agent, Room};
+
+    /// A 4 m x 4 m kitchen with a floor, the agent at (2, 1) facing +z, looking straight.
+    pub(crate) fn empty_room() -> World {
+        let mut w = World {
+            floorplan: 0,
+            seed: 0,
+            room: Room {
+                kind: RoomType::Kitchen,
+                width: 4.0,
+                depth: 4.0,
+                height: 2.6,
+            },
+            objects: vec![],
+            agent: Agent {
+                gx: 8,
+                gz: 4,
+                heading: 0,
+                pitch: 0,
+                held: None,
+            },
+        };
+        w.add(
+            ObjectType::Floor,
+            Vec3::new(2.0, -0.01, 2.0),
+            0,
+            Vec3::new(4.0, 0.01, 4.0),
+            None,
+        );
+        w
+    }
+
+    /// Relative image point where world point `p` projects in camera `cam`.
+    pub(crate) fn project(cam: &Camera, p: Vec3) -> [f32; 2] {
+        let (f, r, u) = cam.basis();
+        let d = p - cam.eye;
+        let t = (cam.fov_deg.to_radians() * 0.5).tan();
+        let (z, x, y) = (d.dot(f), d.dot(r), d.dot(u));
+        [0.5 + 0.5 * x / (z * t), 0.5 - 0.5 * y / (z * t)]
+    }
+
+    fn counter_with_apple(dist: f32) -> (World, ObjectId, ObjectId) {
+        let mut w = empty_room();
+        let z = 1.0 + dist;
+        let c = w.add(
+            ObjectType::CounterTop,
+            Vec3::new(2.0, 0.0, z + 0.3),
+            0,
+            Vec3::new(1.2, 0.9, 0.6),
+            None,
+        );
+        let a = w.add(
+            ObjectType::Apple,
+            Vec3::new(2.0, 0.9, z + 0.1),
+            0,
+            Vec3::new(0.08, 0.08, 0.08),
+            Some(c),
+        );
+        w.agent.pitch = 30;
+        (w, c, a)
+    }
+
+    #[test]
+    fn forward_into_a_wall_is_blocked_and_changes_nothing() {
+        let mut w = empty_room();
+        w.agent.gz = 15; // 3.75 m: one step from the wall at z = 4
+        let mut sim = Sim::from_world(w);
+        let before = sim.world().to_bytes();
+        let r = sim.step(Action::motion(ActionKind::Forward));
+        assert_eq!(r.failure, Some(Failure::BlockedMove));
+        assert!(!r.success);
+        assert_eq!(sim.world().to_bytes(), before);
+        assert_eq!(sim.failures(), 1);
+        let r = sim.step(Action::motion(ActionKind::Backward));
+        assert!(r.success);
+        assert_eq!(sim.world().agent.gz, 14);
+    }
+
+    #[test]
+    fn moves_strafes_and_turns_follow_the_heading() {
+        let mut sim = Sim::from_world(empty_room());
+        sim.step(Action::motion(ActionKind::TurnRight));
+        assert_eq!(sim.world().agent.heading, 90);
+        sim.step(Action::motion(ActionKind::Forward));
+        assert_eq!((sim.world().agent.gx, sim.world().agent.gz), (9, 4));
+        sim.step(Action::motion(ActionKind::PanLeft));
+        assert_eq!((sim.world().agent.gx, sim.world().agent.gz), (9, 5));
+        sim.step(Action::motion(ActionKind::PanRight));
+        sim.step(Action::motion(ActionKind::TurnLeft));
+        sim.step(Action::motion(ActionKind::TurnLeft));
+        assert_eq!(sim.world().agent.heading, 270);
+        sim.step(Action::motion(ActionKind::Forward));
+        assert_eq!((sim.world().agent.gx, sim.world().agent.gz), (8, 4));
+    }
+
+    #[test]
+    fn pitch_is_limited_to_minus_30_plus_60() {
+        let mut sim = Sim::from_world(empty_room());
+        assert!(sim.step(Action::motion(ActionKind::LookUp)).success);
+        assert_eq!(sim.world().agent.pitch, -30);
+        assert_eq!(
+            sim.step(Action::motion(ActionKind::LookUp)).failure,
+            Some(Failure::PitchLimit)
+        );
+        for _ in 0..3 {
+            assert!(sim.step(Action::motion(ActionKind::LookDown)).success);
+        }
+        assert_eq!(sim.world().agent.pitch, 60);
+        assert_eq!(
+            sim.step(Action::motion(ActionKind::LookDown)).failure,
+            Some(Failure::PitchLimit)
+        );
+    }
+
+    #[test]
+    fn turning_with_a_long_held_object_near_a_wall_collides() {
+        let mut w = empty_room();
+        w.agent.gx = 1; // 0.25 m from the west wall, facing +z
+        w.agent.gz = 8;
+        let bat = w.add(
+            ObjectType::BaseballBat,
+            Vec3::ZERO,
+            0,
+            Vec3::new(0.07, 0.07, 0.85),
+            None,
+        );
+        w.agent.held = Some(bat);
+        let carry = w.agent.carry_point();
+        w.obj_mut(bat).pos = carry;
+        let mut sim = Sim::from_world(w);
+        let before = sim.world().to_bytes();
+        let r = sim.step(Action::motion(ActionKind::TurnLeft));
+        assert_eq!(r.failure, Some(Failure::RotationCollision));
+        assert_eq!(sim.world().to_bytes(), before);
+        // Turning towards the room is fine and the bat follows.
+        let r = sim.step(Action::motion(ActionKind::TurnRight));
+        assert!(r.success, "{r:?}");
+        let b = sim.world().obj(bat);
+        assert!(b.pos.x > 0.5 && (b.size.x - 0.85).abs() < 1e-6, "{:?}", b);
+    }
+
+    #[test]
+    fn stop_ends_the_episode_and_later_steps_fail() {
+        let mut sim = Sim::from_world(empty_room());
+        let r = sim.step(Action::motion(ActionKind::Stop));
+        assert!(r.success && r.done);
+        let before = sim.world().to_bytes();
+        let r = sim.step(Action::motion(ActionKind::Forward));
+        assert_eq!(r.failure, Some(Failure::EpisodeOver));
+        assert_eq!(sim.world().to_bytes(), before);
+        assert_eq!(sim.steps(), 1);
+    }
+
+    #[test]
+    fn thirty_failures_or_a_thousand_steps_end_the_episode() {
+        let mut sim = Sim::from_world(empty_room());
+        sim.step(Action::motion(ActionKind::LookUp));
+        for i in 0..MAX_FAILURES {
+            let r = sim.step(Action::motion(ActionKind::LookUp));
+            assert_eq!(r.done, i == MAX_FAILURES - 1);
+        }
+        let mut sim = Sim::from_world(empty_room());
+        for i in 0..MAX_STEPS {
+            let r = sim.step(Action::motion(ActionKind::TurnLeft));
+            assert_eq!(r.done, i == MAX_STEPS - 1);
+        }
+    }
+
+    #[test]
+    fn decode_action_validates_ids_and_points() {
+        assert!(Sim::decode_action(9, 0.5, 0.5).is_ok());
+        assert_eq!(
+            Sim::decode_action(18, 0.5, 0.5),
+            Err(SimError::UnknownAction(18))
+        );
+        assert_eq!(
+            Sim::decode_action(-1, 0.5, 0.5),
+            Err(SimError::UnknownAction(-1))
+        );
+        assert!(matches!(
+            Sim::decode_action(9, f32::NAN, 0.5),
+            Err(SimError::InvalidPoint(..))
+        ));
+        assert!(matches!(
+            Sim::decode_action(9, 0.5, 1.5),
+            Err(SimError::InvalidPoint(..))
+        ));
+        let msg = SimError::UnknownAction(99).to_string();
+        assert!(msg.contains("0-16"), "{msg}");
+    }
+
+    #[test]
+    fn a_point_on_an_object_targets_it_and_pickup_holds_it() {
+        let (w, _, apple) = counter_with_apple(0.6);
+        let mut sim = Sim::from_world(w);
+        let p = project(&sim.camera(300, 300), sim.world().obj(apple).center());
+        let r = sim.step(Action::at(ActionKind::Pickup, p[0], p[1]));
+        assert!(r.success, "{r:?}");
+        assert_eq!(r.target, Some(apple));
+        assert_eq!(sim.world().agent.held, Some(apple));
+        assert_eq!(sim.world().obj(apple).parent, None);
+        sim.world().check_invariants().unwrap();
+    }
+
+    #[test]
+    fn the_hotspot_window_forgives_a_near_miss() {
+        let (w, _, apple) = counter_with_apple(0.6);
+        let sim = Sim::from_world(w);
+        let cam = sim.camera(300, 300);
+        let o = sim.world().obj(apple);
+        // Just right of the apple's right edge (by about 2 px).
+        let edge = Vec3::new(o.aabb().min.x - 0.012, o.center().y, o.center().z);
+        let p = project(&cam, edge);
+        let under = sim.resolve(ActionKind::Pickup, p);
+        assert_eq!(under.target, Some(apple), "{under:?}");
+        // Far from it, nothing pickupable.
+        let far = sim.resolve(ActionKind::Pickup, [0.05, 0.95]);
+        assert_eq!(far.target, None);
+    }
+
+    #[test]
+    fn objects_beyond_reach_are_too_far() {
+        let (w, _, apple) = counter_with_apple(1.9);
+        let mut sim = Sim::from_world(w);
+        let p = project(&sim.camera(300, 300), sim.world().obj(apple).center());
+        let before = sim.world().to_bytes();
+        let r = sim.step(Action::at(ActionKind::Pickup, p[0], p[1]));
+        assert_eq!(r.failure, Some(Failure::TooFar), "{r:?}");
+        assert_eq!(sim.world().to_bytes(), before);
+    }
+
+    #[test]
+    fn nothing_at_the_point_is_no_target_and_wrong_affordance_is_named() {
+        let (w, counter, _) = counter_with_apple(0.6);
+        let mut sim = Sim::from_world(w);
+        sim.edit(|w| w.agent.pitch = -30);
+        let r = sim.step(Action::at(ActionKind::Open, 0.5, 0.02));
+        assert_eq!(r.failure, Some(Failure::NoTarget), "{r:?}");
+        sim.edit(|w| w.agent.pitch = 30);
+        let cam = sim.camera(300, 300);
+        let c = sim.world().obj(counter).aabb();
+        let p = project(&cam, Vec3::new(c.min.x + 0.1, c.max.y, c.min.z + 0.05));
+        let r = sim.step(Action::at(ActionKind::Pickup, p[0], p[1]));
+        assert_eq!(r.failure, Some(Failure::NotPickupable), "{r:?}");
+        let r = sim.step(Action::at(ActionKind::Open, p[0], p[1]));
+        assert_eq!(r.failure, Some(Failure::NotOpenable), "{r:?}");
+    }
+
+    #[test]
+    fn hidden_objects_cannot_be_targeted() {
+        let mut w = empty_room();
+        let f = w.add(
+            ObjectType::Fridge,
+            Vec3::new(2.0, 0.0, 2.0),
+            0,
+            Vec3::new(0.8, 1.8, 0.75),
+            None,
+        );
+        let inside = w.obj(f).support_box();
+        let a = w.add(
+            ObjectType::Apple,
+            Vec3::new(2.0, inside.min.y, 2.0),
+            0,
+            Vec3::new(0.08, 0.08, 0.08),
+            Some(f),
+        );
+        let mut sim = Sim::from_world(w);
+        let before = sim.world().to_bytes();
+        let hit = sim.world().obj(a).center();
+        let mut ev = Vec::new();
+        assert_eq!(
+            sim.interact_with(ActionKind::Pickup, a, hit, &mut ev),
+            Err(Failure::TargetHidden)
+        );
+        assert_eq!(sim.world().to_bytes(), before);
     }
 }
