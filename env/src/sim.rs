@@ -86,6 +86,23 @@ pub struct Sim {
     done: bool,
 }
 
+/// The navigation grid depends only on a floorplan's fixed furniture, so it is
+/// computed once per floorplan id and shared (deterministic: same id, same grid).
+fn cached_nav(floorplan: u32, compute: impl FnOnce() -> NavGrid) -> Arc<NavGrid> {
+    use std::collections::BTreeMap;
+    use std::sync::{Mutex, OnceLock};
+    static CACHE: OnceLock<Mutex<BTreeMap<u32, Arc<NavGrid>>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(BTreeMap::new()));
+    if let Some(n) = cache.lock().ok().and_then(|c| c.get(&floorplan).cloned()) {
+        return n;
+    }
+    let nav = Arc::new(compute());
+    if let Ok(mut c) = cache.lock() {
+        c.insert(floorplan, nav.clone());
+    }
+    nav
+}
+
 /// Resolution of an image point to an object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Resolved {
@@ -100,7 +117,17 @@ pub struct Resolved {
 impl Sim {
     /// A new episode in floorplan `floorplan` with objects placed from `seed`.
     pub fn new(floorplan: u32, seed: u64) -> Result<Sim, SimError> {
-        Ok(Sim::from_world(scene::generate(floorplan, seed)?))
+        let world = scene::generate(floorplan, seed)?;
+        let physics = Physics::new(&world);
+        let nav = cached_nav(floorplan, || physics.nav_grid(&world));
+        Ok(Sim {
+            world,
+            physics,
+            nav,
+            steps: 0,
+            failures: 0,
+            done: false,
+        })
     }
 
     /// An episode starting from an arbitrary world (tests, restored games).
@@ -157,15 +184,22 @@ impl Sim {
             done: self.done,
         }
     }
-    /// Restores a saved state of the same home.
+    /// Restores a saved state (of this home or any other: the world carries its floorplan).
     pub fn restore(&mut self, s: &Snapshot) {
+        let same_home =
+            self.world.floorplan == s.world.floorplan && self.world.room == s.world.room;
         self.world = s.world.clone();
         self.steps = s.steps;
         self.failures = s.failures;
         self.done = s.done;
         self.physics = Physics::new(&self.world);
-        if self.nav.nx == 0 {
-            self.nav = Arc::new(self.physics.nav_grid(&self.world));
+        if !same_home {
+            let (physics, world) = (&self.physics, &self.world);
+            self.nav = if world.floorplan == 0 {
+                Arc::new(physics.nav_grid(world))
+            } else {
+                cached_nav(world.floorplan, || physics.nav_grid(world))
+            };
         }
     }
 

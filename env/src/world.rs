@@ -173,9 +173,9 @@ impl Agent {
     pub fn carry_point(&self) -> Vec3 {
         let f = self.forward();
         Vec3::new(
-            self.eye().x + f.x * 0.45,
-            CAMERA_HEIGHT - 0.35,
-            self.eye().z + f.z * 0.45,
+            self.eye().x + f.x * 0.3,
+            CAMERA_HEIGHT - 0.4,
+            self.eye().z + f.z * 0.3,
         )
     }
 }
