@@ -153,6 +153,126 @@ mod tests {
         assert_eq!(w.to_bytes(), bytes);
     }
 
+    /// A stocked kitchen for random play: two counters, a sink with its faucet, a
+    /// stove (burner, knob, pan), a microwave, a toaster, a coffee machine, a fridge
+    /// and small objects on the counters.
+    fn stocked() -> World {
+        use ObjectType::*;
+        let mut w = kitchen();
+        let a = counter(&mut w);
+        let b = put(&mut w, CounterTop, [3.0, 0.0, 2.2], None);
+        let basin = put(&mut w, SinkBasin, [3.2, 0.75, 2.2], Some(b));
+        let f = put(&mut w, Faucet, [3.2, 0.9, 2.47], None);
+        w.obj_mut(f).link = Some(basin);
+        let burner = put(&mut w, StoveBurner, [2.6, 0.9, 2.35], Some(b));
+        let knob = put(&mut w, StoveKnob, [2.6, 0.8, 1.88], None);
+        w.obj_mut(knob).link = Some(burner);
+        put(&mut w, Pan, [2.6, 0.92, 2.35], Some(burner));
+        put(&mut w, Microwave, [1.75, 0.9, 2.3], Some(a));
+        put(&mut w, Toaster, [2.3, 0.9, 2.4], Some(a));
+        put(&mut w, CoffeeMachine, [1.65, 0.9, 1.98], Some(a));
+        put(&mut w, Fridge, [0.5, 0.0, 2.3], None);
+        for (k, x, z) in [
+            (Bread, 2.0, 2.0),
+            (Knife, 2.2, 2.0),
+            (Mug, 2.4, 2.0),
+            (Potato, 2.05, 2.15),
+            (Egg, 2.3, 2.15),
+            (Plate, 2.95, 2.0),
+            (Pot, 2.75, 2.05),
+            (Apple, 2.3, 1.96),
+        ] {
+            let parent = if x < 2.5 { a } else { b };
+            let id = put(&mut w, k, [x, 0.9, z], Some(parent));
+            if k == Mug {
+                w.obj_mut(id).state.liquid = Some(crate::world::Liquid::Water);
+            }
+        }
+        w
+    }
+
+    /// `Sim::affords`, restated for worlds without a `Sim`.
+    fn affords(w: &World, kind: crate::action::ActionKind, id: ObjectId) -> bool {
+        use crate::action::ActionKind as A;
+        use crate::catalog::Affordances as F;
+        let o = w.obj(id);
+        let (t, s) = (o.kind, o.state);
+        match kind {
+            A::Pickup => t.has(F::PICKUPABLE) && w.agent.held != Some(id),
+            A::Place => t.has(F::RECEPTACLE),
+            A::Open => t.has(F::OPENABLE) && !s.open,
+            A::Close => t.has(F::OPENABLE) && s.open,
+            A::ToggleOn => t.has(F::TOGGLEABLE) && !s.on,
+            A::ToggleOff => t.has(F::TOGGLEABLE) && s.on,
+            A::Slice => t.has(F::SLICEABLE),
+            A::Pour => (t.has(F::FILLABLE) && s.liquid.is_none()) || t.is_basin(),
+            _ => false,
+        }
+    }
+
+    #[test]
+    fn random_play_keeps_invariants_and_failures_change_nothing() {
+        use crate::action::ActionKind;
+        use crate::physics::Physics;
+        use rand::{Rng, SeedableRng};
+        use rand_chacha::ChaCha8Rng;
+        const KINDS: [ActionKind; 8] = [
+            ActionKind::Pickup,
+            ActionKind::Place,
+            ActionKind::Open,
+            ActionKind::Close,
+            ActionKind::ToggleOn,
+            ActionKind::ToggleOff,
+            ActionKind::Slice,
+            ActionKind::Pour,
+        ];
+        let start = stocked();
+        assert_eq!(start.check_invariants(), Ok(()));
+        let mut successes = [0u32; 8];
+        for seed in 0..40 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut w = start.clone();
+            let mut p = Physics::new(&w);
+            for _ in 0..150 {
+                let k = rng.random_range(0..KINDS.len());
+                // Mostly targets that `Sim` would resolve (live, with the affordance),
+                // sometimes any object, to reach the type failures too.
+                let cands: Vec<ObjectId> = w
+                    .live()
+                    .filter(|o| rng.random_range(0..4) == 0 || affords(&w, KINDS[k], o.id))
+                    .map(|o| o.id)
+                    .collect();
+                if cands.is_empty() {
+                    continue;
+                }
+                let t = cands[rng.random_range(0..cands.len())];
+                let hit = w.obj(t).center();
+                let before = w.to_bytes();
+                let mut ev = Vec::new();
+                match crate::interact::apply(&mut w, &p, KINDS[k], t, hit, &mut ev) {
+                    Err(f) => {
+                        assert!(w.to_bytes() == before, "{f:?} on {t:?} changed the world");
+                        assert!(ev.is_empty());
+                    }
+                    Ok(()) => {
+                        successes[k] += 1;
+                        run(&mut w, &mut ev);
+                        p.sync(&w);
+                        let after = w.to_bytes();
+                        let mut again = Vec::new();
+                        run(&mut w, &mut again);
+                        assert!(again.is_empty() && w.to_bytes() == after, "not idempotent");
+                        if let Err(e) = w.check_invariants() {
+                            panic!("seed {seed}: {:?} on {t:?}: {e}", KINDS[k]);
+                        }
+                    }
+                }
+            }
+        }
+        // Every interaction succeeded somewhere, so the play reached real states.
+        assert!(successes.iter().all(|n| *n > 0), "{successes:?}");
+    }
+
     #[test]
     fn empty_world_runs() {
         let mut w = kitchen();
