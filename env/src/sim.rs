@@ -362,18 +362,37 @@ impl Sim {
     /// Moves the agent, carrying the held object (and its contents) along.
     fn set_agent(&mut self, a: crate::world::Agent) {
         if let (Some(h), Some(b)) = (a.held, self.held_box(&a)) {
-            let o = self.world.obj(h);
-            let swap = a.heading % 180 != self.world.agent.heading % 180;
-            let new_pos = Vec3::new(b.center().x, b.min.y, b.center().z);
-            let delta = new_pos - o.pos;
-            self.world.translate(h, delta);
-            if swap {
-                let o = self.world.obj_mut(h);
-                o.size = Vec3::new(o.size.z, o.size.y, o.size.x);
-                o.yaw = (o.yaw + 1) % 4;
+            let turn = (a.heading + 360 - self.world.agent.heading) % 360;
+            if turn != 0 {
+                self.rotate_held(h, turn);
             }
+            let new_pos = Vec3::new(b.center().x, b.min.y, b.center().z);
+            let delta = new_pos - self.world.obj(h).pos;
+            self.world.translate(h, delta);
         }
         self.world.agent = a;
+    }
+
+    /// Turns the held object and everything on or in it rigidly about the held
+    /// object's vertical axis by `turn` degrees clockwise seen from above (90, 180, 270).
+    fn rotate_held(&mut self, h: ObjectId, turn: u16) {
+        let pivot = self.world.obj(h).pos;
+        let quarters = (turn / 90) as u8;
+        for i in 0..self.world.objects.len() {
+            let id = ObjectId(i as u32);
+            if id != h && !self.world.is_inside(id, h) {
+                continue;
+            }
+            let o = self.world.obj_mut(id);
+            let (mut dx, mut dz) = (o.pos.x - pivot.x, o.pos.z - pivot.z);
+            for _ in 0..quarters {
+                // Heading +90 maps +z onto +x: (x, z) -> (z, -x).
+                (dx, dz) = (dz, -dx);
+                o.size = Vec3::new(o.size.z, o.size.y, o.size.x);
+            }
+            o.pos = Vec3::new(pivot.x + dx, o.pos.y, pivot.z + dz);
+            o.yaw = (o.yaw + quarters) % 4;
+        }
     }
 
     /// Resolves an image point to an object for interaction `kind` (TEACH_FACTS 1,
