@@ -1,15 +1,48 @@
-//! Collision and spatial queries. The only module that may touch rapier types
-//! (the implementation below is being moved onto rapier3d; the API is fixed).
+//! Collision and spatial queries on a rapier3d mirror of the [`World`]. This is the
+//! only module that touches rapier, parry or glam types; everything it exposes is
+//! plain [`crate::geom`] data and [`ObjectId`]s.
 //!
-//! `Physics` mirrors the world's objects as colliders and answers queries:
-//! can the agent stand here, does a box collide, what does a ray hit first,
-//! where is a free spot on a receptacle. It never changes the world.
+//! `Physics` mirrors the world's objects as colliders and answers queries: can the
+//! agent stand here ([`Physics::agent_fits`]), does a box collide
+//! ([`Physics::box_collides`]), what does a ray hit first ([`Physics::cast_ray`]),
+//! is a segment unobstructed ([`Physics::line_of_sight`]), where is a free spot on a
+//! receptacle ([`Physics::free_spot`]). It never changes the world.
+//!
+//! Invariants of the mirror (restored by every [`Physics::sync`]):
+//! - every live object that is neither the held object nor (transitively) inside it
+//!   has exactly one collider: an axis-aligned cuboid equal to its `aabb()`, with the
+//!   object id and its class bits in `user_data`; no other collider exists;
+//! - the query tree (a parry [`Bvh`](rapier3d::geometry::Bvh) whose leaf keys are the
+//!   collider indices) holds exactly one leaf per collider, containing its box;
+//! - `records[i]` describes what is mirrored for object `i` (handle, box, class), so a
+//!   sync compares the world against it and touches only objects that changed.
+//!
+//! Walls and the floor are mirrored like any object when the world has `Wall` /
+//! `Floor` objects; [`Physics::agent_fits`] also checks the room rectangle
+//! analytically, so hand-built worlds without wall objects behave correctly.
+
+mod place;
+pub use place::PLACE_STEP;
+mod query;
+#[cfg(test)]
+mod tests;
 
 use crate::geom::{Aabb, Vec3};
 use crate::world::{ObjectId, World};
+use rapier3d::dynamics::{IslandManager, RigidBodySet};
+use rapier3d::geometry::{Bvh, BvhBuildStrategy, ColliderBuilder, ColliderHandle, ColliderSet};
+use rapier3d::math::{Pose, Vector};
+use rapier3d::parry::query::DefaultQueryDispatcher;
+use rapier3d::pipeline::{QueryFilter, QueryPipeline};
 
 /// Radius of the agent's capsule (metres).
 pub const AGENT_RADIUS: f32 = 0.2;
+/// Bottom of the agent's capsule above the floor (metres).
+pub const AGENT_BOTTOM: f32 = 0.05;
+/// Top of the agent's capsule above the floor (metres).
+pub const AGENT_TOP: f32 = 1.8;
+/// Overlaps up to this depth (metres) count as touching, not colliding.
+pub const TOUCH_TOLERANCE: f32 = 0.001;
 
 /// What a ray hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -48,148 +81,272 @@ impl NavGrid {
     }
 }
 
+/// `user_data` bit: fixed furniture that blocks the agent (every fixed type but `Floor`).
+const CLASS_BLOCKS_AGENT: u128 = 1 << 32;
+/// `user_data` bit: the floor (ignored by box and agent queries).
+const CLASS_FLOOR: u128 = 1 << 33;
+/// `user_data` bit: fixed to the floorplan (furniture, walls, floor).
+const CLASS_FIXED: u128 = 1 << 34;
+
+/// What is mirrored for one object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Record {
+    /// Its collider, if mirrored.
+    handle: Option<ColliderHandle>,
+    /// The box the collider was built from (meaningful when `handle` is set).
+    aabb: Aabb,
+    /// The object's `pos` and `size` the box was computed from.
+    pos: Vec3,
+    /// See `pos`.
+    size: Vec3,
+    /// Its class bits (see the `CLASS_*` constants).
+    class: u128,
+}
+
+impl Record {
+    const EMPTY: Record = Record {
+        handle: None,
+        aabb: Aabb {
+            min: Vec3::ZERO,
+            max: Vec3::ZERO,
+        },
+        pos: Vec3::ZERO,
+        size: Vec3::ZERO,
+        class: 0,
+    };
+
+    /// The record of object `o` mirrored by collider `h`.
+    fn of(o: &crate::world::Object, h: ColliderHandle) -> Record {
+        Record {
+            handle: Some(h),
+            aabb: o.aabb(),
+            pos: o.pos,
+            size: o.size,
+            class: class_of(o),
+        }
+    }
+}
+
 /// The collision world mirrored from a [`World`].
 #[derive(Clone, Debug)]
 pub struct Physics {
-    boxes: Vec<(ObjectId, Aabb, bool)>,
+    /// One standalone cuboid collider per mirrored object.
+    colliders: ColliderSet,
+    /// Always empty; rapier's queries want a body set.
+    bodies: RigidBodySet,
+    /// Query tree over the colliders, keyed by collider index, updated incrementally.
+    bvh: Bvh,
+    /// Per-object mirror state, indexed by `ObjectId::index`.
+    records: Vec<Record>,
+}
+
+/// Converts a geometry vector to rapier's.
+fn to_r(v: Vec3) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+/// Converts a rapier vector to a geometry vector.
+fn from_r(v: Vector) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+/// The object id stored in a collider's `user_data`.
+fn id_of(user_data: u128) -> ObjectId {
+    ObjectId(user_data as u32)
+}
+
+/// Class bits of an object.
+fn class_of(o: &crate::world::Object) -> u128 {
+    let floor = matches!(o.kind, crate::ObjectType::Floor);
+    let mut c = 0;
+    if o.is_fixed() {
+        c |= CLASS_FIXED;
+        if !floor {
+            c |= CLASS_BLOCKS_AGENT;
+        }
+    }
+    if floor {
+        c |= CLASS_FLOOR;
+    }
+    c
+}
+
+/// Half extents of a box, never below a tiny positive size (rapier rejects none, but
+/// degenerate boxes make contact tests ill-conditioned).
+fn half_extents(b: &Aabb) -> Vector {
+    let h = b.half();
+    Vector::new(h.x.max(1e-5), h.y.max(1e-5), h.z.max(1e-5))
+}
+
+/// Whether an object is carried by the agent (the held object or inside it).
+fn carried(world: &World, id: ObjectId) -> bool {
+    match world.agent.held {
+        Some(h) => h == id || world.is_inside(id, h),
+        None => false,
+    }
 }
 
 impl Physics {
-    /// Mirrors every live object of the world.
+    /// Mirrors every live object of the world that the agent does not carry.
     pub fn new(world: &World) -> Physics {
-        let mut p = Physics { boxes: Vec::new() };
-        p.sync(world);
-        p
-    }
-    /// Re-mirrors the world after objects moved, appeared or disappeared.
-    pub fn sync(&mut self, world: &World) {
-        self.boxes = world
-            .live()
-            .filter(|o| world.agent.held != Some(o.id))
-            .map(|o| (o.id, o.aabb(), o.is_fixed()))
-            .collect();
-    }
-    /// Whether the agent capsule (radius [`AGENT_RADIUS`], 0..1.8 m tall) fits at (x, z)
-    /// without touching static furniture or walls.
-    pub fn agent_fits(&self, world: &World, x: f32, z: f32) -> bool {
-        let r = AGENT_RADIUS;
-        if x - r < 0.0 || z - r < 0.0 || x + r > world.room.width || z + r > world.room.depth {
-            return false;
-        }
-        let me = Aabb {
-            min: Vec3::new(x - r, 0.05, z - r),
-            max: Vec3::new(x + r, 1.8, z + r),
-        };
-        !self.boxes.iter().any(|(id, b, fixed)| {
-            *fixed
-                && !matches!(world.obj(*id).kind, crate::ObjectType::Floor)
-                && b.overlaps(&me, 0.0)
-        })
-    }
-    /// Computes the navigation grid of the agent positions.
-    pub fn nav_grid(&self, world: &World) -> NavGrid {
-        let nx = (world.room.width / crate::world::GRID).floor() as i32 + 1;
-        let nz = (world.room.depth / crate::world::GRID).floor() as i32 + 1;
-        let mut free = vec![false; (nx * nz) as usize];
-        for gz in 0..nz {
-            for gx in 0..nx {
-                free[(gz * nx + gx) as usize] = self.agent_fits(
-                    world,
-                    gx as f32 * crate::world::GRID,
-                    gz as f32 * crate::world::GRID,
-                );
+        let mut colliders = ColliderSet::with_capacity(world.objects.len());
+        let mut records = vec![Record::EMPTY; world.objects.len()];
+        let mut leaves = Vec::with_capacity(world.objects.len());
+        for o in world.objects.iter() {
+            if !o.alive || carried(world, o.id) {
+                continue;
             }
-        }
-        NavGrid { nx, nz, free }
-    }
-    /// Whether a box collides with any live object except those in `ignore`
-    /// (and anything resting inside them).
-    pub fn box_collides(&self, world: &World, b: &Aabb, ignore: &[ObjectId]) -> bool {
-        self.boxes.iter().any(|(id, ob, _)| {
-            !ignore.iter().any(|i| *i == *id || world.is_inside(*id, *i))
-                && !matches!(world.obj(*id).kind, crate::ObjectType::Floor)
-                && ob.overlaps(b, 0.0)
-        })
-    }
-    /// The first object a ray hits within `max_distance`.
-    pub fn cast_ray(&self, origin: Vec3, dir: Vec3, max_distance: f32) -> Option<RayHit> {
-        let d = dir.normalized();
-        let mut best: Option<RayHit> = None;
-        for (id, b, _) in &self.boxes {
-            if let Some(t) = ray_aabb(origin, d, b) {
-                if t <= max_distance && best.is_none_or(|h| t < h.distance) {
-                    best = Some(RayHit {
-                        object: *id,
-                        distance: t,
-                        point: origin + d * t,
-                    });
-                }
+            let aabb = o.aabb();
+            let class = class_of(o);
+            let h = colliders.insert(Self::build(o.id, &aabb, class));
+            let (index, _) = h.into_raw_parts();
+            // The collider was just inserted, so the lookup cannot fail; the box is its AABB.
+            if let Some(c) = colliders.get(h) {
+                leaves.push((index as usize, c.compute_aabb()));
             }
+            records[o.id.index()] = Record::of(o, h);
         }
-        best
+        // Insertions are not fed to a physics pipeline; drop rapier's change lists.
+        let _ = colliders.take_modified();
+        Physics {
+            colliders,
+            bodies: RigidBodySet::new(),
+            bvh: Bvh::from_iter(BvhBuildStrategy::Binned, leaves),
+            records,
+        }
     }
-    /// A free spot for `held` on or in `receptacle`, nearest to `near` (a point on the
-    /// receptacle), as the bottom-centre position of the placed object; `None` if full.
-    pub fn free_spot(
-        &self,
-        world: &World,
-        receptacle: ObjectId,
-        held: ObjectId,
-        near: Vec3,
-    ) -> Option<Vec3> {
-        let sb = world.obj(receptacle).support_box();
-        let hs = world.obj(held).size;
-        let mut best: Option<(f32, Vec3)> = None;
-        let step = 0.05;
-        let nx = ((sb.max.x - sb.min.x - hs.x) / step).floor() as i32;
-        let nz = ((sb.max.z - sb.min.z - hs.z) / step).floor() as i32;
-        if nx < 0 || nz < 0 || hs.y > sb.max.y - sb.min.y + 0.001 {
-            return None;
-        }
-        for iz in 0..=nz {
-            for ix in 0..=nx {
-                let c = Vec3::new(
-                    sb.min.x + hs.x * 0.5 + ix as f32 * step,
-                    sb.min.y,
-                    sb.min.z + hs.z * 0.5 + iz as f32 * step,
-                );
-                let b = Aabb {
-                    min: Vec3::new(c.x - hs.x * 0.5, c.y + 0.001, c.z - hs.z * 0.5),
-                    max: Vec3::new(c.x + hs.x * 0.5, c.y + hs.y, c.z + hs.z * 0.5),
-                };
-                if self.box_collides(world, &b, &[held, receptacle]) {
-                    continue;
-                }
-                let d = c.distance_xz(near);
-                if best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, c));
-                }
-            }
-        }
-        best.map(|(_, c)| c)
-    }
-}
 
-fn ray_aabb(o: Vec3, d: Vec3, b: &Aabb) -> Option<f32> {
-    let mut tmin = 0.0f32;
-    let mut tmax = f32::INFINITY;
-    for (oo, dd, lo, hi) in [
-        (o.x, d.x, b.min.x, b.max.x),
-        (o.y, d.y, b.min.y, b.max.y),
-        (o.z, d.z, b.min.z, b.max.z),
-    ] {
-        if dd.abs() < 1e-9 {
-            if oo < lo || oo > hi {
-                return None;
+    /// The collider of an object with box `aabb`.
+    fn build(id: ObjectId, aabb: &Aabb, class: u128) -> rapier3d::geometry::Collider {
+        let h = half_extents(aabb);
+        ColliderBuilder::cuboid(h.x, h.y, h.z)
+            .translation(to_r(aabb.center()))
+            .user_data(id.0 as u128 | class)
+            .build()
+    }
+
+    /// Re-mirrors the world after objects moved, appeared, disappeared or were picked
+    /// up. Only objects whose box, class, liveness or carried state changed touch the
+    /// collider set and query tree (each in O(log n)); with nothing changed this is a
+    /// single allocation-free pass over the objects.
+    pub fn sync(&mut self, world: &World) {
+        let mut changed = false;
+        if self.records.len() < world.objects.len() {
+            self.records.resize(world.objects.len(), Record::EMPTY);
+        }
+        for o in world.objects.iter() {
+            let i = o.id.index();
+            let want = o.alive && !carried(world, o.id);
+            let rec = &self.records[i];
+            let handle = rec.handle;
+            if !want {
+                if let Some(h) = handle {
+                    self.remove_collider(h);
+                    self.records[i].handle = None;
+                    changed = true;
+                }
+                continue;
             }
-        } else {
-            let (t1, t2) = ((lo - oo) / dd, (hi - oo) / dd);
-            tmin = tmin.max(t1.min(t2));
-            tmax = tmax.min(t1.max(t2));
-            if tmin > tmax {
-                return None;
+            let same = rec.pos == o.pos && rec.size == o.size && rec.class == class_of(o);
+            match handle {
+                // Objects never change type, but a different world may reuse the index.
+                Some(_) if same => {}
+                Some(h) => {
+                    let r = Record::of(o, h);
+                    self.update_collider(h, o.id, &r.aabb, r.class);
+                    self.records[i] = r;
+                    changed = true;
+                }
+                None => {
+                    let h = self
+                        .colliders
+                        .insert(Self::build(o.id, &o.aabb(), class_of(o)));
+                    self.insert_leaf(h);
+                    self.records[i] = Record::of(o, h);
+                    changed = true;
+                }
             }
         }
+        // A different (shorter) world: drop what it no longer has.
+        while self.records.len() > world.objects.len() {
+            if let Some(Record {
+                handle: Some(h), ..
+            }) = self.records.pop()
+            {
+                self.remove_collider(h);
+                changed = true;
+            }
+        }
+        if changed {
+            // Nothing consumes rapier's change lists; keep them from growing.
+            let _ = self.colliders.take_modified();
+            let _ = self.colliders.take_removed();
+        }
     }
-    Some(tmin)
+
+    /// Moves/resizes a collider in place and relocates its tree leaf.
+    fn update_collider(&mut self, h: ColliderHandle, id: ObjectId, aabb: &Aabb, class: u128) {
+        if let Some(c) = self.colliders.get_mut(h) {
+            let he = half_extents(aabb);
+            if let Some(cub) = c.shape_mut().as_cuboid_mut() {
+                cub.half_extents = he;
+            } else {
+                c.set_shape(rapier3d::geometry::SharedShape::cuboid(he.x, he.y, he.z));
+            }
+            c.set_position(Pose::from_translation(to_r(aabb.center())));
+            c.user_data = id.0 as u128 | class;
+        }
+        let (index, _) = h.into_raw_parts();
+        self.bvh.remove(index);
+        self.insert_leaf(h);
+    }
+
+    /// Adds the tree leaf of a collider.
+    fn insert_leaf(&mut self, h: ColliderHandle) {
+        if let Some(c) = self.colliders.get(h) {
+            let (index, _) = h.into_raw_parts();
+            self.bvh.insert(c.compute_aabb(), index);
+        }
+    }
+
+    /// Removes a collider and its tree leaf.
+    fn remove_collider(&mut self, h: ColliderHandle) {
+        let (index, _) = h.into_raw_parts();
+        self.bvh.remove(index);
+        let mut islands = IslandManager::new();
+        let mut soft = rapier3d::dynamics::SoftBodySet::new();
+        let _ = self
+            .colliders
+            .remove(h, &mut islands, &mut self.bodies, &mut soft, false);
+    }
+
+    /// A rapier query pipeline over the mirror with the given filter.
+    fn pipeline<'a>(&'a self, filter: QueryFilter<'a>) -> QueryPipeline<'a> {
+        QueryPipeline {
+            dispatcher: &DefaultQueryDispatcher,
+            bvh: &self.bvh,
+            bodies: &self.bodies,
+            colliders: &self.colliders,
+            filter,
+        }
+    }
+
+    /// Number of colliders in the mirror (one per mirrored object).
+    pub fn collider_count(&self) -> usize {
+        self.colliders.len()
+    }
+
+    /// Whether an object currently has a collider (alive and not carried).
+    pub fn is_mirrored(&self, id: ObjectId) -> bool {
+        self.records
+            .get(id.index())
+            .is_some_and(|r| r.handle.is_some())
+    }
+
+    /// The box an object is mirrored with, if it is mirrored.
+    pub fn mirrored_box(&self, id: ObjectId) -> Option<Aabb> {
+        self.records
+            .get(id.index())
+            .and_then(|r| r.handle.map(|_| r.aabb))
+    }
 }
