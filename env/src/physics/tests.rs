@@ -164,7 +164,16 @@ fn agent_fits_in_the_open_but_not_next_to_the_counter() {
 #[test]
 fn nav_grid_counts_free_cells() {
     let w = empty_world();
-    let g = Physics::new(&w).nav_grid(&w);
+    let p = Physics::new(&w);
+    assert_eq!(p.collider_count(), 0);
+    assert_eq!(
+        p.cast_ray(Vec3::new(1.0, 1.0, 1.0), Vec3::new(0.0, -1.0, 0.0), 9.0),
+        None
+    );
+    let b = Aabb::from_center(Vec3::new(1.0, 1.0, 1.0), Vec3::new(0.1, 0.1, 0.1));
+    assert!(!p.box_collides(&w, &b, &[]));
+    assert!(p.line_of_sight(&w, Vec3::new(1.0, 1.0, 1.0), Vec3::new(3.0, 0.5, 3.0), &[]));
+    let g = p.nav_grid(&w);
     assert_eq!((g.nx, g.nz), (17, 17));
     assert_eq!(g.count(), 15 * 15);
     assert!(!g.is_free(0, 5) && g.is_free(1, 5) && !g.is_free(16, 5) && !g.is_free(-1, 5));
@@ -557,4 +566,28 @@ fn timing_with_200_objects() {
         p.sync(&w);
     }
     println!("sync (one moved) {:?}/call", t.elapsed() / n);
+}
+
+#[test]
+fn sync_onto_a_different_world_matches_a_fresh_mirror() {
+    let (mut w, _, counter) = kitchen();
+    w.add(
+        ObjectType::Apple,
+        Vec3::new(2.0, 0.9, 3.0),
+        0,
+        Vec3::new(0.1, 0.1, 0.1),
+        Some(counter),
+    );
+    let mut p = Physics::new(&w);
+    assert_eq!(p.collider_count(), 3);
+    let empty = empty_world();
+    p.sync(&empty);
+    assert_eq!(p.collider_count(), 0);
+    assert!(!p.is_mirrored(counter));
+    let (k, _, _) = kitchen();
+    p.sync(&k);
+    assert_eq!(p.collider_count(), 2);
+    let ray = |p: &Physics| p.cast_ray(Vec3::new(2.0, 2.0, 3.0), Vec3::new(0.0, -1.0, 0.0), 5.0);
+    assert_eq!(ray(&p), ray(&Physics::new(&k)));
+    assert_eq!(ray(&p).map(|h| h.object), Some(counter));
 }
