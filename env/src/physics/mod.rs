@@ -18,8 +18,11 @@
 //!   sync compares the world against it and touches only objects that changed.
 //!
 //! Walls and the floor are mirrored like any object when the world has `Wall` /
-//! `Floor` objects; [`Physics::agent_fits`] also checks the room rectangle
-//! analytically, so hand-built worlds without wall objects behave correctly.
+//! `Floor` objects; [`Physics::agent_fits`] and [`Physics::box_collides`] also check
+//! the room rectangle analytically, so hand-built worlds without wall objects behave
+//! correctly (rays leaving such a room hit nothing). Containers are solid boxes: a
+//! ray into an open fridge stops at its box ([`Physics::line_of_sight`] ignores the
+//! target's containers for that reason).
 
 mod place;
 pub use place::PLACE_STEP;
