@@ -232,6 +232,21 @@ impl Sim {
         Ok(render::render(&self.world, &self.camera(width, height)))
     }
 
+    /// Objects with at least one pixel in the egocentric view at `TARGET_RES`, with
+    /// their pixel counts, in id order (the "visible" flag of the symbolic view).
+    pub fn visible_objects(&self) -> Vec<(ObjectId, u32)> {
+        let f = render::render(&self.world, &self.camera(TARGET_RES, TARGET_RES));
+        let mut counts = vec![0u32; self.world.objects.len()];
+        for v in &f.instance {
+            if let Some(id) = ObjectId::from_instance(*v) {
+                if let Some(c) = counts.get_mut(id.index()) {
+                    *c += 1;
+                }
+            }
+        }
+        counts.into_iter().enumerate().filter(|(_, c)| *c > 0).map(|(i, c)| (ObjectId(i as u32), c)).collect()
+    }
+
     /// Takes one action.
     pub fn step(&mut self, action: Action) -> StepResult {
         let mut events = Vec::new();
