@@ -74,6 +74,18 @@ def test_snapshot_restore_replays_identically() -> None:
     assert other.state_bytes() == at_snapshot
 
 
+def test_restore_from_another_home_becomes_that_episode() -> None:
+    kitchen, bathroom = make_sim(1, 0), make_sim(401, 4)
+    bathroom.step(3)
+    kitchen.restore(bathroom.snapshot())
+    assert (kitchen.floorplan, kitchen.seed, kitchen.steps) == (401, 4, 1)
+    assert kitchen.state_bytes() == bathroom.state_bytes()
+    actions = _actions(11, 60)
+    assert _play(kitchen, actions) == _play(bathroom, actions)
+    assert kitchen.state_bytes() == bathroom.state_bytes()
+    assert render(kitchen)["rgb"].tobytes() == render(bathroom)["rgb"].tobytes()
+
+
 def test_restore_reopens_a_finished_episode() -> None:
     sim = make_sim(401, 0)
     snap = sim.snapshot()

@@ -188,12 +188,10 @@ def test_failure_limit_ends_the_episode(sim: hearth.Sim) -> None:
         sim.step(3)
 
 
-def test_snapshot_of_another_home_is_refused() -> None:
-    a, b = make_sim(1, 0), make_sim(1, 1)
-    with pytest.raises(hearth.InvalidSnapshotError, match="floorplan 1 seed 0"):
-        b.restore(a.snapshot())
-    with pytest.raises(hearth.InvalidSnapshotError, match=r"Sim\.snapshot"):
-        a.restore(b"not a snapshot")  # type: ignore[arg-type]
+def test_restore_needs_a_snapshot(sim: hearth.Sim) -> None:
+    for bad in (b"not a snapshot", None, sim):
+        with pytest.raises(hearth.InvalidSnapshotError, match=r"Sim\.snapshot"):
+            sim.restore(bad)  # type: ignore[arg-type]
 
 
 def test_unimplemented_core_is_an_internal_error_not_an_abort() -> None:

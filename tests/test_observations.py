@@ -93,3 +93,10 @@ def test_top_down_map(sim: hearth.Sim) -> None:
     assert not np.shares_memory(img, sim.top_down(40.0))
     small = sim.top_down(10.0)
     assert small.shape[0] < img.shape[0]
+
+
+def test_visible_objects_match_the_instance_buffer(sim: hearth.Sim) -> None:
+    inst = render(sim, hearth.TARGET_RES, hearth.TARGET_RES)["instance"]
+    ids, counts = np.unique(inst[inst > 0], return_counts=True)
+    expected = [(int(i) - 1, int(n)) for i, n in zip(ids, counts, strict=True)]
+    assert sim.visible_objects() == expected

@@ -39,7 +39,7 @@ pub enum Kind {
     InvalidPoint,
     /// A render resolution outside 1..=4096.
     InvalidResolution,
-    /// A snapshot of another home, or not a snapshot.
+    /// Something that is not a `Snapshot` passed to `restore`.
     InvalidSnapshot,
     /// An episode seed that is not an integer in 0..2**64.
     InvalidSeed,
@@ -108,7 +108,7 @@ const SPECS: &[Spec] = &[
         kind: Kind::InvalidSnapshot,
         name: "InvalidSnapshotError",
         bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
-        doc: "The snapshot belongs to another home (floorplan and seed).",
+        doc: "Sim.restore() was given something that is not a Snapshot.",
     },
     Spec {
         kind: Kind::InvalidSeed,

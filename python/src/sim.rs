@@ -295,6 +295,15 @@ impl PySim {
         Ok(PyArray3::from_owned_array(py, img))
     }
 
+    /// Objects in the egocentric view at the targeting resolution, as `(id, pixels)` pairs
+    /// in id order.
+    fn visible_objects(&self, py: Python<'_>) -> PyResult<Vec<(u32, u32)>> {
+        self.check_usable()?;
+        let sim = &self.inner;
+        let v = py.detach(|| guard("visible_objects", || sim.visible_objects()))?;
+        Ok(v.into_iter().map(|(id, n)| (id.0, n)).collect())
+    }
+
     /// The symbolic state: agent, room and every object with its properties.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = &self.inner;
@@ -319,7 +328,8 @@ impl PySim {
         })
     }
 
-    /// Restores a snapshot taken from a Sim of the same floorplan and seed.
+    /// Restores a snapshot. One taken in another home (floorplan or seed) turns this Sim
+    /// into that episode: `floorplan`, `seed` and the counters all come from the snapshot.
     fn restore(&mut self, py: Python<'_>, snapshot: &Bound<'_, PyAny>) -> PyResult<()> {
         let snap = snapshot.cast::<PySnapshot>().map_err(|_| {
             err(
@@ -328,16 +338,6 @@ impl PySim {
             )
         })?;
         let snap = snap.get();
-        let w = self.inner.world();
-        if (snap.floorplan, snap.seed) != (w.floorplan, w.seed) {
-            return Err(err(
-                Kind::InvalidSnapshot,
-                format!(
-                    "snapshot of floorplan {} seed {} cannot be restored into floorplan {} seed {}",
-                    snap.floorplan, snap.seed, w.floorplan, w.seed
-                ),
-            ));
-        }
         let sim = &mut self.inner;
         py.detach(|| guard("restore", || sim.restore(&snap.inner)))?;
         self.broken = None;
