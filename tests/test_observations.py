@@ -28,6 +28,8 @@ def test_default_resolution_is_300(sim: hearth.Sim) -> None:
         render(sim)  # skips while the renderer is unimplemented
         raise
     assert frame["rgb"].shape == (300, 300, 3)
+    assert sim.render(96)["depth"].shape == (96, 96)
+    assert sim.render(96, 64)["instance"].shape == (64, 96)
 
 
 def test_renders_are_fresh_arrays(sim: hearth.Sim) -> None:

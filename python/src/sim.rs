@@ -231,7 +231,8 @@ impl PySim {
         }
     }
 
-    /// Renders the egocentric view: a dict of fresh arrays `rgb` (HxWx3 uint8),
+    /// Renders the egocentric view (default 300 x 300; `height` defaults to `width`):
+    /// a dict of fresh arrays `rgb` (HxWx3 uint8),
     /// `depth` (HxW float32 metres, inf where nothing) and `instance` (HxW uint32,
     /// object id + 1, 0 where nothing).
     #[pyo3(signature = (width = None, height = None))]
@@ -241,8 +242,12 @@ impl PySim {
         width: Option<&Bound<'py, PyAny>>,
         height: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let default = 300i64.into_pyobject(py)?.into_any();
-        let (w, h) = resolution(width.unwrap_or(&default), height.unwrap_or(&default))?;
+        let default = (hearth_env::render::DEFAULT_RES as i64)
+            .into_pyobject(py)?
+            .into_any();
+        let width = width.unwrap_or(&default);
+        // A single size means a square image.
+        let (w, h) = resolution(width, height.unwrap_or(width))?;
         self.check_usable()?;
         let sim = &self.inner;
         let frame = py
