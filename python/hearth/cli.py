@@ -52,31 +52,96 @@ def _describe(sim: hearth.Sim, result: dict[str, Any]) -> str:
     return text
 
 
-def _pickup_point(sim: hearth.Sim) -> tuple[float, float] | None:
-    """The image point of the visible pickupable object with the most pixels, if any."""
-    frame = sim.render(300, 300)
-    inst = frame["instance"]
+def _pickable(sim: hearth.Sim) -> set[int]:
     pickupable = {t["name"] for t in hearth.object_types() if "pickupable" in t["affordances"]}
-    objects = sim.state()["objects"]
-    ids, counts = np.unique(inst[inst > 0], return_counts=True)
-    best: tuple[int, int] | None = None
-    for iid, n in zip(ids.tolist(), counts.tolist(), strict=True):
-        obj = objects[iid - 1]
-        if obj["type"] in pickupable and (best is None or n > best[1]):
-            best = (iid, n)
-    if best is None:
-        return None
-    rows, cols = np.nonzero(inst == best[0])
-    # The pixel of the object nearest to its centroid, so the point lies on it.
+    return {o["id"] for o in sim.state()["objects"] if o["type"] in pickupable}
+
+
+def _point_on(inst: np.ndarray, iid: int) -> tuple[float, float]:
+    """The pixel of instance ``iid`` nearest to its centroid, as a relative point."""
+    rows, cols = np.nonzero(inst == iid)
     k = int(np.argmin((rows - rows.mean()) ** 2 + (cols - cols.mean()) ** 2))
     return ((cols[k] + 0.5) / inst.shape[1], (rows[k] + 0.5) / inst.shape[0])
+
+
+def _pickup_point(sim: hearth.Sim, only: int | None = None) -> tuple[float, float] | None:
+    """The image point of the nearest visible pickupable object (or of object ``only``)."""
+    frame = sim.render(300, 300)
+    inst, depth = frame["instance"], frame["depth"]
+    wanted = _pickable(sim) if only is None else {only}
+    best: tuple[float, int] | None = None
+    for iid in np.unique(inst[inst > 0]).tolist():
+        if iid - 1 in wanted:
+            d = float(np.median(depth[inst == iid]))
+            if best is None or d < best[0]:
+                best = (d, iid)
+    return None if best is None else _point_on(inst, best[1])
+
+
+def _step(sim: hearth.Sim, name: str, point: tuple[float, float] | None = None) -> dict:
+    """Takes an action by name, prints its outcome, and returns the result."""
+    result = sim.step(_action_id(name), *(point or (0.5, 0.5)))
+    where = "" if point is None else f" at ({point[0]:.2f}, {point[1]:.2f})"
+    print(f"  step {sim.steps:2d} {_describe(sim, result)}{where}")
+    return result
+
+
+def _play_demo(sim: hearth.Sim) -> None:
+    """Looks around for something to pick up, walks up to it and picks it up."""
+    # A full turn at eye level, then a look down and another turn: stop at the first view
+    # with a pickupable object in it.
+    look_around = ["Turn Right"] * 4 + ["Look Down"] + ["Turn Right"] * 3
+    point = _pickup_point(sim)
+    for name in look_around:
+        if point is not None:
+            break
+        _step(sim, name)
+        point = _pickup_point(sim)
+    if point is None:
+        _step(sim, "Pickup", (0.5, 0.5))
+        print("  (no pickupable object in view; tried the image centre)")
+        return
+    result = _step(sim, "Pickup", point)
+    if result["failure"] == "too_far" and result["target"] is not None:
+        _approach(sim, result["target"])
+
+
+_HEADINGS = {0: (0, 1), 90: (1, 0), 180: (0, -1), 270: (-1, 0)}
+
+
+def _approach(sim: hearth.Sim, target: int) -> None:
+    """Walks towards object ``target`` (a 0.25 m step at a time) until it can be picked up."""
+    for _ in range(10):
+        if sim.done:
+            return
+        state = sim.state()
+        agent, obj = state["agent"], state["objects"][target]
+        dx, dz = obj["position"][0] - agent["x"], obj["position"][2] - agent["z"]
+        fx, fz = _HEADINGS[agent["heading"]]
+        along, side = dx * fx + dz * fz, dx * fz - dz * fx
+        moves = [
+            "Forward" if along > 0 else "Backward",
+            "Pan Right" if side > 0 else "Pan Left",
+        ]
+        if abs(side) > abs(along):
+            moves.reverse()
+        # The move along the larger offset first; the other if that one is blocked.
+        if not _step(sim, moves[0])["success"] and not _step(sim, moves[1])["success"]:
+            return
+        point = _pickup_point(sim, target)
+        if point is None and sim.state()["agent"]["pitch"] < 60:
+            _step(sim, "Look Down")
+            point = _pickup_point(sim, target)
+        if point is None:
+            continue
+        if _step(sim, "Pickup", point)["failure"] != "too_far":
+            return
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """Plays a few actions in one home of each room type and writes pictures."""
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    script = ["Look Down", "Turn Right", "Turn Right", "Turn Right", "Turn Right"]
     summary = []
     for room, floorplan in DEMO_FLOORPLANS:
         sim = hearth.Sim(floorplan, args.seed)
@@ -86,31 +151,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
             f"{state['room']['width']:.2f} x {state['room']['depth']:.2f} m, "
             f"{sum(o['alive'] for o in state['objects'])} objects"
         )
-        # Look down at the counters, then turn until a pickupable object is in view.
-        point = None
-        for name in script:
-            print(f"  step {sim.steps + 1:2d} {_describe(sim, sim.step(_action_id(name)))}")
-            point = _pickup_point(sim)
-            if point is not None:
-                break
-        if point is None:
-            result = sim.step(PICKUP, 0.5, 0.5)
-            where = "the image centre (no pickupable object in view)"
-        else:
-            result = sim.step(PICKUP, *point)
-            where = f"({point[0]:.2f}, {point[1]:.2f})"
-        print(f"  step {sim.steps:2d} {_describe(sim, result)} [at {where}]")
-        # Too far: walk towards it (a few steps at most) and try again.
-        for _ in range(4):
-            if result["failure"] != "too_far" or sim.done:
-                break
-            print(f"  step {sim.steps + 1:2d} {_describe(sim, sim.step(_action_id('Forward')))}")
-            point = _pickup_point(sim)
-            if point is None:
-                break
-            result = sim.step(PICKUP, *point)
-            where = f"({point[0]:.2f}, {point[1]:.2f})"
-            print(f"  step {sim.steps:2d} {_describe(sim, result)} [at {where}]")
+        _play_demo(sim)
         ego = write_png(out / f"{room}_ego.png", sim.render(300, 300)["rgb"])
         top = write_png(out / f"{room}_topdown.png", sim.top_down(40.0))
         held = sim.state()["agent"]["held"]
@@ -118,8 +159,12 @@ def cmd_demo(args: argparse.Namespace) -> int:
         print(f"  wrote {ego} and {top}")
     print("\nsummary")
     print(f"  {'room':<12} {'floorplan':>9} {'steps':>5} {'failures':>8}  holding")
+    objects = {}
     for room, floorplan, steps, failures, held in summary:
-        holding = "nothing" if held is None else f"object #{held}"
+        holding = "nothing"
+        if held is not None:
+            objects = hearth.Sim(floorplan, args.seed).state()["objects"]
+            holding = f"{objects[held]['type']} #{held}"
         print(f"  {room:<12} {floorplan:>9} {steps:>5} {failures:>8}  {holding}")
     return 0
 
