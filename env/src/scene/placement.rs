@@ -1,0 +1,398 @@
+//! Per-episode placement: which small objects a room gets, where each goes
+//! (on or in a receptacle the way people keep things: food in the fridge,
+//! cutlery in drawers, pans on burners, pillows on sofas), their initial
+//! states, and the agent's start pose. Everything is drawn from the episode
+//! seed, after the floorplan's furniture.
+//!
+//! A placed object's footprint lies inside its receptacle's support box (a
+//! pan on a burner only needs its centre over the burner), its bottom on the
+//! support box floor, and its box overlaps no furniture except its receptacle
+//! (and what that is set into) and no other small object.
+
+use super::layout::{access_distance, wall_box, Builder, Side};
+use super::{Plan, RoomType};
+use crate::catalog::{Affordances, ObjectType as T, Rooms, Surface};
+use crate::geom::{Aabb, Vec3};
+use crate::world::{Liquid, ObjectId, World};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Puts a light switch on a free stretch of wall with a free cell near it.
+pub fn light_switch(b: &mut Builder, free: &[(i32, i32)]) -> bool {
+    for _ in 0..60 {
+        let side = Side::ALL[b.rng.random_range(0..4)];
+        let len = b.wall_len(side);
+        let t = b.uniform(0.2, len - 0.2);
+        let bx = wall_box(&b.room(), side, t, 0.08, 0.02, 1.2, 0.12, 0.0);
+        if !b.is_free(&bx, 0.03) {
+            continue;
+        }
+        let id = b.put(T::LightSwitch, bx, side.yaw(), false, None);
+        if access_distance(b.world.obj(id), free) <= 0.8 {
+            b.world.obj_mut(id).state.on = true;
+            return true;
+        }
+        b.world.objects.pop();
+        b.hosts.pop();
+    }
+    false
+}
+
+/// Where an object type likes to be kept: receptacle types with weights.
+fn prefs(kind: T) -> &'static [(T, f32)] {
+    use T::*;
+    match kind {
+        Apple | Tomato | Potato | Egg => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Fridge, 4.0),
+            (Microwave, 0.3),
+            (SinkBasin, 0.3),
+        ],
+        Lettuce => &[(CounterTop, 3.0), (DiningTable, 2.0), (Fridge, 4.0)],
+        Bread => &[(CounterTop, 3.0), (DiningTable, 2.0), (Fridge, 1.0), (Cabinet, 0.5)],
+        Mug => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Cabinet, 2.0),
+            (SinkBasin, 1.0),
+            (CoffeeMachine, 1.0),
+            (Microwave, 0.3),
+            (Shelf, 1.0),
+        ],
+        Cup | Bowl | Plate => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Cabinet, 2.0),
+            (SinkBasin, 1.0),
+            (Fridge, 0.4),
+            (Microwave, 0.3),
+            (Shelf, 0.5),
+            (CoffeeTable, 0.5),
+        ],
+        Pan | Pot | Kettle => &[(StoveBurner, 3.0), (CounterTop, 2.0), (Cabinet, 1.5), (SinkBasin, 0.5)],
+        Knife | ButterKnife | Fork | Spoon | Spatula | Ladle => &[
+            (Drawer, 4.0),
+            (CounterTop, 3.0),
+            (DiningTable, 1.5),
+            (SinkBasin, 0.3),
+        ],
+        SaltShaker | PepperShaker => &[(CounterTop, 3.0), (Cabinet, 1.5), (DiningTable, 1.5), (Shelf, 0.5)],
+        DishSponge => &[(CounterTop, 2.0), (SinkBasin, 2.0), (Sink, 1.0)],
+        SoapBottle => &[
+            (CounterTop, 3.0),
+            (Sink, 2.0),
+            (Shelf, 2.0),
+            (Cabinet, 1.5),
+            (BathtubBasin, 1.0),
+        ],
+        WineBottle | Bottle => &[(CounterTop, 3.0), (Fridge, 2.0), (Cabinet, 1.5), (DiningTable, 1.5)],
+        PaperTowelRoll | AluminumFoil => &[(CounterTop, 3.0), (DiningTable, 1.0), (Cabinet, 1.0), (Drawer, 1.0)],
+        Laptop => &[
+            (Desk, 3.0),
+            (CoffeeTable, 2.0),
+            (Sofa, 2.0),
+            (Bed, 2.0),
+            (DiningTable, 2.0),
+            (TVStand, 1.0),
+            (Dresser, 1.0),
+            (SideTable, 1.0),
+            (ArmChair, 1.0),
+            (Ottoman, 1.0),
+        ],
+        RemoteControl => &[
+            (Sofa, 3.0),
+            (CoffeeTable, 3.0),
+            (ArmChair, 2.0),
+            (TVStand, 2.0),
+            (SideTable, 2.0),
+            (Ottoman, 1.0),
+            (Drawer, 0.5),
+        ],
+        Pillow => &[(Sofa, 4.0), (ArmChair, 3.0), (Bed, 4.0), (Ottoman, 1.0), (Chair, 0.5)],
+        Newspaper => &[
+            (CoffeeTable, 3.0),
+            (Sofa, 2.0),
+            (SideTable, 2.0),
+            (DiningTable, 2.0),
+            (Ottoman, 1.0),
+            (TVStand, 1.0),
+        ],
+        Watch | KeyChain | CreditCard | CellPhone | CD | Pen | Pencil => &[
+            (Drawer, 2.0),
+            (Safe, 1.0),
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (Desk, 2.0),
+            (CoffeeTable, 2.0),
+            (Shelf, 1.0),
+            (Sofa, 0.5),
+            (Bed, 0.7),
+            (CounterTop, 1.0),
+            (DiningTable, 1.0),
+            (TVStand, 1.0),
+        ],
+        AlarmClock => &[(SideTable, 3.0), (Desk, 2.0), (Dresser, 2.0), (Shelf, 1.0)],
+        BaseballBat | TennisRacket | BasketBall | TeddyBear | Dumbbell | Boots => &[
+            (Bed, 2.0),
+            (Desk, 1.0),
+            (Dresser, 1.0),
+            (Chair, 1.0),
+            (Shelf, 0.5),
+            (LaundryHamper, 0.5),
+        ],
+        ToiletPaper => &[(ToiletPaperHanger, 3.0), (Shelf, 1.0), (Cabinet, 2.0), (Sink, 1.0)],
+        SoapBar => &[(Sink, 2.0), (SinkBasin, 1.0), (BathtubBasin, 2.0), (Shelf, 1.0), (Cabinet, 1.0)],
+        Towel => &[(TowelHolder, 5.0), (Cabinet, 1.0)],
+        HandTowel => &[(HandTowelHolder, 5.0), (Cabinet, 0.5)],
+        Cloth => &[
+            (Cabinet, 2.0),
+            (Sink, 1.0),
+            (BathtubBasin, 1.0),
+            (Shelf, 1.0),
+            (Drawer, 1.0),
+            (LaundryHamper, 3.0),
+            (Dresser, 1.0),
+            (Bed, 0.5),
+        ],
+        SprayBottle | ScrubBrush | Plunger => &[(Cabinet, 3.0), (Shelf, 1.0), (BathtubBasin, 1.0)],
+        _ => &[
+            (Shelf, 2.0),
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (Desk, 1.5),
+            (CoffeeTable, 1.5),
+            (TVStand, 1.0),
+            (DiningTable, 1.5),
+            (CounterTop, 1.5),
+            (Sink, 0.5),
+            (Cabinet, 0.7),
+            (Bed, 0.5),
+            (Sofa, 0.5),
+        ],
+    }
+}
+
+/// (always, usually) staples of a room type; the rest come from the catalog.
+fn staples(room: RoomType) -> (&'static [T], &'static [T]) {
+    use T::*;
+    match room {
+        RoomType::Kitchen => (
+            &[Mug, Plate, Bread, Knife, Tomato, Lettuce, Potato, Apple, Pan, Pot, Bowl, Cup],
+            &[
+                ButterKnife,
+                Egg,
+                Fork,
+                Spoon,
+                Spatula,
+                DishSponge,
+                SaltShaker,
+                PepperShaker,
+                SoapBottle,
+                Kettle,
+                WineBottle,
+                Bottle,
+                PaperTowelRoll,
+            ],
+        ),
+        RoomType::LivingRoom => (
+            &[RemoteControl, Pillow],
+            &[
+                Book,
+                Laptop,
+                CellPhone,
+                KeyChain,
+                CreditCard,
+                Newspaper,
+                Statue,
+                Vase,
+                Watch,
+                Box,
+                WateringCan,
+                TissueBox,
+            ],
+        ),
+        RoomType::Bedroom => (
+            &[Pillow, Book, CellPhone],
+            &[
+                Laptop,
+                KeyChain,
+                CreditCard,
+                AlarmClock,
+                CD,
+                Pen,
+                Pencil,
+                TeddyBear,
+                BasketBall,
+                BaseballBat,
+                TennisRacket,
+                Watch,
+                Box,
+                Statue,
+                Vase,
+                TissueBox,
+                Cloth,
+            ],
+        ),
+        RoomType::Bathroom => (
+            &[ToiletPaper, SoapBar, SoapBottle, Towel, HandTowel],
+            &[Cloth, SprayBottle, ScrubBrush, Plunger, Candle, TissueBox, ToiletPaper],
+        ),
+    }
+}
+
+/// Small object types that spawn in a room (catalog room bits; no slicing products).
+fn pool(room: RoomType) -> Vec<T> {
+    T::ALL
+        .iter()
+        .copied()
+        .filter(|t| {
+            let i = t.info();
+            !i.fixed && i.rooms != Rooms::NONE && i.rooms.0 & room.rooms_bit() != 0
+        })
+        .collect()
+}
+
+/// The episode world: the plan's furniture plus small objects from `seed`.
+pub fn populate(plan: &Plan, seed: u64) -> World {
+    let mut w = plan.world.clone();
+    w.seed = seed;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (w.floorplan as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let room = w.room.kind;
+    let (always, usually) = staples(room);
+    let (lo, hi) = if room == RoomType::Kitchen { (25, 45) } else { (10, 25) };
+    let target = rng.random_range(lo..=hi);
+    let mut wanted: Vec<(T, bool)> = always.iter().map(|t| (*t, true)).collect();
+    for t in usually {
+        if rng.random_bool(0.7) {
+            wanted.push((*t, false));
+        }
+    }
+    let pool = pool(room);
+    while wanted.len() < target {
+        wanted.push((pool[rng.random_range(0..pool.len())], false));
+    }
+    let recs: Vec<ObjectId> = w
+        .objects
+        .iter()
+        .filter(|o| o.kind.has(Affordances::RECEPTACLE) && o.is_fixed())
+        .map(|o| o.id)
+        .collect();
+    let mut placed: Vec<Aabb> = Vec::new();
+    for (kind, must) in wanted {
+        let tries = if must { 40 } else { 10 };
+        if let Some(id) = place(&mut w, plan, &recs, &mut placed, kind, tries, &mut rng) {
+            initial_state(&mut w, id, &mut rng);
+        }
+    }
+    for o in w.objects.iter_mut() {
+        if matches!(o.kind, T::FloorLamp | T::DeskLamp) {
+            o.state.on = rng.random_bool(0.5);
+        }
+    }
+    if !plan.free.is_empty() {
+        let (gx, gz) = plan.free[rng.random_range(0..plan.free.len())];
+        w.agent.gx = gx;
+        w.agent.gz = gz;
+    }
+    w.agent.heading = 90 * rng.random_range(0..4u16);
+    w.agent.pitch = 30;
+    w.agent.held = None;
+    w
+}
+
+fn initial_state(w: &mut World, id: ObjectId, rng: &mut ChaCha8Rng) {
+    let o = w.obj_mut(id);
+    if matches!(o.kind, T::Mug | T::Cup | T::Bowl | T::Plate | T::Pan | T::Pot) && rng.random_bool(0.4) {
+        o.state.dirty = true;
+    }
+    if matches!(o.kind, T::Mug | T::Cup | T::Pot) && rng.random_bool(0.15) {
+        o.state.liquid = Some(Liquid::Water);
+    }
+}
+
+/// Places one object of `kind`; returns its id, or `None` when no spot was found.
+fn place(
+    w: &mut World,
+    plan: &Plan,
+    recs: &[ObjectId],
+    placed: &mut Vec<Aabb>,
+    kind: T,
+    tries: usize,
+    rng: &mut ChaCha8Rng,
+) -> Option<ObjectId> {
+    let pr = prefs(kind);
+    let cands: Vec<(ObjectId, f32)> = recs
+        .iter()
+        .filter_map(|r| {
+            let rk = w.obj(*r).kind;
+            pr.iter().find(|(k, _)| *k == rk).map(|(_, wt)| (*r, *wt))
+        })
+        .collect();
+    let total: f32 = cands.iter().map(|c| c.1).sum();
+    if cands.is_empty() || total <= 0.0 {
+        return None;
+    }
+    let base = kind.info().size;
+    for _ in 0..tries {
+        let mut x = rng.random_range(0.0..total);
+        let mut rec = cands[cands.len() - 1].0;
+        for (r, wt) in &cands {
+            if x < *wt {
+                rec = *r;
+                break;
+            }
+            x -= wt;
+        }
+        let s = rng.random_range(0.9f32..1.1);
+        let yaw0: u8 = rng.random_range(0..2);
+        let sb = w.obj(rec).support_box();
+        let surface = w.obj(rec).kind.info().surface;
+        let centre_only = w.obj(rec).kind == T::StoveBurner;
+        for yaw in [yaw0, 1 - yaw0] {
+            let (sx, sy, sz) = if yaw == 0 {
+                (base[0] * s, base[1] * s, base[2] * s)
+            } else {
+                (base[2] * s, base[1] * s, base[0] * s)
+            };
+            let (rx, rz) = (sb.max.x - sb.min.x, sb.max.z - sb.min.z);
+            if !centre_only && (sx > rx || sz > rz) {
+                continue;
+            }
+            if surface != Surface::Top && sy > sb.max.y - sb.min.y {
+                continue;
+            }
+            let (cx, cz) = if centre_only {
+                (sb.center().x, sb.center().z)
+            } else {
+                (
+                    rng.random_range(sb.min.x + sx / 2.0..=sb.max.x - sx / 2.0),
+                    rng.random_range(sb.min.z + sz / 2.0..=sb.max.z - sz / 2.0),
+                )
+            };
+            let pos = Vec3::new(cx, sb.min.y, cz);
+            let bx = Aabb {
+                min: Vec3::new(cx - sx / 2.0, pos.y, cz - sz / 2.0),
+                max: Vec3::new(cx + sx / 2.0, pos.y + sy, cz + sz / 2.0),
+            };
+            if blocked(w, plan, rec, &bx) || placed.iter().any(|p| p.overlaps(&bx, -0.01)) {
+                continue;
+            }
+            placed.push(bx);
+            let id = w.add(kind, pos, yaw, Vec3::new(sx, sy, sz), Some(rec));
+            return Some(id);
+        }
+    }
+    None
+}
+
+/// Whether `bx` (for an object in `rec`) overlaps furniture other than `rec` and its host.
+fn blocked(w: &World, plan: &Plan, rec: ObjectId, bx: &Aabb) -> bool {
+    let host = plan.hosts.get(rec.index()).copied().flatten();
+    w.objects.iter().take(plan.world.objects.len()).any(|f| {
+        f.id != rec
+            && Some(f.id) != host
+            && !matches!(f.kind, T::Floor | T::Wall)
+            && f.aabb().overlaps(bx, 0.0)
+    })
+}
