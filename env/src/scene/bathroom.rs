@@ -47,13 +47,22 @@ fn bathtub(b: &mut Builder) -> Option<()> {
     let td = round5(b.uniform(0.7, 0.8));
     let at_start = b.chance(0.5);
     let t = if at_start { tl / 2.0 } else { len - tl / 2.0 };
-    let tub = b.try_put(T::Bathtub, wall_box(&r, side, t, tl, td, 0.0, 0.55, 0.0), side.yaw(), 0.0)?;
+    let tub = b.try_put(
+        T::Bathtub,
+        wall_box(&r, side, t, tl, td, 0.0, 0.55, 0.0),
+        side.yaw(),
+        0.0,
+    )?;
     b.reserve(wall_box(&r, side, t, tl, td, 0.0, 2.5, 0.0));
     let rim = 0.08;
     let basin_box = wall_box(&r, side, t, tl - 2.0 * rim, td - 2.0 * rim, 0.15, 0.4, rim);
     let basin = b.put(T::BathtubBasin, basin_box, side.yaw(), false, Some(tub));
     // the faucet and shower head at the open end, on the wall
-    let open_t = if at_start { t + tl / 2.0 - 0.15 } else { t - tl / 2.0 + 0.15 };
+    let open_t = if at_start {
+        t + tl / 2.0 - 0.15
+    } else {
+        t - tl / 2.0 + 0.15
+    };
     let faucet = b.put(
         T::Faucet,
         wall_box(&r, side, open_t, 0.08, 0.15, 0.55, 0.25, 0.0),
@@ -75,8 +84,16 @@ fn bathtub(b: &mut Builder) -> Option<()> {
         b.put(T::ShowerCurtain, bx, side.yaw(), false, Some(tub));
     } else {
         let half = tl / 2.0;
-        let glass_t = if at_start { t - half / 2.0 } else { t + half / 2.0 };
-        let door_t = if at_start { t + half / 2.0 } else { t - half / 2.0 };
+        let glass_t = if at_start {
+            t - half / 2.0
+        } else {
+            t + half / 2.0
+        };
+        let door_t = if at_start {
+            t + half / 2.0
+        } else {
+            t - half / 2.0
+        };
         let gb = wall_box(&r, side, glass_t, half - 0.01, 0.03, 0.55, 1.9, front);
         b.put(T::ShowerGlass, gb, side.yaw(), false, Some(tub));
         let db = wall_box(&r, side, door_t, half - 0.01, 0.03, 0.55, 1.9, front);
@@ -92,11 +109,22 @@ fn toilet(b: &mut Builder) -> Option<()> {
     let t = along_t(b, toilet, side);
     for dir in [1.0f32, -1.0] {
         let bx = wall_box(&r, side, t + dir * 0.42, 0.15, 0.12, 0.65, 0.05, 0.0);
-        if b.try_put(T::ToiletPaperHanger, bx, side.yaw(), 0.0).is_some() {
+        if b.try_put(T::ToiletPaperHanger, bx, side.yaw(), 0.0)
+            .is_some()
+        {
             return Some(());
         }
     }
-    b.on_wall(T::ToiletPaperHanger, &Side::ALL, 0.15, 0.12, 0.65, 0.05, 0.05, 30)?;
+    b.on_wall(
+        T::ToiletPaperHanger,
+        &Side::ALL,
+        0.15,
+        0.12,
+        0.65,
+        0.05,
+        0.05,
+        30,
+    )?;
     Some(())
 }
 
@@ -122,10 +150,28 @@ fn sink(b: &mut Builder) -> Option<()> {
             continue;
         }
         let sink = if vanity {
-            b.put(T::Cabinet, wall_box(&r, side, t, w - 0.02, d - 0.03, 0.0, deck - 0.09, 0.0), side.yaw(), true, None);
-            b.put(T::Sink, wall_box(&r, side, t, w, d, deck - 0.08, 0.08, 0.0), side.yaw(), true, None)
+            b.put(
+                T::Cabinet,
+                wall_box(&r, side, t, w - 0.02, d - 0.03, 0.0, deck - 0.09, 0.0),
+                side.yaw(),
+                true,
+                None,
+            );
+            b.put(
+                T::Sink,
+                wall_box(&r, side, t, w, d, deck - 0.08, 0.08, 0.0),
+                side.yaw(),
+                true,
+                None,
+            )
         } else {
-            b.put(T::Sink, wall_box(&r, side, t, w, d, 0.0, deck, 0.0), side.yaw(), true, None)
+            b.put(
+                T::Sink,
+                wall_box(&r, side, t, w, d, 0.0, deck, 0.0),
+                side.yaw(),
+                true,
+                None,
+            )
         };
         let basin = b.put(
             T::SinkBasin,
@@ -134,16 +180,45 @@ fn sink(b: &mut Builder) -> Option<()> {
             true,
             Some(sink),
         );
-        let faucet = b.put(T::Faucet, wall_box(&r, side, t, 0.08, 0.09, deck, 0.22, 0.01), side.yaw(), true, None);
+        let faucet = b.put(
+            T::Faucet,
+            wall_box(&r, side, t, 0.08, 0.09, deck, 0.22, 0.01),
+            side.yaw(),
+            true,
+            None,
+        );
         b.world.obj_mut(faucet).link = Some(basin);
-        b.try_put(T::Mirror, wall_box(&r, side, t, 0.6, 0.02, 1.2, 0.8, 0.0), side.yaw(), 0.0);
+        b.try_put(
+            T::Mirror,
+            wall_box(&r, side, t, 0.6, 0.02, 1.2, 0.8, 0.0),
+            side.yaw(),
+            0.0,
+        );
         for dir in [1.0f32, -1.0] {
-            let bx = wall_box(&r, side, t + dir * (w / 2.0 + 0.25), 0.3, 0.08, 1.0, 0.05, 0.0);
+            let bx = wall_box(
+                &r,
+                side,
+                t + dir * (w / 2.0 + 0.25),
+                0.3,
+                0.08,
+                1.0,
+                0.05,
+                0.0,
+            );
             if b.try_put(T::HandTowelHolder, bx, side.yaw(), 0.0).is_some() {
                 return Some(());
             }
         }
-        b.on_wall(T::HandTowelHolder, &Side::ALL, 0.3, 0.08, 1.0, 0.05, 0.05, 30)?;
+        b.on_wall(
+            T::HandTowelHolder,
+            &Side::ALL,
+            0.3,
+            0.08,
+            1.0,
+            0.05,
+            0.05,
+            30,
+        )?;
         return Some(());
     }
     None

@@ -15,7 +15,16 @@ pub fn build(b: &mut Builder) -> Option<()> {
     let bed_w = round5(b.uniform(1.2, 1.8));
     let bed_l = round5(b.uniform(1.9, 2.1));
     let side = b.side();
-    let (bed, bed_side) = b.on_wall(T::Bed, &[side, side.opposite()], bed_w, bed_l, 0.0, 0.55, 0.6, 30)?;
+    let (bed, bed_side) = b.on_wall(
+        T::Bed,
+        &[side, side.opposite()],
+        bed_w,
+        bed_l,
+        0.0,
+        0.55,
+        0.6,
+        30,
+    )?;
     let bt = along_t(b, bed, bed_side);
     let mut lamp_table = None;
     for dir in [-1.0f32, 1.0] {
@@ -31,7 +40,14 @@ pub fn build(b: &mut Builder) -> Option<()> {
     if let Some(t) = lamp_table.or(desk) {
         let tb = b.world.obj(t).aabb();
         let c = tb.center();
-        let lb = boxed(c.x - 0.09, c.z - 0.09, c.x + 0.09, c.z + 0.09, tb.max.y, 0.45);
+        let lb = boxed(
+            c.x - 0.09,
+            c.z - 0.09,
+            c.x + 0.09,
+            c.z + 0.09,
+            tb.max.y,
+            0.45,
+        );
         if b.is_free(&lb, 0.0) {
             let lamp = b.put(T::DeskLamp, lb, b.world.obj(t).yaw, true, None);
             b.hosts[lamp.index()] = Some(t);
@@ -85,7 +101,11 @@ fn desk_drawer(b: &mut Builder, desk: ObjectId) -> Option<ObjectId> {
     let r = b.room();
     let o = b.world.obj(desk).clone();
     let side = side_of(o.yaw);
-    let (len, depth) = if o.yaw % 2 == 0 { (o.size.x, o.size.z) } else { (o.size.z, o.size.x) };
+    let (len, depth) = if o.yaw.is_multiple_of(2) {
+        (o.size.x, o.size.z)
+    } else {
+        (o.size.z, o.size.x)
+    };
     let t = if side.along_x() { o.pos.x } else { o.pos.z };
     let dir = if b.chance(0.5) { -1.0 } else { 1.0 };
     let tt = t + dir * (len / 2.0 - 0.25);

@@ -48,17 +48,60 @@ pub fn build(b: &mut Builder) -> Option<()> {
     let fridge_w = round5(b.uniform(0.8, 0.9));
     let mut counters: Vec<ObjectId> = Vec::new();
     let mut stove_counter = None;
-    let mut run = |b: &mut Builder, side: Side, anchor: f32, rev: bool, max: f32, exact: bool, corners, specials: &[Special]| {
-        lay_run(b, side, anchor, rev, max, exact, corners, specials, &mut counters, &mut stove_counter)
+    let mut run = |b: &mut Builder,
+                   side: Side,
+                   anchor: f32,
+                   rev: bool,
+                   max: f32,
+                   exact: bool,
+                   corners,
+                   specials: &[Special]| {
+        lay_run(
+            b,
+            side,
+            anchor,
+            rev,
+            max,
+            exact,
+            corners,
+            specials,
+            &mut counters,
+            &mut stove_counter,
+        )
     };
     if u_shape {
         let len = b.wall_len(main);
-        run(b, main, 0.0, false, len, true, (true, true), &[Special::Sink(sink_w)])?;
+        run(
+            b,
+            main,
+            0.0,
+            false,
+            len,
+            true,
+            (true, true),
+            &[Special::Sink(sink_w)],
+        )?;
         let (stove_side, fridge_side) = if b.chance(0.5) { (a0, a1) } else { (a1, a0) };
-        for (side, special) in [(stove_side, Special::Stove(stove_w)), (fridge_side, Special::Fridge(fridge_w))] {
+        for (side, special) in [
+            (stove_side, Special::Stove(stove_w)),
+            (fridge_side, Special::Fridge(fridge_w)),
+        ] {
             let alen = b.wall_len(side);
-            let anchor = if main.at_start() { COUNTER_DEPTH } else { alen - COUNTER_DEPTH };
-            run(b, side, anchor, !main.at_start(), (alen - COUNTER_DEPTH - 1.0).min(3.2), false, (false, false), &[special])?;
+            let anchor = if main.at_start() {
+                COUNTER_DEPTH
+            } else {
+                alen - COUNTER_DEPTH
+            };
+            run(
+                b,
+                side,
+                anchor,
+                !main.at_start(),
+                (alen - COUNTER_DEPTH - 1.0).min(3.2),
+                false,
+                (false, false),
+                &[special],
+            )?;
         }
     } else {
         let len = b.wall_len(main);
@@ -70,14 +113,36 @@ pub fn build(b: &mut Builder) -> Option<()> {
             main_specials.push(Special::Fridge(fridge_w));
         }
         let anchor = if corner_at_start { 0.0 } else { len };
-        run(b, main, anchor, !corner_at_start, len, false, (true, false), &main_specials)?;
+        run(
+            b,
+            main,
+            anchor,
+            !corner_at_start,
+            len,
+            false,
+            (true, false),
+            &main_specials,
+        )?;
         let alen = b.wall_len(side);
         let mut side_specials = vec![Special::Stove(stove_w)];
         if !fridge_on_main {
             side_specials.push(Special::Fridge(fridge_w));
         }
-        let anchor = if main.at_start() { COUNTER_DEPTH } else { alen - COUNTER_DEPTH };
-        run(b, side, anchor, !main.at_start(), alen - COUNTER_DEPTH, false, (false, false), &side_specials)?;
+        let anchor = if main.at_start() {
+            COUNTER_DEPTH
+        } else {
+            alen - COUNTER_DEPTH
+        };
+        run(
+            b,
+            side,
+            anchor,
+            !main.at_start(),
+            alen - COUNTER_DEPTH,
+            false,
+            (false, false),
+            &side_specials,
+        )?;
     }
     // Appliances stand at the back of plain counters.
     for (kind, w, d, h) in [
@@ -132,19 +197,41 @@ fn lay_run(
     } else if n > 0 && b.chance(0.3) {
         mins[0] = 0.0;
     }
-    mins[n] = if ends_with_fridge { 0.0 } else if c_last { COUNTER_DEPTH + 0.3 } else { 0.45 };
+    mins[n] = if ends_with_fridge {
+        0.0
+    } else if c_last {
+        COUNTER_DEPTH + 0.3
+    } else {
+        0.45
+    };
     let used: f32 = specials.iter().map(|s| s.width()).sum::<f32>() + mins.iter().sum::<f32>();
     if used > max + 1e-4 {
         return None;
     }
-    let len = if exact { max } else { round5(b.uniform(used, max)).clamp(used, max) };
+    let len = if exact {
+        max
+    } else {
+        round5(b.uniform(used, max)).clamp(used, max)
+    };
     let spare = len - used;
-    let (ta, tb) = if rev { (anchor - len, anchor) } else { (anchor, anchor + len) };
+    let (ta, tb) = if rev {
+        (anchor - len, anchor)
+    } else {
+        (anchor, anchor + len)
+    };
     let weights: Vec<f32> = (0..=n)
-        .map(|i| if i == n && ends_with_fridge { 0.0 } else { b.uniform(0.2, 1.0) })
+        .map(|i| {
+            if i == n && ends_with_fridge {
+                0.0
+            } else {
+                b.uniform(0.2, 1.0)
+            }
+        })
         .collect();
     let wsum: f32 = weights.iter().sum();
-    let gaps: Vec<f32> = (0..=n).map(|i| mins[i] + spare * weights[i] / wsum).collect();
+    let gaps: Vec<f32> = (0..=n)
+        .map(|i| mins[i] + spare * weights[i] / wsum)
+        .collect();
     // Walk from the first end.
     let mut pieces: Vec<(f32, Option<Special>)> = Vec::new();
     for i in 0..=n {
@@ -172,7 +259,16 @@ fn lay_run(
             Some(Special::Sink(_)) => sink(b, side, lo, hi)?,
             Some(Special::Stove(_)) => *stove = Some(stove_module(b, side, lo, hi)?),
             Some(Special::Fridge(_)) => {
-                let bx = wall_box(&b.room(), side, (lo + hi) / 2.0, hi - lo - 0.02, 0.75, 0.0, 1.8, 0.0);
+                let bx = wall_box(
+                    &b.room(),
+                    side,
+                    (lo + hi) / 2.0,
+                    hi - lo - 0.02,
+                    0.75,
+                    0.0,
+                    1.8,
+                    0.0,
+                );
                 b.try_put(T::Fridge, bx, side.yaw(), 0.0)?;
             }
         }
@@ -184,7 +280,16 @@ fn lay_run(
 fn counter(b: &mut Builder, side: Side, lo: f32, hi: f32) -> Option<ObjectId> {
     let r = b.room();
     let mid = (lo + hi) / 2.0;
-    let top = wall_box(&r, side, mid, hi - lo, COUNTER_DEPTH, COUNTER_HEIGHT - SLAB, SLAB, 0.0);
+    let top = wall_box(
+        &r,
+        side,
+        mid,
+        hi - lo,
+        COUNTER_DEPTH,
+        COUNTER_HEIGHT - SLAB,
+        SLAB,
+        0.0,
+    );
     let id = b.try_put(T::CounterTop, top, side.yaw(), 0.0)?;
     below(b, side, lo, hi, COUNTER_HEIGHT - SLAB - 0.01, true)?;
     if b.chance(0.55) {
@@ -192,7 +297,16 @@ fn counter(b: &mut Builder, side: Side, lo: f32, hi: f32) -> Option<ObjectId> {
         for j in 0..k {
             let s0 = lo + (hi - lo) * j as f32 / k as f32;
             let s1 = lo + (hi - lo) * (j + 1) as f32 / k as f32;
-            let bx = wall_box(&r, side, (s0 + s1) / 2.0, s1 - s0 - 0.01, 0.35, 1.45, 0.7, 0.0);
+            let bx = wall_box(
+                &r,
+                side,
+                (s0 + s1) / 2.0,
+                s1 - s0 - 0.01,
+                0.35,
+                1.45,
+                0.7,
+                0.0,
+            );
             b.try_put(T::Cabinet, bx, side.yaw(), 0.0);
         }
     }
@@ -255,7 +369,16 @@ pub fn sink(b: &mut Builder, side: Side, lo: f32, hi: f32) -> Option<()> {
 fn stove_module(b: &mut Builder, side: Side, lo: f32, hi: f32) -> Option<ObjectId> {
     let r = b.room();
     let mid = (lo + hi) / 2.0;
-    let top = wall_box(&r, side, mid, hi - lo, COUNTER_DEPTH, COUNTER_HEIGHT - SLAB, SLAB, 0.0);
+    let top = wall_box(
+        &r,
+        side,
+        mid,
+        hi - lo,
+        COUNTER_DEPTH,
+        COUNTER_HEIGHT - SLAB,
+        SLAB,
+        0.0,
+    );
     let counter = b.try_put(T::CounterTop, top, side.yaw(), 0.0)?;
     below(b, side, lo, hi, COUNTER_HEIGHT - SLAB - 0.01, false)?;
     // Burner order: back-left, back-right, front-left, front-right (in t).
@@ -267,7 +390,16 @@ fn stove_module(b: &mut Builder, side: Side, lo: f32, hi: f32) -> Option<ObjectI
         burners.push(burner);
     }
     for (i, dt) in [-0.225f32, -0.075, 0.075, 0.225].into_iter().enumerate() {
-        let bx = wall_box(&r, side, mid + dt, 0.05, 0.03, COUNTER_HEIGHT - 0.05, 0.05, COUNTER_DEPTH);
+        let bx = wall_box(
+            &r,
+            side,
+            mid + dt,
+            0.05,
+            0.03,
+            COUNTER_HEIGHT - 0.05,
+            0.05,
+            COUNTER_DEPTH,
+        );
         let knob = b.try_put(T::StoveKnob, bx, side.yaw(), 0.0)?;
         b.hosts[knob.index()] = Some(counter);
         b.world.obj_mut(knob).link = Some(burners[[2, 0, 1, 3][i]]);
@@ -276,12 +408,26 @@ fn stove_module(b: &mut Builder, side: Side, lo: f32, hi: f32) -> Option<ObjectI
 }
 
 /// Puts an appliance at the back of a random counter top.
-fn on_counter(b: &mut Builder, counters: &[ObjectId], kind: T, w: f32, d: f32, h: f32) -> Option<ObjectId> {
+fn on_counter(
+    b: &mut Builder,
+    counters: &[ObjectId],
+    kind: T,
+    w: f32,
+    d: f32,
+    h: f32,
+) -> Option<ObjectId> {
     for _ in 0..30 {
-        let c = counters[b.rng.random_range(0..counters.len().max(1)).min(counters.len().saturating_sub(1))];
+        let c = counters[b
+            .rng
+            .random_range(0..counters.len().max(1))
+            .min(counters.len().saturating_sub(1))];
         let o = b.world.obj(c).clone();
         let bb = o.aabb();
-        let (along_x, len) = if o.yaw % 2 == 0 { (true, o.size.x) } else { (false, o.size.z) };
+        let (along_x, len) = if o.yaw.is_multiple_of(2) {
+            (true, o.size.x)
+        } else {
+            (false, o.size.z)
+        };
         if len < w + 0.04 {
             continue;
         }
@@ -307,28 +453,59 @@ pub fn dining(b: &mut Builder) -> Option<()> {
     let long = round5(b.uniform(1.0, 1.6));
     let short = round5(b.uniform(0.7, 0.95));
     let along_x = b.chance(0.5);
-    let (sx, sz) = if along_x { (long, short) } else { (short, long) };
+    let (sx, sz) = if along_x {
+        (long, short)
+    } else {
+        (short, long)
+    };
     let yaw = if along_x { 0 } else { 1 };
     let table = b.on_floor(T::DiningTable, sx, sz, 0.76, yaw, 0.9, 0.7, 30)?;
     if b.chance(0.75) {
         let seat = if b.chance(0.7) { T::Chair } else { T::Stool };
-        let (cw, ch) = if seat == T::Chair { (0.45, 0.9) } else { (0.4, 0.65) };
+        let (cw, ch) = if seat == T::Chair {
+            (0.45, 0.9)
+        } else {
+            (0.4, 0.65)
+        };
         let tb = b.world.obj(table).aabb();
         let c = tb.center();
         let n = b.rng.random_range(1..=4usize);
         let spots: [(f32, f32, f32, f32); 4] = if along_x {
-            [(-0.3, -1.0, 0.0, 1.0), (0.3, 1.0, 0.0, -1.0), (0.3, -1.0, 0.0, 1.0), (-0.3, 1.0, 0.0, -1.0)]
+            [
+                (-0.3, -1.0, 0.0, 1.0),
+                (0.3, 1.0, 0.0, -1.0),
+                (0.3, -1.0, 0.0, 1.0),
+                (-0.3, 1.0, 0.0, -1.0),
+            ]
         } else {
-            [(-1.0, -0.3, 1.0, 0.0), (1.0, 0.3, -1.0, 0.0), (-1.0, 0.3, 1.0, 0.0), (1.0, -0.3, -1.0, 0.0)]
+            [
+                (-1.0, -0.3, 1.0, 0.0),
+                (1.0, 0.3, -1.0, 0.0),
+                (-1.0, 0.3, 1.0, 0.0),
+                (1.0, -0.3, -1.0, 0.0),
+            ]
         };
         for &(ox, oz, fx, fz) in spots.iter().take(n) {
             // a seat beside the table, facing it
             let (px, pz) = if along_x {
-                (c.x + ox * long * 0.8, c.z + oz * (short / 2.0 + 0.05 + cw / 2.0))
+                (
+                    c.x + ox * long * 0.8,
+                    c.z + oz * (short / 2.0 + 0.05 + cw / 2.0),
+                )
             } else {
-                (c.x + ox * (short / 2.0 + 0.05 + cw / 2.0), c.z + oz * long * 0.8)
+                (
+                    c.x + ox * (short / 2.0 + 0.05 + cw / 2.0),
+                    c.z + oz * long * 0.8,
+                )
             };
-            let bx = boxed(px - cw / 2.0, pz - cw / 2.0, px + cw / 2.0, pz + cw / 2.0, 0.0, ch);
+            let bx = boxed(
+                px - cw / 2.0,
+                pz - cw / 2.0,
+                px + cw / 2.0,
+                pz + cw / 2.0,
+                0.0,
+                ch,
+            );
             let _ = Vec3::ZERO;
             b.try_put(seat, bx, super::layout::yaw_facing(fx, fz), 0.05);
         }

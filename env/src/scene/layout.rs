@@ -90,7 +90,17 @@ pub fn yaw_facing(dx: f32, dz: f32) -> u8 {
 /// The box of a piece against `side`: centred at `t` along the wall, `along`
 /// wide, `depth` deep with its back `off` metres from the wall, from height
 /// `y0` to `y0 + h`.
-pub fn wall_box(room: &Room, side: Side, t: f32, along: f32, depth: f32, y0: f32, h: f32, off: f32) -> Aabb {
+#[allow(clippy::too_many_arguments)]
+pub fn wall_box(
+    room: &Room,
+    side: Side,
+    t: f32,
+    along: f32,
+    depth: f32,
+    y0: f32,
+    h: f32,
+    off: f32,
+) -> Aabb {
     let (w, d) = (room.width, room.depth);
     let (x0, x1, z0, z1) = match side {
         Side::South => (t - along / 2.0, t + along / 2.0, off, off + depth),
@@ -151,13 +161,43 @@ impl Builder {
             hosts: Vec::new(),
             solid: Vec::new(),
         };
-        b.put(ObjectType::Floor, boxed(0.0, 0.0, width, depth, -0.01, 0.01), 0, false, None);
+        b.put(
+            ObjectType::Floor,
+            boxed(0.0, 0.0, width, depth, -0.01, 0.01),
+            0,
+            false,
+            None,
+        );
         let t = WALL_THICKNESS;
         let h = WALL_HEIGHT;
-        b.put(ObjectType::Wall, boxed(-t, -t, width + t, 0.0, 0.0, h), 2, false, None);
-        b.put(ObjectType::Wall, boxed(-t, depth, width + t, depth + t, 0.0, h), 0, false, None);
-        b.put(ObjectType::Wall, boxed(-t, 0.0, 0.0, depth, 0.0, h), 3, false, None);
-        b.put(ObjectType::Wall, boxed(width, 0.0, width + t, depth, 0.0, h), 1, false, None);
+        b.put(
+            ObjectType::Wall,
+            boxed(-t, -t, width + t, 0.0, 0.0, h),
+            2,
+            false,
+            None,
+        );
+        b.put(
+            ObjectType::Wall,
+            boxed(-t, depth, width + t, depth + t, 0.0, h),
+            0,
+            false,
+            None,
+        );
+        b.put(
+            ObjectType::Wall,
+            boxed(-t, 0.0, 0.0, depth, 0.0, h),
+            3,
+            false,
+            None,
+        );
+        b.put(
+            ObjectType::Wall,
+            boxed(width, 0.0, width + t, depth, 0.0, h),
+            1,
+            false,
+            None,
+        );
         b
     }
 
@@ -193,16 +233,31 @@ impl Builder {
     /// Whether `b` lies in the room and overlaps no solid piece (with `margin`).
     pub fn is_free(&self, b: &Aabb, margin: f32) -> bool {
         let r = self.world.room;
-        if b.min.x < -1e-4 || b.min.z < -1e-4 || b.max.x > r.width + 1e-4 || b.max.z > r.depth + 1e-4 {
+        if b.min.x < -1e-4
+            || b.min.z < -1e-4
+            || b.max.x > r.width + 1e-4
+            || b.max.z > r.depth + 1e-4
+        {
             return false;
         }
         !self.solid.iter().any(|s| s.overlaps(b, 0.002 - margin))
     }
 
     /// Adds a piece occupying `b`; `solid` pieces block later ones.
-    pub fn put(&mut self, kind: ObjectType, b: Aabb, yaw: u8, solid: bool, host: Option<ObjectId>) -> ObjectId {
+    pub fn put(
+        &mut self,
+        kind: ObjectType,
+        b: Aabb,
+        yaw: u8,
+        solid: bool,
+        host: Option<ObjectId>,
+    ) -> ObjectId {
         let size = b.max - b.min;
-        let pos = Vec3::new((b.min.x + b.max.x) * 0.5, b.min.y, (b.min.z + b.max.z) * 0.5);
+        let pos = Vec3::new(
+            (b.min.x + b.max.x) * 0.5,
+            b.min.y,
+            (b.min.z + b.max.z) * 0.5,
+        );
         let id = self.world.add(kind, pos, yaw, size, None);
         self.hosts.push(host);
         if solid {
@@ -275,7 +330,14 @@ impl Builder {
         for _ in 0..tries {
             let cx = self.uniform(clear + sx / 2.0, r.width - clear - sx / 2.0);
             let cz = self.uniform(clear + sz / 2.0, r.depth - clear - sz / 2.0);
-            let b = boxed(cx - sx / 2.0, cz - sz / 2.0, cx + sx / 2.0, cz + sz / 2.0, 0.0, h);
+            let b = boxed(
+                cx - sx / 2.0,
+                cz - sz / 2.0,
+                cx + sx / 2.0,
+                cz + sz / 2.0,
+                0.0,
+                h,
+            );
             if let Some(id) = self.try_put(kind, b, yaw, margin) {
                 return Some(id);
             }
@@ -284,7 +346,14 @@ impl Builder {
     }
 
     /// Puts a wall panel (painting, window, mirror) somewhere free on the walls.
-    pub fn panel(&mut self, kind: ObjectType, along: f32, y0: f32, h: f32, tries: usize) -> Option<(ObjectId, Side)> {
+    pub fn panel(
+        &mut self,
+        kind: ObjectType,
+        along: f32,
+        y0: f32,
+        h: f32,
+        tries: usize,
+    ) -> Option<(ObjectId, Side)> {
         let sides = Side::ALL;
         self.on_wall(kind, &sides, along, 0.03, y0, h, 0.05, tries)
     }
@@ -320,7 +389,11 @@ pub fn needs_access(kind: ObjectType) -> bool {
     i.fixed
         && !matches!(
             kind,
-            ObjectType::Floor | ObjectType::Wall | ObjectType::ShowerHead | ObjectType::Blinds | ObjectType::LightSwitch
+            ObjectType::Floor
+                | ObjectType::Wall
+                | ObjectType::ShowerHead
+                | ObjectType::Blinds
+                | ObjectType::LightSwitch
         )
         && (i.affordances.has(Affordances::RECEPTACLE)
             || i.affordances.has(Affordances::OPENABLE)
@@ -386,7 +459,11 @@ pub fn validate(world: &World, grid: &NavGrid) -> Result<(), String> {
     for o in world.live().filter(|o| needs_access(o.kind)) {
         let d = access_distance(o, &cells);
         if d > 1.0 {
-            return Err(format!("{} {:?} unreachable ({d:.2} m)", o.kind.name(), o.id));
+            return Err(format!(
+                "{} {:?} unreachable ({d:.2} m)",
+                o.kind.name(),
+                o.id
+            ));
         }
     }
     Ok(())
@@ -426,13 +503,47 @@ mod tests {
 
     #[test]
     fn builder_refuses_overlaps() {
-        let mut b = Builder::new(RoomType::Bedroom, 301, 4.0, 4.0, ChaCha8Rng::seed_from_u64(0));
+        let mut b = Builder::new(
+            RoomType::Bedroom,
+            301,
+            4.0,
+            4.0,
+            ChaCha8Rng::seed_from_u64(0),
+        );
         let a = boxed(1.0, 1.0, 2.0, 2.0, 0.0, 0.5);
         assert!(b.try_put(ObjectType::Ottoman, a, 0, 0.0).is_some());
-        assert!(b.try_put(ObjectType::Ottoman, boxed(1.5, 1.5, 2.5, 2.5, 0.0, 0.5), 0, 0.0).is_none());
+        assert!(b
+            .try_put(
+                ObjectType::Ottoman,
+                boxed(1.5, 1.5, 2.5, 2.5, 0.0, 0.5),
+                0,
+                0.0
+            )
+            .is_none());
         // touching is fine, stacking above is fine
-        assert!(b.try_put(ObjectType::Ottoman, boxed(2.0, 1.0, 3.0, 2.0, 0.0, 0.5), 0, 0.0).is_some());
-        assert!(b.try_put(ObjectType::Shelf, boxed(1.0, 1.0, 2.0, 2.0, 1.0, 0.05), 0, 0.0).is_some());
-        assert!(b.try_put(ObjectType::Ottoman, boxed(3.5, 3.5, 4.5, 4.5, 0.0, 0.5), 0, 0.0).is_none());
+        assert!(b
+            .try_put(
+                ObjectType::Ottoman,
+                boxed(2.0, 1.0, 3.0, 2.0, 0.0, 0.5),
+                0,
+                0.0
+            )
+            .is_some());
+        assert!(b
+            .try_put(
+                ObjectType::Shelf,
+                boxed(1.0, 1.0, 2.0, 2.0, 1.0, 0.05),
+                0,
+                0.0
+            )
+            .is_some());
+        assert!(b
+            .try_put(
+                ObjectType::Ottoman,
+                boxed(3.5, 3.5, 4.5, 4.5, 0.0, 0.5),
+                0,
+                0.0
+            )
+            .is_none());
     }
 }

@@ -47,7 +47,16 @@ pub fn build(b: &mut Builder) -> Option<()> {
         None => b.on_wall(T::TVStand, &sides, tv_w, 0.45, 0.0, 0.5, 0.1, 30)?,
     };
     let st = along_t(b, stand, stand_side);
-    let tv = wall_box(&r, stand_side, st, (tv_w - 0.2).min(1.1), 0.08, 0.5, 0.6, 0.1);
+    let tv = wall_box(
+        &r,
+        stand_side,
+        st,
+        (tv_w - 0.2).min(1.1),
+        0.08,
+        0.5,
+        0.6,
+        0.1,
+    );
     let tv_id = b.try_put(T::Television, tv, stand_side.yaw(), 0.0)?;
     b.hosts[tv_id.index()] = Some(stand);
     for _ in 0..b.rng.random_range(1..=2) {

@@ -42,11 +42,11 @@ mod placement;
 mod tests;
 
 use crate::physics::Physics;
+use crate::world::World;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::sync::OnceLock;
-use crate::world::World;
 use serde::{Deserialize, Serialize};
+use std::sync::OnceLock;
 
 /// The four room types of TEACh.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]

@@ -50,7 +50,12 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (SinkBasin, 0.3),
         ],
         Lettuce => &[(CounterTop, 3.0), (DiningTable, 2.0), (Fridge, 4.0)],
-        Bread => &[(CounterTop, 3.0), (DiningTable, 2.0), (Fridge, 1.0), (Cabinet, 0.5)],
+        Bread => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Fridge, 1.0),
+            (Cabinet, 0.5),
+        ],
         Mug => &[
             (CounterTop, 3.0),
             (DiningTable, 2.0),
@@ -70,14 +75,24 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (Shelf, 0.5),
             (CoffeeTable, 0.5),
         ],
-        Pan | Pot | Kettle => &[(StoveBurner, 3.0), (CounterTop, 2.0), (Cabinet, 1.5), (SinkBasin, 0.5)],
+        Pan | Pot | Kettle => &[
+            (StoveBurner, 3.0),
+            (CounterTop, 2.0),
+            (Cabinet, 1.5),
+            (SinkBasin, 0.5),
+        ],
         Knife | ButterKnife | Fork | Spoon | Spatula | Ladle => &[
             (Drawer, 4.0),
             (CounterTop, 3.0),
             (DiningTable, 1.5),
             (SinkBasin, 0.3),
         ],
-        SaltShaker | PepperShaker => &[(CounterTop, 3.0), (Cabinet, 1.5), (DiningTable, 1.5), (Shelf, 0.5)],
+        SaltShaker | PepperShaker => &[
+            (CounterTop, 3.0),
+            (Cabinet, 1.5),
+            (DiningTable, 1.5),
+            (Shelf, 0.5),
+        ],
         DishSponge => &[(CounterTop, 2.0), (SinkBasin, 2.0), (Sink, 1.0)],
         SoapBottle => &[
             (CounterTop, 3.0),
@@ -86,8 +101,18 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (Cabinet, 1.5),
             (BathtubBasin, 1.0),
         ],
-        WineBottle | Bottle => &[(CounterTop, 3.0), (Fridge, 2.0), (Cabinet, 1.5), (DiningTable, 1.5)],
-        PaperTowelRoll | AluminumFoil => &[(CounterTop, 3.0), (DiningTable, 1.0), (Cabinet, 1.0), (Drawer, 1.0)],
+        WineBottle | Bottle => &[
+            (CounterTop, 3.0),
+            (Fridge, 2.0),
+            (Cabinet, 1.5),
+            (DiningTable, 1.5),
+        ],
+        PaperTowelRoll | AluminumFoil => &[
+            (CounterTop, 3.0),
+            (DiningTable, 1.0),
+            (Cabinet, 1.0),
+            (Drawer, 1.0),
+        ],
         Laptop => &[
             (Desk, 3.0),
             (CoffeeTable, 2.0),
@@ -109,7 +134,13 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (Ottoman, 1.0),
             (Drawer, 0.5),
         ],
-        Pillow => &[(Sofa, 4.0), (ArmChair, 3.0), (Bed, 4.0), (Ottoman, 1.0), (Chair, 0.5)],
+        Pillow => &[
+            (Sofa, 4.0),
+            (ArmChair, 3.0),
+            (Bed, 4.0),
+            (Ottoman, 1.0),
+            (Chair, 0.5),
+        ],
         Newspaper => &[
             (CoffeeTable, 3.0),
             (Sofa, 2.0),
@@ -141,8 +172,19 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (Shelf, 0.5),
             (LaundryHamper, 0.5),
         ],
-        ToiletPaper => &[(ToiletPaperHanger, 3.0), (Shelf, 1.0), (Cabinet, 2.0), (Sink, 1.0)],
-        SoapBar => &[(Sink, 2.0), (SinkBasin, 1.0), (BathtubBasin, 2.0), (Shelf, 1.0), (Cabinet, 1.0)],
+        ToiletPaper => &[
+            (ToiletPaperHanger, 3.0),
+            (Shelf, 1.0),
+            (Cabinet, 2.0),
+            (Sink, 1.0),
+        ],
+        SoapBar => &[
+            (Sink, 2.0),
+            (SinkBasin, 1.0),
+            (BathtubBasin, 2.0),
+            (Shelf, 1.0),
+            (Cabinet, 1.0),
+        ],
         Towel => &[(TowelHolder, 5.0), (Cabinet, 1.0)],
         HandTowel => &[(HandTowelHolder, 5.0), (Cabinet, 0.5)],
         Cloth => &[
@@ -178,7 +220,9 @@ fn staples(room: RoomType) -> (&'static [T], &'static [T]) {
     use T::*;
     match room {
         RoomType::Kitchen => (
-            &[Mug, Plate, Bread, Knife, Tomato, Lettuce, Potato, Apple, Pan, Pot, Bowl, Cup],
+            &[
+                Mug, Plate, Bread, Knife, Tomato, Lettuce, Potato, Apple, Pan, Pot, Bowl, Cup,
+            ],
             &[
                 ButterKnife,
                 Egg,
@@ -236,7 +280,15 @@ fn staples(room: RoomType) -> (&'static [T], &'static [T]) {
         ),
         RoomType::Bathroom => (
             &[ToiletPaper, SoapBar, SoapBottle, Towel, HandTowel],
-            &[Cloth, SprayBottle, ScrubBrush, Plunger, Candle, TissueBox, ToiletPaper],
+            &[
+                Cloth,
+                SprayBottle,
+                ScrubBrush,
+                Plunger,
+                Candle,
+                TissueBox,
+                ToiletPaper,
+            ],
         ),
     }
 }
@@ -257,10 +309,15 @@ fn pool(room: RoomType) -> Vec<T> {
 pub fn populate(plan: &Plan, seed: u64) -> World {
     let mut w = plan.world.clone();
     w.seed = seed;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (w.floorplan as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    let mut rng =
+        ChaCha8Rng::seed_from_u64(seed ^ (w.floorplan as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
     let room = w.room.kind;
     let (always, usually) = staples(room);
-    let (lo, hi) = if room == RoomType::Kitchen { (25, 45) } else { (10, 25) };
+    let (lo, hi) = if room == RoomType::Kitchen {
+        (25, 45)
+    } else {
+        (10, 25)
+    };
     let target = rng.random_range(lo..=hi);
     let mut wanted: Vec<(T, bool)> = always.iter().map(|t| (*t, true)).collect();
     for t in usually {
@@ -269,8 +326,14 @@ pub fn populate(plan: &Plan, seed: u64) -> World {
         }
     }
     let pool = pool(room);
-    while wanted.len() < target {
-        wanted.push((pool[rng.random_range(0..pool.len())], false));
+    // Extras from the catalog, at most two of a type in all.
+    let mut guard = 0;
+    while wanted.len() < target && guard < 1000 {
+        guard += 1;
+        let t = pool[rng.random_range(0..pool.len())];
+        if wanted.iter().filter(|(k, _)| *k == t).count() < 2 {
+            wanted.push((t, false));
+        }
     }
     let recs: Vec<ObjectId> = w
         .objects
@@ -303,7 +366,11 @@ pub fn populate(plan: &Plan, seed: u64) -> World {
 
 fn initial_state(w: &mut World, id: ObjectId, rng: &mut ChaCha8Rng) {
     let o = w.obj_mut(id);
-    if matches!(o.kind, T::Mug | T::Cup | T::Bowl | T::Plate | T::Pan | T::Pot) && rng.random_bool(0.4) {
+    if matches!(
+        o.kind,
+        T::Mug | T::Cup | T::Bowl | T::Plate | T::Pan | T::Pot
+    ) && rng.random_bool(0.4)
+    {
         o.state.dirty = true;
     }
     if matches!(o.kind, T::Mug | T::Cup | T::Pot) && rng.random_bool(0.15) {

@@ -29,7 +29,10 @@ fn every_episode_keeps_the_world_invariants() {
             assert_eq!(w.agent.pitch, 30);
             assert_eq!(w.agent.held, None);
         }
-        floorplan(id).expect("valid id").check_invariants().expect("furniture-only world");
+        floorplan(id)
+            .expect("valid id")
+            .check_invariants()
+            .expect("furniture-only world");
     }
 }
 
@@ -43,7 +46,10 @@ fn generation_is_deterministic() {
         assert_ne!(a, c, "floorplan {id}: seeds must matter");
         // a fresh build of the plan (not the cached one) is identical
         let fresh = build_plan(id);
-        assert_eq!(fresh.world.to_bytes(), floorplan(id).expect("valid").to_bytes());
+        assert_eq!(
+            fresh.world.to_bytes(),
+            floorplan(id).expect("valid").to_bytes()
+        );
     }
 }
 
@@ -53,17 +59,32 @@ fn floorplans_use_their_room_type_and_size() {
     for id in floorplan_ids() {
         let w = floorplan(id).expect("valid");
         assert_eq!(Some(w.room.kind), room_type_of(id));
-        assert!((3.0..=8.0).contains(&w.room.width), "{id}: {}", w.room.width);
-        assert!((3.0..=8.0).contains(&w.room.depth), "{id}: {}", w.room.depth);
+        assert!(
+            (3.0..=8.0).contains(&w.room.width),
+            "{id}: {}",
+            w.room.width
+        );
+        assert!(
+            (3.0..=8.0).contains(&w.room.depth),
+            "{id}: {}",
+            w.room.depth
+        );
         assert!(w.live().all(|o| o.is_fixed()));
         assert_eq!(w.live().filter(|o| o.kind == T::Wall).count(), 4);
         assert_eq!(w.live().filter(|o| o.kind == T::Floor).count(), 1);
-        assert!(layout_attempts(id).expect("valid").is_some(), "{id} fell back to the bare room");
+        assert!(
+            layout_attempts(id).expect("valid").is_some(),
+            "{id} fell back to the bare room"
+        );
         sizes.push((w.room.width * 100.0) as i32 * 1000 + (w.room.depth * 100.0) as i32);
     }
     sizes.sort();
     sizes.dedup();
-    assert!(sizes.len() > 100, "floorplans should differ: {} distinct sizes", sizes.len());
+    assert!(
+        sizes.len() > 100,
+        "floorplans should differ: {} distinct sizes",
+        sizes.len()
+    );
 }
 
 fn count(w: &crate::world::World, k: T) -> usize {
@@ -154,12 +175,23 @@ fn furniture_does_not_overlap_except_nesting() {
     for id in floorplan_ids() {
         let p = plan(id).expect("valid");
         let w = &p.world;
-        let solid: Vec<_> = w.live().filter(|o| !matches!(o.kind, T::Floor | T::Wall)).collect();
+        let solid: Vec<_> = w
+            .live()
+            .filter(|o| !matches!(o.kind, T::Floor | T::Wall))
+            .collect();
         for (i, a) in solid.iter().enumerate() {
             for b in &solid[i + 1..] {
                 if a.aabb().overlaps(&b.aabb(), 0.003) {
-                    let nested = p.hosts[a.id.index()] == Some(b.id) || p.hosts[b.id.index()] == Some(a.id);
-                    assert!(nested, "floorplan {id}: {} {:?} overlaps {} {:?}", a.kind.name(), a.id, b.kind.name(), b.id);
+                    let nested =
+                        p.hosts[a.id.index()] == Some(b.id) || p.hosts[b.id.index()] == Some(a.id);
+                    assert!(
+                        nested,
+                        "floorplan {id}: {} {:?} overlaps {} {:?}",
+                        a.kind.name(),
+                        a.id,
+                        b.kind.name(),
+                        b.id
+                    );
                 }
             }
         }
@@ -176,7 +208,10 @@ fn navigable_floor_is_connected_and_reaches_every_fixture() {
         let cells = free_cells(&grid);
         assert!(cells.len() * 4 >= (grid.nx * grid.nz) as usize, "{id}");
         range = (range.0.min(cells.len()), range.1.max(cells.len()));
-        assert!(grid.is_free(w.agent.gx, w.agent.gz), "{id}: agent on a blocked cell");
+        assert!(
+            grid.is_free(w.agent.gx, w.agent.gz),
+            "{id}: agent on a blocked cell"
+        );
         for o in w.live() {
             let must = matches!(
                 o.kind,
@@ -195,7 +230,12 @@ fn navigable_floor_is_connected_and_reaches_every_fixture() {
             ) || needs_access(o.kind);
             if must {
                 let d = access_distance(o, &cells);
-                assert!(d <= 1.0, "floorplan {id}: {} {:?} is {d:.2} m from the floor", o.kind.name(), o.id);
+                assert!(
+                    d <= 1.0,
+                    "floorplan {id}: {} {:?} is {d:.2} m from the floor",
+                    o.kind.name(),
+                    o.id
+                );
             }
         }
     }
@@ -231,7 +271,11 @@ fn kitchens_have_the_staples() {
                 T::Bowl,
                 T::Cup,
             ] {
-                assert!(count(&w, k) >= 1, "kitchen {id} seed {seed} lacks a {}", k.name());
+                assert!(
+                    count(&w, k) >= 1,
+                    "kitchen {id} seed {seed} lacks a {}",
+                    k.name()
+                );
             }
             assert!(count(&w, T::Pan) + count(&w, T::Pot) >= 1, "{id}/{seed}");
         }
@@ -244,25 +288,49 @@ fn small_objects_rest_in_their_receptacles_without_overlap() {
         let n_fixed = floorplan(id).expect("valid").objects.len();
         let w = generate(id, 5).expect("valid");
         let small: Vec<_> = w.objects[n_fixed..].iter().collect();
-        let (lo, hi) = if w.room.kind == RoomType::Kitchen { (25, 45) } else { (8, 25) };
-        assert!((lo..=hi).contains(&small.len()), "floorplan {id}: {} small objects", small.len());
+        let (lo, hi) = if w.room.kind == RoomType::Kitchen {
+            (25, 45)
+        } else {
+            (8, 25)
+        };
+        assert!(
+            (lo..=hi).contains(&small.len()),
+            "floorplan {id}: {} small objects",
+            small.len()
+        );
         for (i, o) in small.iter().enumerate() {
             assert!(!o.is_fixed());
-            assert!(o.kind.info().rooms.0 & w.room.kind.rooms_bit() != 0, "{id}: {}", o.kind.name());
+            assert!(
+                o.kind.info().rooms.0 & w.room.kind.rooms_bit() != 0,
+                "{id}: {}",
+                o.kind.name()
+            );
             let p = w.obj(o.parent.expect("has a parent"));
             let sb = p.support_box();
             let b = o.aabb();
-            assert!((b.min.y - sb.min.y).abs() < 1e-5, "{id}: {} not on its support", o.kind.name());
+            assert!(
+                (b.min.y - sb.min.y).abs() < 1e-5,
+                "{id}: {} not on its support",
+                o.kind.name()
+            );
             if p.kind != T::StoveBurner {
                 assert!(
-                    b.min.x >= sb.min.x - 1e-4 && b.max.x <= sb.max.x + 1e-4 && b.min.z >= sb.min.z - 1e-4 && b.max.z <= sb.max.z + 1e-4,
+                    b.min.x >= sb.min.x - 1e-4
+                        && b.max.x <= sb.max.x + 1e-4
+                        && b.min.z >= sb.min.z - 1e-4
+                        && b.max.z <= sb.max.z + 1e-4,
                     "{id}: {} sticks out of its {}",
                     o.kind.name(),
                     p.kind.name()
                 );
             }
             for q in &small[i + 1..] {
-                assert!(!b.overlaps(&q.aabb(), 0.0), "{id}: {} overlaps {}", o.kind.name(), q.kind.name());
+                assert!(
+                    !b.overlaps(&q.aabb(), 0.0),
+                    "{id}: {} overlaps {}",
+                    o.kind.name(),
+                    q.kind.name()
+                );
             }
             assert!(!o.state.cooked && !o.state.open && !o.state.on && !o.state.broken);
         }
@@ -285,12 +353,24 @@ fn seeds_vary_states_and_hide_some_objects() {
             assert!(w.live().all(|o| !o.state.open), "openables start closed");
             assert!(w
                 .live()
-                .filter(|o| matches!(o.kind, T::Faucet | T::StoveBurner | T::StoveKnob | T::Microwave | T::Toaster | T::CoffeeMachine | T::Television))
+                .filter(|o| matches!(
+                    o.kind,
+                    T::Faucet
+                        | T::StoveBurner
+                        | T::StoveKnob
+                        | T::Microwave
+                        | T::Toaster
+                        | T::CoffeeMachine
+                        | T::Television
+                ))
                 .all(|o| !o.state.on));
         }
     }
     assert!(hidden * 10 > total, "{hidden} of {total} hidden");
-    assert!(dirty > 20 && water > 3 && in_basin > 3, "dirty {dirty} water {water} basin {in_basin}");
+    assert!(
+        dirty > 20 && water > 3 && in_basin > 3,
+        "dirty {dirty} water {water} basin {in_basin}"
+    );
     assert!(T::Mug.has(Affordances::DIRTYABLE));
 }
 
@@ -298,7 +378,8 @@ fn seeds_vary_states_and_hide_some_objects() {
 #[ignore = "prints statistics; run with --ignored --nocapture"]
 fn print_statistics() {
     for room in RoomType::ALL {
-        let (mut furn, mut small, mut free, mut att) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut furn, mut small, mut free, mut att) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for i in 1..=FLOORPLANS_PER_ROOM {
             let id = room.base_id() + i;
             let p = plan(id).expect("valid");
@@ -310,7 +391,13 @@ fn print_statistics() {
                 small.push(w.objects.len() - p.world.objects.len());
             }
         }
-        let mm = |v: &Vec<usize>| (v.iter().min().copied(), v.iter().max().copied(), v.iter().sum::<usize>() / v.len());
+        let mm = |v: &Vec<usize>| {
+            (
+                v.iter().min().copied(),
+                v.iter().max().copied(),
+                v.iter().sum::<usize>() / v.len(),
+            )
+        };
         println!(
             "{}: furniture {:?} small {:?} free cells {:?} attempts max {:?}",
             room.name(),
@@ -323,51 +410,67 @@ fn print_statistics() {
 }
 
 #[test]
-#[ignore = "diagnostics"]
-fn diagnose_layouts() {
-    use rand::{Rng, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-    for id in [1u32, 2, 201, 202, 301, 302, 401, 402] {
-        let kind = room_type_of(id).expect("valid");
-        let mut reasons = std::collections::BTreeMap::<String, usize>::new();
-        for attempt in 0..100u32 {
-            let sub = (id as u64) << 32 | attempt as u64;
-            let mut rng = ChaCha8Rng::seed_from_u64(sub ^ 0x5EED_F100_0000_0000);
-            let (ex, ez) = extents(kind);
-            let w = layout::round5(rng.random_range(ex[0]..ex[1]));
-            let d = layout::round5(rng.random_range(ez[0]..ez[1]));
-            let mut b = layout::Builder::new(kind, id, w, d, rng);
-            let built = match kind {
-                RoomType::Kitchen => kitchen::build(&mut b),
-                RoomType::LivingRoom => living::build(&mut b),
-                RoomType::Bedroom => bedroom::build(&mut b),
-                RoomType::Bathroom => bathroom::build(&mut b),
-            };
-            let r = if built.is_none() {
-                "build".to_string()
-            } else {
-                let grid = Physics::new(&b.world).nav_grid(&b.world);
-                match layout::validate(&b.world, &grid) {
-                    Ok(()) => "ok".into(),
-                    Err(e) => e.split(' ').take(2).collect::<Vec<_>>().join(" "),
+#[ignore = "prints one episode; FP=<id> ... --ignored --nocapture"]
+fn dump_episode() {
+    let id: u32 = std::env::var("FP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
+    let w = generate(id, 3).expect("valid");
+    let grid = Physics::new(&w).nav_grid(&w);
+    println!("room {} x {}", w.room.width, w.room.depth);
+    for gz in (0..grid.nz).rev() {
+        let row: String = (0..grid.nx)
+            .map(|gx| {
+                if (gx, gz) == (w.agent.gx, w.agent.gz) {
+                    'A'
+                } else if grid.is_free(gx, gz) {
+                    '.'
+                } else {
+                    '#'
                 }
-            };
-            *reasons.entry(r).or_default() += 1;
-        }
-        println!("{id}: {reasons:?}");
+            })
+            .collect();
+        println!("{row}");
+    }
+    for o in w.live() {
+        let b = o.aabb();
+        let par = o
+            .parent
+            .map(|p| format!("{} {}", w.obj(p).kind.name(), p.0))
+            .unwrap_or_default();
+        println!(
+            "{:3} {:16} yaw {} [{:.2} {:.2} {:.2}]-[{:.2} {:.2} {:.2}] {par} {:?}",
+            o.id.0,
+            o.kind.name(),
+            o.yaw,
+            b.min.x,
+            b.min.y,
+            b.min.z,
+            b.max.x,
+            b.max.y,
+            b.max.z,
+            o.link
+        );
     }
 }
 
 #[test]
-#[ignore = "diagnostics"]
-fn diagnose_402() {
-    let w = floorplan(402).expect("valid");
-    let grid = Physics::new(&w).nav_grid(&w);
-    for gz in (0..grid.nz).rev() {
-        let row: String = (0..grid.nx).map(|gx| if grid.is_free(gx, gz) { '.' } else { '#' }).collect();
-        println!("{row}");
+#[ignore = "timing; run in release with --ignored --nocapture"]
+fn time_generation() {
+    for id in floorplan_ids() {
+        let _ = generate(id, 0);
     }
-    for o in w.live() {
-        println!("{:?} {} {:?} {:?}", o.id, o.kind.name(), o.aabb().min, o.aabb().max);
+    let t = std::time::Instant::now();
+    let mut n = 0;
+    for seed in 0..20 {
+        for id in floorplan_ids() {
+            std::hint::black_box(generate(id, seed).expect("valid"));
+            n += 1;
+        }
     }
+    println!(
+        "{:.3} ms per episode",
+        t.elapsed().as_secs_f64() * 1e3 / n as f64
+    );
 }
