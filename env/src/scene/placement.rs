@@ -163,6 +163,23 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (DiningTable, 1.0),
             (TVStand, 1.0),
         ],
+        WateringCan => &[
+            (Shelf, 1.0),
+            (SideTable, 2.0),
+            (TVStand, 1.0),
+            (CoffeeTable, 1.0),
+            (DiningTable, 2.0),
+        ],
+        Box => &[
+            (CoffeeTable, 2.0),
+            (TVStand, 1.5),
+            (DiningTable, 1.5),
+            (Desk, 1.5),
+            (Dresser, 1.5),
+            (Bed, 1.0),
+            (Sofa, 0.5),
+            (Shelf, 1.0),
+        ],
         AlarmClock => &[(SideTable, 3.0), (Desk, 2.0), (Dresser, 2.0), (Shelf, 1.0)],
         BaseballBat | TennisRacket | BasketBall | TeddyBear | Dumbbell | Boots => &[
             (Bed, 2.0),
@@ -215,13 +232,26 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
     }
 }
 
+/// Small receptacles an object type may rest on or in (a potato in a pot).
+fn nested_prefs(kind: T) -> &'static [(T, f32)] {
+    use T::*;
+    match kind {
+        Apple | Tomato | Lettuce | Bread => &[(Plate, 3.0), (Bowl, 3.0)],
+        Potato => &[(Pot, 3.0), (Pan, 1.5), (Plate, 2.0), (Bowl, 2.0)],
+        Egg => &[(Bowl, 3.0), (Pan, 1.5), (Plate, 1.5)],
+        Knife | ButterKnife | Fork | Spoon => &[(Plate, 1.0)],
+        KeyChain | CreditCard | Watch | CellPhone | Pen | Pencil | CD => &[(Box, 2.0), (Bowl, 1.0)],
+        _ => &[],
+    }
+}
+
 /// (always, usually) staples of a room type; the rest come from the catalog.
 fn staples(room: RoomType) -> (&'static [T], &'static [T]) {
     use T::*;
     match room {
         RoomType::Kitchen => (
             &[
-                Mug, Plate, Bread, Knife, Tomato, Lettuce, Potato, Apple, Pan, Pot, Bowl, Cup,
+                Plate, Bowl, Pan, Pot, Mug, Cup, Bread, Knife, Tomato, Lettuce, Potato, Apple,
             ],
             &[
                 ButterKnife,
@@ -335,17 +365,25 @@ pub fn populate(plan: &Plan, seed: u64) -> World {
             wanted.push((t, false));
         }
     }
-    let recs: Vec<ObjectId> = w
+    let mut recs: Vec<ObjectId> = w
         .objects
         .iter()
         .filter(|o| o.kind.has(Affordances::RECEPTACLE) && o.is_fixed())
         .map(|o| o.id)
         .collect();
-    let mut placed: Vec<Aabb> = Vec::new();
+    let mut placed: Vec<(ObjectId, Aabb)> = Vec::new();
     for (kind, must) in wanted {
         let tries = if must { 40 } else { 10 };
         if let Some(id) = place(&mut w, plan, &recs, &mut placed, kind, tries, &mut rng) {
             initial_state(&mut w, id, &mut rng);
+            // Dishes and boxes in the open can hold later objects (an apple in a bowl).
+            let parent_closed = w
+                .obj(id)
+                .parent
+                .is_some_and(|p| w.obj(p).kind.has(Affordances::OPENABLE));
+            if kind.has(Affordances::RECEPTACLE) && !parent_closed {
+                recs.push(id);
+            }
         }
     }
     for o in w.objects.iter_mut() {
@@ -383,7 +421,7 @@ fn place(
     w: &mut World,
     plan: &Plan,
     recs: &[ObjectId],
-    placed: &mut Vec<Aabb>,
+    placed: &mut Vec<(ObjectId, Aabb)>,
     kind: T,
     tries: usize,
     rng: &mut ChaCha8Rng,
@@ -393,7 +431,10 @@ fn place(
         .iter()
         .filter_map(|r| {
             let rk = w.obj(*r).kind;
-            pr.iter().find(|(k, _)| *k == rk).map(|(_, wt)| (*r, *wt))
+            pr.iter()
+                .chain(nested_prefs(kind))
+                .find(|(k, _)| *k == rk)
+                .map(|(_, wt)| (*r, *wt))
         })
         .collect();
     let total: f32 = cands.iter().map(|c| c.1).sum();
@@ -442,11 +483,15 @@ fn place(
                 min: Vec3::new(cx - sx / 2.0, pos.y, cz - sz / 2.0),
                 max: Vec3::new(cx + sx / 2.0, pos.y + sy, cz + sz / 2.0),
             };
-            if blocked(w, plan, rec, &bx) || placed.iter().any(|p| p.overlaps(&bx, -0.01)) {
+            if blocked(w, plan, rec, &bx)
+                || placed
+                    .iter()
+                    .any(|(o, p)| *o != rec && p.overlaps(&bx, -0.01))
+            {
                 continue;
             }
-            placed.push(bx);
             let id = w.add(kind, pos, yaw, Vec3::new(sx, sy, sz), Some(rec));
+            placed.push((id, bx));
             return Some(id);
         }
     }

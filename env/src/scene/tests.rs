@@ -324,7 +324,10 @@ fn small_objects_rest_in_their_receptacles_without_overlap() {
                     p.kind.name()
                 );
             }
-            for q in &small[i + 1..] {
+            for q in small[i + 1..]
+                .iter()
+                .filter(|q| !w.is_inside(q.id, o.id) && !w.is_inside(o.id, q.id))
+            {
                 assert!(
                     !b.overlaps(&q.aabb(), 0.0),
                     "{id}: {} overlaps {}",
@@ -473,4 +476,19 @@ fn time_generation() {
         "{:.3} ms per episode",
         t.elapsed().as_secs_f64() * 1e3 / n as f64
     );
+}
+
+#[test]
+fn some_objects_rest_in_dishes() {
+    let mut nested = 0;
+    for id in 1..=30 {
+        for seed in 0..4 {
+            let w = generate(id, seed).expect("valid");
+            nested += w
+                .live()
+                .filter(|o| o.parent.is_some_and(|p| !w.obj(p).is_fixed()))
+                .count();
+        }
+    }
+    assert!(nested >= 10, "{nested} objects on plates, in bowls or pots");
 }
