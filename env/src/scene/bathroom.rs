@@ -13,7 +13,6 @@ pub fn build(b: &mut Builder) -> Option<()> {
     bathtub(b)?;
     toilet(b)?;
     sink(b)?;
-    let r = b.room();
     b.on_wall(T::TowelHolder, &Side::ALL, 0.6, 0.08, 1.1, 0.05, 0.05, 40)?;
     let has_shelf = b.chance(0.6);
     if has_shelf {
@@ -34,7 +33,6 @@ pub fn build(b: &mut Builder) -> Option<()> {
     if b.chance(0.3) {
         b.on_wall(T::LaundryHamper, &Side::ALL, 0.45, 0.4, 0.0, 0.6, 0.1, 20);
     }
-    let _ = r;
     Some(())
 }
 

@@ -10,7 +10,6 @@
 
 use super::layout::{boxed, round5, wall_box, Builder, Side};
 use crate::catalog::ObjectType as T;
-use crate::geom::Vec3;
 use crate::world::ObjectId;
 use rand::Rng;
 
@@ -39,7 +38,6 @@ impl Special {
 
 /// Builds a kitchen; `None` when this attempt's layout does not fit.
 pub fn build(b: &mut Builder) -> Option<()> {
-    let r = b.room();
     let main = b.side();
     let [a0, a1] = main.adjacent();
     let u_shape = b.chance(0.35) && b.wall_len(main) >= 3.0;
@@ -166,7 +164,6 @@ pub fn build(b: &mut Builder) -> Option<()> {
         let w = round5(b.uniform(0.8, 1.4));
         b.panel(T::Window, w, 1.0, 1.2, 30);
     }
-    let _ = r;
     Some(())
 }
 
@@ -416,11 +413,11 @@ fn on_counter(
     d: f32,
     h: f32,
 ) -> Option<ObjectId> {
+    if counters.is_empty() {
+        return None;
+    }
     for _ in 0..30 {
-        let c = counters[b
-            .rng
-            .random_range(0..counters.len().max(1))
-            .min(counters.len().saturating_sub(1))];
+        let c = counters[b.rng.random_range(0..counters.len())];
         let o = b.world.obj(c).clone();
         let bb = o.aabb();
         let (along_x, len) = if o.yaw.is_multiple_of(2) {
@@ -506,7 +503,6 @@ pub fn dining(b: &mut Builder) -> Option<()> {
                 0.0,
                 ch,
             );
-            let _ = Vec3::ZERO;
             b.try_put(seat, bx, super::layout::yaw_facing(fx, fz), 0.05);
         }
     }

@@ -35,7 +35,7 @@
 mod bathroom;
 mod bedroom;
 mod kitchen;
-pub mod layout;
+mod layout;
 mod living;
 mod placement;
 #[cfg(test)]
