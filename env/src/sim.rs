@@ -244,7 +244,12 @@ impl Sim {
                 }
             }
         }
-        counts.into_iter().enumerate().filter(|(_, c)| *c > 0).map(|(i, c)| (ObjectId(i as u32), c)).collect()
+        counts
+            .into_iter()
+            .enumerate()
+            .filter(|(_, c)| *c > 0)
+            .map(|(i, c)| (ObjectId(i as u32), c))
+            .collect()
     }
 
     /// Takes one action.

@@ -125,6 +125,23 @@ impl Object {
                     ),
                 }
             }
+            _ if self.kind.info().shape == crate::catalog::Shape::Seat => {
+                // Things sit on the cushion (half the height), in front of the back rest,
+                // which takes the rear quarter of the footprint (the front faces -z
+                // rotated by yaw: 0 -z, 1 -x, 2 +z, 3 +x).
+                let seat = b.min.y + self.size.y * 0.5;
+                let (mut min, mut max) = (
+                    Vec3::new(b.min.x, seat, b.min.z),
+                    Vec3::new(b.max.x, seat + 0.6, b.max.z),
+                );
+                match self.yaw % 4 {
+                    0 => max.z -= self.size.z * 0.25,
+                    1 => max.x -= self.size.x * 0.25,
+                    2 => min.z += self.size.z * 0.25,
+                    _ => min.x += self.size.x * 0.25,
+                }
+                Aabb { min, max }
+            }
             _ => Aabb {
                 min: Vec3::new(b.min.x, b.max.y, b.min.z),
                 max: Vec3::new(b.max.x, b.max.y + 0.6, b.max.z),
