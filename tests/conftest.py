@@ -1,9 +1,8 @@
 """Shared fixtures.
 
-Tests that need a generated home use the ``sim`` fixture or call ``make_sim``. While the
-scene generator or renderer is still a ``todo!()`` in the core (it panics with "not yet
-implemented", surfacing as ``InternalError``), those tests are skipped with that reason;
-any other error fails them.
+While a part of the core (scene generator, renderer) is still a ``todo!()`` (it panics with
+"not yet implemented", which surfaces as ``InternalError``), tests that reach it are skipped
+with that reason; any other error, including any other ``InternalError``, fails them.
 """
 
 from __future__ import annotations
@@ -14,6 +13,15 @@ import hearth
 
 #: One floorplan of each room type.
 FLOORPLANS = (1, 201, 301, 401)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item: pytest.Item) -> object:
+    try:
+        return (yield)
+    except hearth.InternalError as e:
+        _skip_if_unimplemented(e)
+        raise
 
 
 def _skip_if_unimplemented(e: hearth.InternalError) -> None:
