@@ -66,8 +66,9 @@ pub struct StepResult {
     pub done: bool,
 }
 
-/// A saved episode state; restoring it continues exactly where it was.
-#[derive(Clone, Debug, PartialEq)]
+/// A saved episode state; restoring it continues exactly where it was. Serde
+/// round-trips it (pickling and saved games go through it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     world: World,
     steps: u32,
