@@ -1,9 +1,45 @@
 //! Software rendering: egocentric RGB (u8), depth (f32 metres, planar) and
 //! instance ids (u32, `ObjectId::instance`, 0 = nothing) in one pass, plus a
 //! top-down map for people. Pure functions of the world and the camera.
+//!
+//! Pipeline (one call, no allocation beyond the output buffers and a reused
+//! per-thread material list): cull each live, visible object's bounds against
+//! the frustum of the requested pixel rectangle, emit its catalog shape as
+//! front-facing faces ([`mesh`]), rasterize them into a `1 / z` buffer that
+//! records the winning face's material ([`raster`]), then resolve every pixel
+//! once: planar depth, instance id and, for full frames, the lit, textured
+//! colour ([`texture`]).
+//!
+//! # Conventions
+//!
+//! - Camera: pitch positive looks down; image x is the column (width), y the
+//!   row (height), row 0 at the top; the vertical field of view is
+//!   [`FOV_DEG`] and pixels are square.
+//! - **Object yaw** (THE convention the scene generator follows): an object's
+//!   front faces `(0, 0, -1)` turned `yaw` quarter turns clockwise seen from
+//!   above (the same sense as the agent's heading): yaw 0 faces -z, 1 faces -x,
+//!   2 faces +z, 3 faces +x ([`front`]). Cabinet doors are on the front and
+//!   hinge on the left edge as seen by someone facing the front; drawers slide
+//!   out of the front.
+//! - Depth is the distance along the camera's forward axis; `f32::INFINITY`
+//!   where no geometry is hit. The room's ceiling (at `room.height`) is drawn
+//!   with instance 0 and a finite depth; beyond the geometry there is nothing.
+//! - Hidden objects ([`World::is_hidden`]) are not drawn.
+
+mod mesh;
+mod raster;
+#[cfg(test)]
+mod tests;
+mod texture;
+mod topdown;
+
+pub use mesh::front;
+pub use topdown::{side_by_side, top_down, write_png};
 
 use crate::geom::Vec3;
 use crate::world::{Agent, World};
+use raster::{Mat, Target, NEAR};
+use std::cell::RefCell;
 
 /// Default egocentric resolution (TEACh models use 300 x 300).
 pub const DEFAULT_RES: usize = 300;
@@ -44,7 +80,7 @@ impl Camera {
         let (y, p) = (self.yaw_deg.to_radians(), self.pitch_deg.to_radians());
         let fwd = Vec3::new(y.sin() * p.cos(), -p.sin(), y.cos() * p.cos());
         let right = Vec3::new(y.cos(), 0.0, -y.sin());
-        let up = right.cross(fwd);
+        let up = fwd.cross(right);
         (fwd, right, up)
     }
     /// The world-space ray (origin, unit direction) through relative image point (x, y),
@@ -74,15 +110,205 @@ pub struct Frame {
     pub instance: Vec<u32>,
 }
 
+/// The camera prepared for projection: pixel (i, j) centre maps to
+/// `sx = cx + x / z * f`, `sy = cy - y / z * f` in camera space.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct View {
+    /// Eye position.
+    pub eye: Vec3,
+    /// Unit right axis.
+    pub right: Vec3,
+    /// Unit up axis.
+    pub up: Vec3,
+    /// Unit forward axis.
+    pub fwd: Vec3,
+    /// Focal length in pixels.
+    pub f: f32,
+    /// Image centre column.
+    pub cx: f32,
+    /// Image centre row.
+    pub cy: f32,
+}
+
+impl View {
+    fn new(c: &Camera) -> View {
+        let (fwd, right, up) = c.basis();
+        let t = (c.fov_deg.to_radians() * 0.5).tan();
+        View {
+            eye: c.eye,
+            right,
+            up,
+            fwd,
+            f: c.height as f32 * 0.5 / t,
+            cx: c.width as f32 * 0.5,
+            cy: c.height as f32 * 0.5,
+        }
+    }
+    /// World point to camera space (x right, y up, z forward).
+    #[inline]
+    pub fn to_cam(&self, p: Vec3) -> [f32; 3] {
+        let d = p - self.eye;
+        [d.dot(self.right), d.dot(self.up), d.dot(self.fwd)]
+    }
+}
+
+/// Half-spaces `n . p + d >= 0` bounding what a pixel rectangle can see.
+struct Frustum([[f32; 4]; 5]);
+
+impl Frustum {
+    fn new(v: &View, x0: usize, y0: usize, x1: usize, y1: usize) -> Frustum {
+        let (l, r) = ((x0 as f32 - v.cx) / v.f, (x1 as f32 - v.cx) / v.f);
+        let (t, b) = ((v.cy - y0 as f32) / v.f, (v.cy - y1 as f32) / v.f);
+        let plane = |n: Vec3, off: f32| [n.x, n.y, n.z, -n.dot(v.eye) - off];
+        Frustum([
+            plane(v.right - v.fwd * l, 0.0),
+            plane(v.fwd * r - v.right, 0.0),
+            plane(v.fwd * t - v.up, 0.0),
+            plane(v.up - v.fwd * b, 0.0),
+            plane(v.fwd, NEAR),
+        ])
+    }
+    /// Whether the box may be visible (conservative).
+    fn sees(&self, b: &crate::geom::Aabb) -> bool {
+        let c = b.center();
+        let h = b.half();
+        self.0.iter().all(|p| {
+            let dist = p[0] * c.x + p[1] * c.y + p[2] * c.z + p[3];
+            let rad = p[0].abs() * h.x + p[1].abs() * h.y + p[2].abs() * h.z;
+            dist + rad >= -1e-4
+        })
+    }
+}
+
+thread_local! {
+    static MATS: RefCell<Vec<Mat>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Colour of pixels where nothing is hit.
+const VOID: [u8; 3] = [34, 36, 44];
+/// Ceiling colour.
+const CEILING: [f32; 3] = [236.0, 234.0, 228.0];
+
+/// Rasterizes rectangle [x0, x1) x [y0, y1) into a frame of its size.
+fn draw(
+    world: &World,
+    camera: &Camera,
+    x0: usize,
+    y0: usize,
+    x1: usize,
+    y1: usize,
+    rgb: bool,
+) -> Frame {
+    let (x1, y1) = (x1.min(camera.width), y1.min(camera.height));
+    let (w, h) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
+    let mut frame = Frame {
+        width: w,
+        height: h,
+        rgb: Vec::new(),
+        depth: vec![0.0; w * h],
+        instance: vec![0; w * h],
+    };
+    if w == 0 || h == 0 {
+        return frame;
+    }
+    let view = View::new(camera);
+    let frustum = Frustum::new(&view, x0, y0, x1, y1);
+    MATS.with(|cell| {
+        let mut mats = cell.borrow_mut();
+        mats.clear();
+        let mut t = Target {
+            view,
+            x0: x0 as i32,
+            y0: y0 as i32,
+            x1: x1 as i32,
+            y1: y1 as i32,
+            w: &mut frame.depth,
+            id: &mut frame.instance,
+            mats: &mut mats,
+        };
+        for o in &world.objects {
+            if o.alive && frustum.sees(&mesh::bounds(o)) && !world.is_hidden(o.id) {
+                mesh::draw(&mut t, o);
+            }
+        }
+        let r = &world.room;
+        let ceiling = crate::geom::Aabb {
+            min: Vec3::new(0.0, r.height, 0.0),
+            max: Vec3::new(r.width, r.height + 0.01, r.depth),
+        };
+        if frustum.sees(&ceiling) {
+            mesh::cuboid(
+                &mut t,
+                &mesh::Look::plain(CEILING, 0),
+                ceiling.min,
+                ceiling.max,
+            );
+        }
+        resolve(&mut frame, &mats, &view, x0, y0, rgb);
+    });
+    frame
+}
+
+/// Turns `1 / z` and material indices into depth, instance ids and colour.
+fn resolve(frame: &mut Frame, mats: &[Mat], v: &View, x0: usize, y0: usize, rgb: bool) {
+    for (d, id) in frame.depth.iter_mut().zip(frame.instance.iter_mut()) {
+        if *id == 0 {
+            *d = f32::INFINITY;
+        } else {
+            *d = 1.0 / *d;
+        }
+    }
+    if rgb {
+        let tiles = texture::tiles();
+        let w = frame.width;
+        frame.rgb = vec![0; w * frame.height * 3];
+        let step = v.right * (1.0 / v.f);
+        for (j, ((ids, ds), px)) in frame
+            .instance
+            .chunks_exact(w)
+            .zip(frame.depth.chunks_exact(w))
+            .zip(frame.rgb.chunks_exact_mut(w * 3))
+            .enumerate()
+        {
+            let sy = (v.cy - (y0 + j) as f32 - 0.5) / v.f;
+            let sx = (x0 as f32 + 0.5 - v.cx) / v.f;
+            let mut dir = v.fwd + v.up * sy + v.right * sx;
+            for ((&m, &d), out) in ids.iter().zip(ds).zip(px.chunks_exact_mut(3)) {
+                if m == 0 {
+                    out.copy_from_slice(&VOID);
+                } else {
+                    let mat = &mats[m as usize - 1];
+                    let p = v.eye + dir * d;
+                    let u = p.x * mat.u[0] + p.y * mat.u[1] + p.z * mat.u[2] + mat.u[3];
+                    let t = p.x * mat.v[0] + p.y * mat.v[1] + p.z * mat.v[2] + mat.v[3];
+                    let k = texture::TILE;
+                    let texel = (mat.tex as usize * k + (t as usize & (k - 1))) * k
+                        + (u as usize & (k - 1));
+                    let l = tiles[texel] as f32;
+                    out[0] = (mat.rgb[0] * l).min(255.0) as u8;
+                    out[1] = (mat.rgb[1] * l).min(255.0) as u8;
+                    out[2] = (mat.rgb[2] * l).min(255.0) as u8;
+                }
+                dir = dir + step;
+            }
+        }
+    }
+    for id in frame.instance.iter_mut() {
+        if *id != 0 {
+            *id = mats[*id as usize - 1].instance;
+        }
+    }
+}
+
 /// Renders the world from a camera.
 pub fn render(world: &World, camera: &Camera) -> Frame {
-    let _ = (world, camera);
-    todo!("renderer")
+    draw(world, camera, 0, 0, camera.width, camera.height, true)
 }
 
 /// Renders only the pixels of rectangle [x0, x1) x [y0, y1) of the camera's image
-/// (depth and instance ids; `rgb` may be left empty). The returned frame is the
-/// rectangle's size; pixel (i, j) of it is pixel (x0 + i, y0 + j) of the full image.
+/// (depth and instance ids; `rgb` is left empty). The returned frame is the
+/// rectangle's size (clipped to the image); pixel (i, j) of it is pixel
+/// (x0 + i, y0 + j) of the full image, bit for bit.
 pub fn render_region(
     world: &World,
     camera: &Camera,
@@ -91,6 +317,5 @@ pub fn render_region(
     x1: usize,
     y1: usize,
 ) -> Frame {
-    let _ = (world, camera, x0, y0, x1, y1);
-    todo!("renderer region")
+    draw(world, camera, x0, y0, x1, y1, false)
 }
