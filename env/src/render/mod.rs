@@ -249,53 +249,62 @@ fn draw(
     frame
 }
 
+/// Texel index of a texture coordinate: adding 1.5 * 2^23 puts the rounded
+/// integer part in the low mantissa bits (valid for |x| < 2^22; coordinates are
+/// offset by 65536 texels and rooms are far smaller than 2^22 texels).
+#[inline]
+fn texel(x: f32) -> usize {
+    ((x + 12_582_912.0).to_bits() as usize) & (texture::TILE - 1)
+}
+
 /// Turns `1 / z` and material indices into depth, instance ids and colour.
 fn resolve(frame: &mut Frame, mats: &[Mat], v: &View, x0: usize, y0: usize, rgb: bool) {
-    for (d, id) in frame.depth.iter_mut().zip(frame.instance.iter_mut()) {
-        if *id == 0 {
-            *d = f32::INFINITY;
-        } else {
-            *d = 1.0 / *d;
-        }
-    }
-    if rgb {
-        let tiles = texture::tiles();
-        let w = frame.width;
-        frame.rgb = vec![0; w * frame.height * 3];
-        let step = v.right * (1.0 / v.f);
-        for (j, ((ids, ds), px)) in frame
-            .instance
-            .chunks_exact(w)
-            .zip(frame.depth.chunks_exact(w))
-            .zip(frame.rgb.chunks_exact_mut(w * 3))
-            .enumerate()
-        {
-            let sy = (v.cy - (y0 + j) as f32 - 0.5) / v.f;
-            let sx = (x0 as f32 + 0.5 - v.cx) / v.f;
-            let mut dir = v.fwd + v.up * sy + v.right * sx;
-            for ((&m, &d), out) in ids.iter().zip(ds).zip(px.chunks_exact_mut(3)) {
-                if m == 0 {
-                    out.copy_from_slice(&VOID);
-                } else {
-                    let mat = &mats[m as usize - 1];
-                    let p = v.eye + dir * d;
-                    let u = p.x * mat.u[0] + p.y * mat.u[1] + p.z * mat.u[2] + mat.u[3];
-                    let t = p.x * mat.v[0] + p.y * mat.v[1] + p.z * mat.v[2] + mat.v[3];
-                    let k = texture::TILE;
-                    let texel = (mat.tex as usize * k + (t as usize & (k - 1))) * k
-                        + (u as usize & (k - 1));
-                    let l = tiles[texel] as f32;
-                    out[0] = (mat.rgb[0] * l).min(255.0) as u8;
-                    out[1] = (mat.rgb[1] * l).min(255.0) as u8;
-                    out[2] = (mat.rgb[2] * l).min(255.0) as u8;
+    let w = frame.width;
+    if !rgb {
+        for (d, id) in frame.depth.iter_mut().zip(frame.instance.iter_mut()) {
+            match (*id as usize).checked_sub(1).and_then(|k| mats.get(k)) {
+                Some(m) => {
+                    *d = 1.0 / *d;
+                    *id = m.instance;
                 }
-                dir = dir + step;
+                None => *d = f32::INFINITY,
             }
         }
+        return;
     }
-    for id in frame.instance.iter_mut() {
-        if *id != 0 {
-            *id = mats[*id as usize - 1].instance;
+    let tiles = texture::tiles();
+    frame.rgb = vec![0; w * frame.height * 3];
+    let dsx = 1.0 / v.f;
+    let sx0 = (x0 as f32 + 0.5 - v.cx) / v.f;
+    for (j, ((ids, ds), px)) in frame
+        .instance
+        .chunks_exact_mut(w)
+        .zip(frame.depth.chunks_exact_mut(w))
+        .zip(frame.rgb.chunks_exact_mut(w * 3))
+        .enumerate()
+    {
+        let sy = (v.cy - (y0 + j) as f32 - 0.5) / v.f;
+        for (i, ((m, d), out)) in ids.iter_mut().zip(ds).zip(px.chunks_exact_mut(3)).enumerate() {
+            let Some(mat) = (*m as usize).checked_sub(1).and_then(|k| mats.get(k)) else {
+                *d = f32::INFINITY;
+                out.copy_from_slice(&VOID);
+                continue;
+            };
+            *d = 1.0 / *d;
+            *m = mat.instance;
+            let Some(base) = mat.tex else {
+                out.copy_from_slice(&mat.flat);
+                continue;
+            };
+            let sx = sx0 + i as f32 * dsx;
+            let (a, b) = (&mat.u, &mat.v);
+            let u = a[0] + *d * (a[1] + sy * a[2] + sx * a[3]);
+            let t = b[0] + *d * (b[1] + sy * b[2] + sx * b[3]);
+            let k = base + texel(t) * texture::TILE + texel(u);
+            let l = tiles.get(k).copied().unwrap_or(200) as u32;
+            out[0] = ((mat.rgb[0] * l) >> 8).min(255) as u8;
+            out[1] = ((mat.rgb[1] * l) >> 8).min(255) as u8;
+            out[2] = ((mat.rgb[2] * l) >> 8).min(255) as u8;
         }
     }
 }

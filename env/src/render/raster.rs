@@ -20,20 +20,26 @@ const SUB: f64 = 256.0;
 const SUBI: i64 = 256;
 /// Largest convex polygon accepted by [`Target::poly`] (after clipping +1).
 pub(super) const MAX_POLY: usize = 16;
-/// Fixed-point coordinates are clamped here (4M pixels, far beyond any sane image),
+/// Fixed-point coordinates are clamped here (1M pixels, far beyond any sane image),
 /// which keeps every edge-function product inside an `i64`.
-const LIMIT: f64 = (1i64 << 30) as f64;
+const LIMIT: f64 = (1i64 << 28) as f64;
 
 /// A surface material: what a pixel that a face wins turns into.
+///
+/// Texture coordinates are expressed per pixel ray: with the unnormalised ray
+/// `dir = fwd + up * sy + right * sx` and planar depth `d`, the surface point is
+/// `eye + dir * d`, so `u = u[0] + d * (u[1] + sy * u[2] + sx * u[3])`.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Mat {
-    /// Shaded colour, already divided by the texture's unit value.
-    pub rgb: [f32; 3],
-    /// Texture tile index (see `texture`).
-    pub tex: u8,
-    /// Texture u coordinate = p . u[0..3] + u[3] (texels).
+    /// Shaded colour in 8.8 fixed point per texel unit (`c * shade * 256 / UNIT`).
+    pub rgb: [u32; 3],
+    /// The flat colour (used when `tex` is `None`).
+    pub flat: [u8; 3],
+    /// Start of the texture tile in the tile table, `None` for plain faces.
+    pub tex: Option<usize>,
+    /// Texture u coefficients (texels).
     pub u: [f32; 4],
-    /// Texture v coordinate = p . v[0..3] + v[3] (texels).
+    /// Texture v coefficients (texels).
     pub v: [f32; 4],
     /// Instance id written for this face.
     pub instance: u32,
@@ -131,85 +137,110 @@ impl Target<'_> {
         {
             return;
         }
-        for k in 1..m - 1 {
-            self.tri(sv[0], sv[k], sv[k + 1], mat);
-        }
+        self.fill(&mut sv[..m], mat);
     }
 
-    /// Rasterizes one triangle (either winding).
-    fn tri(&mut self, v0: Sv, mut v1: Sv, mut v2: Sv, mat: u32) {
-        let mut area = (v1.x - v0.x) as i128 * (v2.y - v0.y) as i128
-            - (v1.y - v0.y) as i128 * (v2.x - v0.x) as i128;
-        if area == 0 {
+    /// Scan-converts a convex polygon (either winding): per row, the exact
+    /// integer span where every edge function is >= 0, then a depth test per pixel.
+    fn fill(&mut self, v: &mut [Sv], mat: u32) {
+        let m = v.len();
+        let cross = |a: Sv, b: Sv, c: Sv| {
+            (b.x - a.x) as i128 * (c.y - a.y) as i128 - (b.y - a.y) as i128 * (c.x - a.x) as i128
+        };
+        let mut area = 0i128;
+        let mut best = (0i128, 1usize);
+        for k in 1..m - 1 {
+            let t = cross(v[0], v[k], v[k + 1]);
+            area += t;
+            if t.abs() > best.0.abs() {
+                best = (t, k);
+            }
+        }
+        if area == 0 || best.0 == 0 {
             return;
         }
+        // Plane of 1/z through the widest fan triangle (any three vertices span it).
+        let (p0, p1, p2) = (v[0], v[best.1], v[best.1 + 1]);
         if area < 0 {
-            std::mem::swap(&mut v1, &mut v2);
-            area = -area;
+            v.reverse();
         }
-        let _ = area;
-        // Pixel range whose centres (i * SUB + SUB / 2) lie in the bounds.
-        let minx = v0.x.min(v1.x).min(v2.x);
-        let maxx = v0.x.max(v1.x).max(v2.x);
-        let miny = v0.y.min(v1.y).min(v2.y);
-        let maxy = v0.y.max(v1.y).max(v2.y);
-        let first = |m: i64| (m - SUBI / 2 + SUBI - 1).div_euclid(SUBI);
-        let last = |m: i64| (m - SUBI / 2).div_euclid(SUBI);
-        let i0 = first(minx).max(self.x0 as i64);
-        let i1 = last(maxx).min(self.x1 as i64 - 1);
+        // Rows whose centres (j * SUB + SUB / 2) lie in the bounds.
+        let first = |q: i64| (q - SUBI / 2 + SUBI - 1).div_euclid(SUBI);
+        let last = |q: i64| (q - SUBI / 2).div_euclid(SUBI);
+        let (mut miny, mut maxy) = (i64::MAX, i64::MIN);
+        for p in v.iter() {
+            miny = miny.min(p.y);
+            maxy = maxy.max(p.y);
+        }
         let j0 = first(miny).max(self.y0 as i64);
         let j1 = last(maxy).min(self.y1 as i64 - 1);
-        if i0 > i1 || j0 > j1 {
+        if j0 > j1 {
             return;
         }
-        // Edge functions E(p) = A (p.x - a.x) + B (p.y - a.y), >= 0 inside; the
-        // top-left rule drops pixels exactly on right and bottom edges.
-        let edge = |a: Sv, b: Sv| {
+        // Edge k: E(i, j) = s * i + c + cy * j >= 0 (top-left rule in the bias).
+        let mut edges = [(0i64, 0i64, 0i64, 0f64); MAX_POLY + 2];
+        for k in 0..m {
+            let (a, b) = (v[k], v[(k + 1) % m]);
             let (dx, dy) = (b.x - a.x, b.y - a.y);
             let (ea, eb) = (-dy, dx);
             let bias = if dy < 0 || (dy == 0 && dx > 0) { 0 } else { -1 };
-            let px = i0 * SUBI + SUBI / 2;
-            let py = j0 * SUBI + SUBI / 2;
-            let start = ea * (px - a.x) + eb * (py - a.y) + bias;
-            (start, ea * SUBI, eb * SUBI)
-        };
-        let (mut r0, s0x, s0y) = edge(v0, v1);
-        let (mut r1, s1x, s1y) = edge(v1, v2);
-        let (mut r2, s2x, s2y) = edge(v2, v0);
-        // Plane of 1/z over pixel coordinates, relative to v0.
-        let (x0, y0) = (v0.x as f64 / SUB, v0.y as f64 / SUB);
-        let (x1, y1) = (v1.x as f64 / SUB - x0, v1.y as f64 / SUB - y0);
-        let (x2, y2) = (v2.x as f64 / SUB - x0, v2.y as f64 / SUB - y0);
-        let (w1, w2) = (v1.w - v0.w, v2.w - v0.w);
+            let c = ea * (SUBI / 2 - a.x) + eb * (SUBI / 2 - a.y) + bias;
+            let s = ea * SUBI;
+            edges[k] = (s, c, eb * SUBI, if s != 0 { 1.0 / s as f64 } else { 0.0 });
+        }
+        let edges = &edges[..m];
+        let (x0, y0) = (p0.x as f64 / SUB, p0.y as f64 / SUB);
+        let (x1, y1) = (p1.x as f64 / SUB - x0, p1.y as f64 / SUB - y0);
+        let (x2, y2) = (p2.x as f64 / SUB - x0, p2.y as f64 / SUB - y0);
+        let (w1, w2) = (p1.w - p0.w, p2.w - p0.w);
         let det = x1 * y2 - x2 * y1;
         let wa = (w1 * y2 - w2 * y1) / det;
         let wb = (w2 * x1 - w1 * x2) / det;
         let wa32 = wa as f32;
+        let (ci0, ci1) = (self.x0 as i64, self.x1 as i64 - 1);
         let stride = (self.x1 - self.x0) as usize;
-        let cols = (i0 - self.x0 as i64) as usize..=(i1 - self.x0 as i64) as usize;
-        for j in j0..=j1 {
-            let wrow = (v0.w + wa * (0.0 - x0) + wb * (j as f64 + 0.5 - y0) + wa * 0.5) as f32;
-            let row = (j - self.y0 as i64) as usize * stride;
-            let zrow = &mut self.w[row..row + stride][cols.clone()];
-            let irow = &mut self.id[row..row + stride][cols.clone()];
-            let (mut e0, mut e1, mut e2) = (r0, r1, r2);
-            let mut fi = i0 as f32;
-            for (z, id) in zrow.iter_mut().zip(irow.iter_mut()) {
-                if (e0 | e1 | e2) >= 0 {
-                    let w = wrow + wa32 * fi;
-                    if w > *z {
-                        *z = w;
-                        *id = mat;
+        'rows: for j in j0..=j1 {
+            let (mut lo, mut hi) = (ci0, ci1);
+            for &(s, c, cy, inv) in edges {
+                let c = c + cy * j;
+                let f = |i: i64| s * i + c >= 0;
+                if s > 0 {
+                    let mut i = ((-c as f64 * inv).ceil()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
+                    while i <= hi && !f(i) {
+                        i += 1;
                     }
+                    while i > lo && f(i - 1) {
+                        i -= 1;
+                    }
+                    lo = lo.max(i);
+                } else if s < 0 {
+                    let mut i = ((-c as f64 * inv).floor()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
+                    while i >= lo && !f(i) {
+                        i -= 1;
+                    }
+                    while i < hi && f(i + 1) {
+                        i += 1;
+                    }
+                    hi = hi.min(i);
+                } else if c < 0 {
+                    continue 'rows;
                 }
-                e0 += s0x;
-                e1 += s1x;
-                e2 += s2x;
-                fi += 1.0;
+                if lo > hi {
+                    continue 'rows;
+                }
             }
-            r0 += s0y;
-            r1 += s1y;
-            r2 += s2y;
+            let wrow = (p0.w + wa * (0.5 - x0) + wb * (j as f64 + 0.5 - y0)) as f32;
+            let row = (j - self.y0 as i64) as usize * stride;
+            let (a, b) = ((lo - ci0) as usize, (hi - ci0) as usize + 1);
+            let zrow = &mut self.w[row + a..row + b];
+            let irow = &mut self.id[row + a..row + b];
+            let fi0 = lo as f32;
+            for (k, (z, id)) in zrow.iter_mut().zip(irow.iter_mut()).enumerate() {
+                let w = wrow + wa32 * (fi0 + k as f32);
+                let win = w > *z;
+                *z = if win { w } else { *z };
+                *id = if win { mat } else { *id };
+            }
         }
     }
 }
