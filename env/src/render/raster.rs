@@ -53,6 +53,22 @@ struct Sv {
     w: f64,
 }
 
+/// One polygon edge as an integer half-plane over pixel indices.
+#[derive(Clone, Copy, Default)]
+struct Edge {
+    /// Change of the edge function per pixel column.
+    s: i64,
+    /// Edge function at pixel (0, 0).
+    c: i64,
+    /// Change per pixel row.
+    cy: i64,
+    /// 1 / s, for the span estimate (exactness comes from the integer fix-up).
+    inv: f64,
+    /// Fixed-point rows the edge spans.
+    ylo: i64,
+    yhi: i64,
+}
+
 /// The render target of one call: a pixel rectangle of the camera's image.
 pub(super) struct Target<'a> {
     /// The camera.
@@ -178,15 +194,22 @@ impl Target<'_> {
             return;
         }
         // Edge k: E(i, j) = s * i + c + cy * j >= 0 (top-left rule in the bias).
-        let mut edges = [(0i64, 0i64, 0i64, 0f64); MAX_POLY + 2];
+        // On a row, only the edges spanning its centre bound a convex polygon's span.
+        let mut edges = [Edge::default(); MAX_POLY + 2];
         for k in 0..m {
             let (a, b) = (v[k], v[(k + 1) % m]);
             let (dx, dy) = (b.x - a.x, b.y - a.y);
             let (ea, eb) = (-dy, dx);
             let bias = if dy < 0 || (dy == 0 && dx > 0) { 0 } else { -1 };
-            let c = ea * (SUBI / 2 - a.x) + eb * (SUBI / 2 - a.y) + bias;
             let s = ea * SUBI;
-            edges[k] = (s, c, eb * SUBI, if s != 0 { 1.0 / s as f64 } else { 0.0 });
+            edges[k] = Edge {
+                s,
+                c: ea * (SUBI / 2 - a.x) + eb * (SUBI / 2 - a.y) + bias,
+                cy: eb * SUBI,
+                inv: if s != 0 { 1.0 / s as f64 } else { 0.0 },
+                ylo: a.y.min(b.y),
+                yhi: a.y.max(b.y),
+            };
         }
         let edges = &edges[..m];
         let (x0, y0) = (p0.x as f64 / SUB, p0.y as f64 / SUB);
@@ -201,8 +224,13 @@ impl Target<'_> {
         let stride = (self.x1 - self.x0) as usize;
         'rows: for j in j0..=j1 {
             let (mut lo, mut hi) = (ci0, ci1);
-            for &(s, c, cy, inv) in edges {
-                let c = c + cy * j;
+            let py = j * SUBI + SUBI / 2;
+            for e in edges {
+                if py < e.ylo || py > e.yhi {
+                    continue;
+                }
+                let (s, inv) = (e.s, e.inv);
+                let c = e.c + e.cy * j;
                 let f = |i: i64| s * i + c >= 0;
                 if s > 0 {
                     let mut i = ((-c as f64 * inv).ceil()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
