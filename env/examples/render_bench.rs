@@ -146,4 +146,3 @@ fn main() {
         t.elapsed().as_secs_f64() * 1e6 / n as f64
     );
 }
-

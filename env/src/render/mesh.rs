@@ -136,14 +136,23 @@ fn mat(t: &mut Target, look: &Look, n: Vec3) -> u32 {
     let vw = t.view;
     let coef = |a: [f32; 3], off: f32| {
         let a = Vec3::new(a[0], a[1], a[2]);
-        [vw.eye.dot(a) + off, vw.fwd.dot(a), vw.up.dot(a), vw.right.dot(a)]
+        [
+            vw.eye.dot(a) + off,
+            vw.fwd.dot(a),
+            vw.up.dot(a),
+            vw.right.dot(a),
+        ]
     };
     let c = |x: f32| (x * shade).clamp(0.0, 255.0);
     let fixed = |x: f32| (c(x) * 256.0 / UNIT) as u32;
     let tile = texture::TILE * texture::TILE;
     t.push_mat(Mat {
         rgb: [fixed(look.rgb[0]), fixed(look.rgb[1]), fixed(look.rgb[2])],
-        flat: [c(look.rgb[0]) as u8, c(look.rgb[1]) as u8, c(look.rgb[2]) as u8],
+        flat: [
+            c(look.rgb[0]) as u8,
+            c(look.rgb[1]) as u8,
+            c(look.rgb[2]) as u8,
+        ],
         tex: (look.tex != 0).then_some(look.tex as usize * tile),
         u: coef(u, 65536.0 + look.off),
         v: coef(v, 65536.0 + look.off * 1.7),

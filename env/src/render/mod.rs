@@ -146,7 +146,7 @@ impl View {
     }
     /// World point to camera space (x right, y up, z forward).
     #[inline]
-    pub fn to_cam(&self, p: Vec3) -> [f32; 3] {
+    pub fn cam_of(&self, p: Vec3) -> [f32; 3] {
         let d = p - self.eye;
         [d.dot(self.right), d.dot(self.up), d.dot(self.fwd)]
     }
@@ -284,7 +284,12 @@ fn resolve(frame: &mut Frame, mats: &[Mat], v: &View, x0: usize, y0: usize, rgb:
         .enumerate()
     {
         let sy = (v.cy - (y0 + j) as f32 - 0.5) / v.f;
-        for (i, ((m, d), out)) in ids.iter_mut().zip(ds).zip(px.chunks_exact_mut(3)).enumerate() {
+        for (i, ((m, d), out)) in ids
+            .iter_mut()
+            .zip(ds)
+            .zip(px.chunks_exact_mut(3))
+            .enumerate()
+        {
             let Some(mat) = (*m as usize).checked_sub(1).and_then(|k| mats.get(k)) else {
                 *d = f32::INFINITY;
                 out.copy_from_slice(&VOID);

@@ -103,7 +103,7 @@ impl Target<'_> {
         let mut cam = [[0f32; 3]; MAX_POLY];
         let mut any_in = false;
         for (c, p) in cam.iter_mut().zip(pts) {
-            *c = self.view.to_cam(*p);
+            *c = self.view.cam_of(*p);
             any_in |= c[2] >= NEAR;
         }
         if !any_in {
@@ -233,7 +233,8 @@ impl Target<'_> {
                 let c = e.c + e.cy * j;
                 let f = |i: i64| s * i + c >= 0;
                 if s > 0 {
-                    let mut i = ((-c as f64 * inv).ceil()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
+                    let mut i =
+                        ((-c as f64 * inv).ceil()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
                     while i <= hi && !f(i) {
                         i += 1;
                     }
@@ -242,7 +243,8 @@ impl Target<'_> {
                     }
                     lo = lo.max(i);
                 } else if s < 0 {
-                    let mut i = ((-c as f64 * inv).floor()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
+                    let mut i =
+                        ((-c as f64 * inv).floor()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
                     while i >= lo && !f(i) {
                         i -= 1;
                     }

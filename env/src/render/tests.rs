@@ -406,7 +406,9 @@ fn top_down_map_png_and_side_by_side() {
 fn write_sample_image() {
     let w = sample_room();
     let f = render(&w, &Camera::egocentric(&w.agent, 300, 300));
+    let g = render(&w, &cam(v(2.25, 1.5, 2.75), 90.0, 30.0, 300, 300));
     let (tw, th, map) = top_down(&w, 75.0);
-    let (sw, sh, s) = side_by_side((300, 300, &f.rgb), (tw, th, &map));
+    let (aw, ah, a) = side_by_side((300, 300, &f.rgb), (300, 300, &g.rgb));
+    let (sw, sh, s) = side_by_side((aw, ah, &a), (tw, th, &map));
     write_png(std::path::Path::new("/tmp/render_sample.png"), sw, sh, &s).expect("write");
 }

@@ -85,21 +85,21 @@ fn texel(kind: usize, x: usize, y: usize) -> f32 {
         // gently warped grain lines.
         1 => {
             let board = y / 16;
-            let seam = if y % 16 == 0 { -45.0 } else { 0.0 };
+            let seam = if y & 15 == 0 { -45.0 } else { 0.0 };
             let tone = 24.0 * (lattice(board as u32, 0, 13) - 0.5);
             let warp = vnoise(x, y, 4, 11) * 2.5;
             let t = (y as f32 / 16.0 * 3.0 + warp) * std::f32::consts::TAU;
             200.0 + tone + seam + 9.0 * t.sin() + 4.0 * (fine - 0.5)
         }
         2 => {
-            if (x / 32 + y / 32) % 2 == 0 {
+            if (x / 32 + y / 32) & 1 == 0 {
                 228.0
             } else {
                 165.0
             }
         }
         3 => {
-            if (y / 8) % 2 == 0 {
+            if (y / 8) & 1 == 0 {
                 222.0
             } else {
                 172.0
@@ -115,7 +115,7 @@ fn texel(kind: usize, x: usize, y: usize) -> f32 {
             }
         }
         6 => {
-            let weave = if ((x / 2) + (y / 2)) % 2 == 0 {
+            let weave = if ((x / 2) + (y / 2)) & 1 == 0 {
                 12.0
             } else {
                 -12.0
