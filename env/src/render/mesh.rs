@@ -483,7 +483,7 @@ pub(super) fn draw(t: &mut Target, o: &Object) {
                 let y = (a.y + 0.06 * h, z.y - 0.06 * h);
                 sub_box(t, &screen, &l, (-0.004, 0.0), (0.04 * w, 0.96 * w), y);
             }
-            if o.kind == ObjectType::Laptop && o.state.open {
+            if o.kind == ObjectType::Laptop && (o.state.open || o.state.on) {
                 let top = z.y + 0.7 * d;
                 sub_box(t, &look, &l, (d - 0.015, d), (0.0, w), (z.y, top));
                 if o.state.on {

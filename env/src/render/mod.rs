@@ -5,10 +5,11 @@
 //! Pipeline (one call, no allocation beyond the output buffers and a reused
 //! per-thread material list): cull each live, visible object's bounds against
 //! the frustum of the requested pixel rectangle, emit its catalog shape as
-//! front-facing faces ([`mesh`]), rasterize them into a `1 / z` buffer that
-//! records the winning face's material ([`raster`]), then resolve every pixel
+//! front-facing faces (`mesh`), rasterize them into a `1 / z` buffer that
+//! records the winning face's material (`raster`), then resolve every pixel
 //! once: planar depth, instance id and, for full frames, the lit, textured
-//! colour ([`texture`]).
+//! colour (`texture`). `render_region` runs the same pipeline on a pixel
+//! rectangle and gives bit-identical depth and ids for it.
 //!
 //! # Conventions
 //!

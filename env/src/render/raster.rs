@@ -45,6 +45,14 @@ pub(super) struct Mat {
     pub instance: u32,
 }
 
+/// Pixel coordinate to fixed point, rounded to the nearest step. Truncation of
+/// a positive number is a floor, so offsetting by `LIMIT` rounds without a libm
+/// call; the result is clamped to +-`LIMIT`.
+#[inline]
+fn snap(x: f64) -> i64 {
+    ((x * SUB).clamp(-LIMIT, LIMIT) + LIMIT + 0.5) as i64 - LIMIT as i64
+}
+
 /// A projected vertex: fixed-point screen position and `1 / z`.
 #[derive(Clone, Copy, Default)]
 struct Sv {
@@ -136,8 +144,8 @@ impl Target<'_> {
             let iz = 1.0 / c[2] as f64;
             let sx = v.cx as f64 + c[0] as f64 * iz * v.f as f64;
             let sy = v.cy as f64 - c[1] as f64 * iz * v.f as f64;
-            s.x = (sx * SUB).round().clamp(-LIMIT, LIMIT) as i64;
-            s.y = (sy * SUB).round().clamp(-LIMIT, LIMIT) as i64;
+            s.x = snap(sx);
+            s.y = snap(sy);
             s.w = iz;
             minx = minx.min(s.x);
             maxx = maxx.max(s.x);
@@ -225,6 +233,8 @@ impl Target<'_> {
         'rows: for j in j0..=j1 {
             let (mut lo, mut hi) = (ci0, ci1);
             let py = j * SUBI + SUBI / 2;
+            // The estimates below are truncated, not rounded: the integer fix-up
+            // loops make every span exact whatever the estimate.
             for e in edges {
                 if py < e.ylo || py > e.yhi {
                     continue;
@@ -233,8 +243,7 @@ impl Target<'_> {
                 let c = e.c + e.cy * j;
                 let f = |i: i64| s * i + c >= 0;
                 if s > 0 {
-                    let mut i =
-                        ((-c as f64 * inv).ceil()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
+                    let mut i = (-c as f64 * inv).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
                     while i <= hi && !f(i) {
                         i += 1;
                     }
@@ -243,8 +252,7 @@ impl Target<'_> {
                     }
                     lo = lo.max(i);
                 } else if s < 0 {
-                    let mut i =
-                        ((-c as f64 * inv).floor()).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
+                    let mut i = (-c as f64 * inv).clamp((lo - 1) as f64, (hi + 1) as f64) as i64;
                     while i >= lo && !f(i) {
                         i -= 1;
                     }
@@ -264,12 +272,15 @@ impl Target<'_> {
             let (a, b) = ((lo - ci0) as usize, (hi - ci0) as usize + 1);
             let zrow = &mut self.w[row + a..row + b];
             let irow = &mut self.id[row + a..row + b];
-            let fi0 = lo as f32;
-            for (k, (z, id)) in zrow.iter_mut().zip(irow.iter_mut()).enumerate() {
-                let w = wrow + wa32 * (fi0 + k as f32);
+            // Column indices are exact integers in f32 (< 2^24), so stepping
+            // `fi` equals converting each column: depth stays start-independent.
+            let mut fi = lo as f32;
+            for (z, id) in zrow.iter_mut().zip(irow.iter_mut()) {
+                let w = wrow + wa32 * fi;
                 let win = w > *z;
                 *z = if win { w } else { *z };
                 *id = if win { mat } else { *id };
+                fi += 1.0;
             }
         }
     }
