@@ -285,34 +285,59 @@ fn resolve(frame: &mut Frame, mats: &[Mat], v: &View, x0: usize, y0: usize, rgb:
         .enumerate()
     {
         let sy = (v.cy - (y0 + j) as f32 - 0.5) / v.f;
+        // Runs of pixels share a face: keep its row constants in locals.
+        let mut cur = u32::MAX;
+        let mut c = Run::default();
         for (i, ((m, d), out)) in ids
             .iter_mut()
             .zip(ds)
             .zip(px.chunks_exact_mut(3))
             .enumerate()
         {
-            let Some(mat) = (*m as usize).checked_sub(1).and_then(|k| mats.get(k)) else {
-                *d = f32::INFINITY;
-                out.copy_from_slice(&VOID);
-                continue;
-            };
+            if *m != cur {
+                let Some(mat) = (*m as usize).checked_sub(1).and_then(|k| mats.get(k)) else {
+                    *d = f32::INFINITY;
+                    out.copy_from_slice(&VOID);
+                    continue;
+                };
+                cur = *m;
+                let (a, b) = (&mat.u, &mat.v);
+                c = Run {
+                    inst: mat.instance,
+                    flat: mat.flat,
+                    base: mat.tex,
+                    rgb: mat.rgb,
+                    u: [a[0], a[1] + sy * a[2], a[3]],
+                    v: [b[0], b[1] + sy * b[2], b[3]],
+                };
+            }
             *d = 1.0 / *d;
-            *m = mat.instance;
-            let Some(base) = mat.tex else {
-                out.copy_from_slice(&mat.flat);
+            *m = c.inst;
+            let Some(base) = c.base else {
+                out.copy_from_slice(&c.flat);
                 continue;
             };
             let sx = sx0 + i as f32 * dsx;
-            let (a, b) = (&mat.u, &mat.v);
-            let u = a[0] + *d * (a[1] + sy * a[2] + sx * a[3]);
-            let t = b[0] + *d * (b[1] + sy * b[2] + sx * b[3]);
+            let u = c.u[0] + *d * (c.u[1] + sx * c.u[2]);
+            let t = c.v[0] + *d * (c.v[1] + sx * c.v[2]);
             let k = base + texel(t) * texture::TILE + texel(u);
             let l = tiles.get(k).copied().unwrap_or(200) as u32;
-            out[0] = ((mat.rgb[0] * l) >> 8).min(255) as u8;
-            out[1] = ((mat.rgb[1] * l) >> 8).min(255) as u8;
-            out[2] = ((mat.rgb[2] * l) >> 8).min(255) as u8;
+            out[0] = ((c.rgb[0] * l) >> 8).min(255) as u8;
+            out[1] = ((c.rgb[1] * l) >> 8).min(255) as u8;
+            out[2] = ((c.rgb[2] * l) >> 8).min(255) as u8;
         }
     }
+}
+
+/// A material's constants for one row of pixels.
+#[derive(Clone, Copy, Default)]
+struct Run {
+    inst: u32,
+    flat: [u8; 3],
+    base: Option<usize>,
+    rgb: [u32; 3],
+    u: [f32; 3],
+    v: [f32; 3],
 }
 
 /// Renders the world from a camera.
