@@ -41,6 +41,13 @@ impl Look {
             off: 0.0,
         }
     }
+    /// An unlit look (the ceiling, lit by the room's lamps).
+    pub fn unlit(rgb: [f32; 3], inst: u32) -> Look {
+        Look {
+            emissive: true,
+            ..Look::plain(rgb, inst)
+        }
+    }
     /// The same look with the colour scaled.
     fn dim(self, k: f32) -> Look {
         Look {
@@ -122,7 +129,7 @@ fn mat(t: &mut Target, look: &Look, n: Vec3) -> u32 {
     let shade = if look.emissive {
         1.0
     } else {
-        (0.62 + 0.38 * n.dot(LIGHT)).clamp(0.3, 1.0)
+        (0.74 + 0.3 * n.dot(LIGHT)).clamp(0.45, 1.0)
     };
     let s = texture::scale(look.tex);
     let (ax, ay, az) = (n.x.abs(), n.y.abs(), n.z.abs());

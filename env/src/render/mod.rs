@@ -188,7 +188,7 @@ thread_local! {
 /// Colour of pixels where nothing is hit.
 const VOID: [u8; 3] = [34, 36, 44];
 /// Ceiling colour.
-const CEILING: [f32; 3] = [236.0, 234.0, 228.0];
+const CEILING: [f32; 3] = [200.0, 198.0, 192.0];
 
 /// Rasterizes rectangle [x0, x1) x [y0, y1) into a frame of its size.
 fn draw(
@@ -240,7 +240,7 @@ fn draw(
         if frustum.sees(&ceiling) {
             mesh::cuboid(
                 &mut t,
-                &mesh::Look::plain(CEILING, 0),
+                &mesh::Look::unlit(CEILING, 0),
                 ceiling.min,
                 ceiling.max,
             );

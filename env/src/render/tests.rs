@@ -187,6 +187,8 @@ fn a_box_in_front_of_the_camera_has_its_analytic_depth() {
     assert!((d - 1.25).abs() < 1e-3, "{d}");
     // Beside the box at the horizon there is nothing: infinite depth, id 0.
     assert_eq!(at(&f, 2, 64), (0, f32::INFINITY));
+    assert_eq!(&f.rgb[(64 * 128 + 2) * 3..][..3], &VOID);
+    assert_ne!(&f.rgb[(64 * 128 + 64) * 3..][..3], &VOID);
     // Above it, the ceiling at 2.6 m: id 0 but a finite depth.
     let (inst, d) = at(&f, 64, 2);
     assert_eq!(inst, 0);
@@ -407,6 +409,14 @@ fn write_sample_image() {
     let w = sample_room();
     let f = render(&w, &Camera::egocentric(&w.agent, 300, 300));
     let g = render(&w, &cam(v(2.25, 1.5, 2.75), 90.0, 30.0, 300, 300));
+    let back = render(&w, &cam(v(2.0, 1.5, 3.0), 200.0, 20.0, 300, 300));
+    write_png(
+        std::path::Path::new("/tmp/render_sample_back.png"),
+        300,
+        300,
+        &back.rgb,
+    )
+    .expect("write");
     let (tw, th, map) = top_down(&w, 75.0);
     let (aw, ah, a) = side_by_side((300, 300, &f.rgb), (300, 300, &g.rgb));
     let (sw, sh, s) = side_by_side((aw, ah, &a), (tw, th, &map));
