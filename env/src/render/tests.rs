@@ -422,3 +422,71 @@ fn write_sample_image() {
     let (sw, sh, s) = side_by_side((aw, ah, &a), (tw, th, &map));
     write_png(std::path::Path::new("/tmp/render_sample.png"), sw, sh, &s).expect("write");
 }
+
+#[test]
+fn open_doors_and_trays_swing_out_of_the_front_of_every_yaw() {
+    for yaw in 0..4u8 {
+        let (fx, fz) = front(yaw);
+        for kind in [T::Cabinet, T::Drawer] {
+            let mut w = empty();
+            let id = w.add(kind, v(2.0, 0.5, 2.0), yaw, v(0.5, 0.4, 0.5), None);
+            w.obj_mut(id).state.open = true;
+            let (o, b) = (w.obj(id), w.obj(id).aabb());
+            let g = mesh::bounds(o);
+            let grown = |lo: f32, hi: f32, glo: f32, ghi: f32, dir: f32| {
+                if dir < 0.0 {
+                    glo < lo - 0.3 && ghi < hi + 0.05
+                } else if dir > 0.0 {
+                    ghi > hi + 0.3 && glo > lo - 0.05
+                } else {
+                    glo > lo - 0.05 && ghi < hi + 0.05
+                }
+            };
+            assert!(
+                grown(b.min.x, b.max.x, g.min.x, g.max.x, fx),
+                "{kind:?} yaw {yaw} x"
+            );
+            assert!(
+                grown(b.min.z, b.max.z, g.min.z, g.max.z, fz),
+                "{kind:?} yaw {yaw} z"
+            );
+        }
+    }
+    assert_eq!(front(1), (-1.0, 0.0));
+    assert_eq!(front(3), (1.0, 0.0));
+}
+
+#[test]
+fn a_cabinet_front_faces_its_yaw_direction() {
+    // A closed cabinet shows its handle (the dark handle colour) only from the front.
+    for yaw in 0..4u8 {
+        let (fx, fz) = front(yaw);
+        let mut w = empty();
+        w.add(T::Cabinet, v(2.0, 1.0, 2.0), yaw, v(0.5, 0.7, 0.5), None);
+        let seen_from = |sign: f32| {
+            let eye = v(2.0 + sign * fx * 1.2, 1.35, 2.0 + sign * fz * 1.2);
+            let heading = (-sign * fx).atan2(-sign * fz).to_degrees();
+            let f = render(&w, &cam(eye, heading, 0.0, 96, 96));
+            let grey = |p: &[u8]| p[0] < 90 && (p[0] as i32 - p[2] as i32).abs() < 12;
+            f.rgb
+                .chunks_exact(3)
+                .zip(&f.instance)
+                .filter(|(p, i)| **i != 0 && grey(p))
+                .count()
+        };
+        assert!(seen_from(1.0) > 0, "yaw {yaw}: no handle from the front");
+        assert_eq!(seen_from(-1.0), 0, "yaw {yaw}: handle seen from behind");
+    }
+}
+
+#[test]
+fn regions_are_clipped_to_the_image() {
+    let w = sample_room();
+    let c = Camera::egocentric(&w.agent, 50, 40);
+    let full = render(&w, &c);
+    let r = render_region(&w, &c, 45, 35, 60, 60);
+    assert_eq!((r.width, r.height), (5, 5));
+    assert_eq!(r.instance[0], full.instance[35 * 50 + 45]);
+    let e = render_region(&w, &c, 60, 0, 70, 10);
+    assert_eq!((e.width, e.height, e.instance.len()), (0, 10, 0));
+}
