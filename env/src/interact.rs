@@ -90,7 +90,15 @@ pub fn pickup(
     if !o.alive || !o.kind.has(Affordances::PICKUPABLE) {
         return Err(Failure::NotPickupable);
     }
-    if physics.box_collides(world, &carry_box(world, target), &[target]) {
+    // The receptacles it comes out of do not block it: the hand reaches in and
+    // lifts it out towards the agent.
+    let mut ignore = vec![target];
+    let mut up = o.parent;
+    while let Some(p) = up {
+        ignore.push(p);
+        up = world.obj(p).parent;
+    }
+    if physics.box_collides(world, &carry_box(world, target), &ignore) {
         return Err(Failure::PickupCollision);
     }
     let carry = world.agent.carry_point();
