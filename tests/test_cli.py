@@ -57,7 +57,6 @@ def test_cli_reports_hearth_errors(capsys: pytest.CaptureFixture[str], tmp_path:
 
 
 def test_cli_render(tmp_path: Path) -> None:
-    render(make_sim(1, 0), 8, 8)  # skips while the core is unimplemented
     ego, top = tmp_path / "ego.png", tmp_path / "top.png"
     assert main(["render", "--floorplan", "1", "--out", str(ego), "--size", "64"]) == 0
     assert read_png(ego).shape == (64, 64, 3)
@@ -67,7 +66,6 @@ def test_cli_render(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_cli_demo_writes_eight_pngs(tmp_path: Path) -> None:
-    render(make_sim(1, 0), 8, 8)  # skips while the core is unimplemented
     out = tmp_path / "demo"
     proc = subprocess.run(
         [sys.executable, "-m", "hearth", "demo", "--out", str(out)],
@@ -88,7 +86,6 @@ def test_cli_demo_writes_eight_pngs(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 def test_cli_bench_writes_json(tmp_path: Path) -> None:
-    render(make_sim(1, 0), 8, 8)  # skips while the core is unimplemented
     import json
 
     path = tmp_path / "bench.json"

@@ -25,7 +25,6 @@ def test_default_resolution_is_300(sim: hearth.Sim) -> None:
     try:
         frame = sim.render()
     except hearth.InternalError:
-        render(sim)  # skips while the renderer is unimplemented
         raise
     assert frame["rgb"].shape == (300, 300, 3)
     assert sim.render(96)["depth"].shape == (96, 96)

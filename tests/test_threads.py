@@ -24,7 +24,6 @@ def _episode(floorplan: int) -> tuple[bytes, bytes]:
 
 
 def test_threads_give_the_same_results_as_one_thread() -> None:
-    render(make_sim(1, 1))  # skips while the core is unimplemented
     floorplans = [1, 201, 301, 401] * 2
     alone = [_episode(fp) for fp in floorplans]
     with ThreadPoolExecutor(max_workers=4) as pool:

@@ -9,7 +9,6 @@
 mod convert;
 mod errors;
 mod sim;
-mod topdown_shim;
 
 use hearth_env::action::{ActionKind, NUM_ACTIONS};
 use hearth_env::scene;

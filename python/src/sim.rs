@@ -292,7 +292,7 @@ impl PySim {
         let world = self.inner.world();
         let (w, h, rgb) = py.detach(|| {
             guard("top_down", || {
-                crate::topdown_shim::top_down(world, px_per_metre as f32)
+                hearth_env::render::top_down(world, px_per_metre as f32)
             })
         })?;
         let img = Array3::from_shape_vec((h, w, 3), rgb)
