@@ -10,6 +10,7 @@ use super::raster::{Mat, Target};
 use super::texture::{self, UNIT};
 use crate::catalog::{ObjectType, Shape};
 use crate::geom::{Aabb, Vec3};
+use crate::scene::RoomType;
 use crate::world::{Liquid, Object};
 
 /// Direction of the light (unit, pointing towards the light).
@@ -418,11 +419,16 @@ fn front_plate(t: &mut Target, look: &Look, l: &Local, h: f32) {
 }
 
 /// The base look of an object, with its state tints.
-pub(super) fn look_of(o: &Object) -> Look {
+pub(super) fn look_of(o: &Object, room: RoomType) -> Look {
     let info = o.kind.info();
-    let c = info.color;
+    let (c, t) = match (o.kind, room) {
+        // Kitchens and bathrooms have tiled floors; living rooms and bedrooms wood.
+        (ObjectType::Floor, RoomType::Kitchen) => ([196, 190, 178], crate::catalog::Texture::Tile),
+        (ObjectType::Floor, RoomType::Bathroom) => ([222, 226, 230], crate::catalog::Texture::Tile),
+        _ => (info.color, info.texture),
+    };
     let mut rgb = [c[0] as f32, c[1] as f32, c[2] as f32];
-    let mut tex = texture::index(info.texture);
+    let mut tex = texture::index(t);
     let mut emissive = o.kind == ObjectType::Window;
     if o.state.cooked {
         rgb = [rgb[0] * 0.72, rgb[1] * 0.55, rgb[2] * 0.4];
@@ -474,8 +480,8 @@ pub(super) fn bounds(o: &Object) -> Aabb {
 }
 
 /// Draws one object.
-pub(super) fn draw(t: &mut Target, o: &Object) {
-    let look = look_of(o);
+pub(super) fn draw(t: &mut Target, o: &Object, room: RoomType) {
+    let look = look_of(o, room);
     let b = o.aabb();
     let (a, z) = (b.min, b.max);
     let h = z.y - a.y;

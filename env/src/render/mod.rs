@@ -229,7 +229,7 @@ fn draw(
         };
         for o in &world.objects {
             if o.alive && frustum.sees(&mesh::bounds(o)) && !world.is_hidden(o.id) {
-                mesh::draw(&mut t, o);
+                mesh::draw(&mut t, o, world.room.kind);
             }
         }
         let r = &world.room;
