@@ -30,7 +30,7 @@ test-rust:
 test-py: build
 	$(BIN)/python -m pytest -q tests
 
-test: setup build test-rust test-py
+test: setup build lint test-rust test-py
 
 lint: setup
 	cargo fmt --all --check

@@ -14,8 +14,6 @@ import hearth
 from hearth.cli import build_parser, main
 from hearth.png import encode_png, read_png, write_png
 
-from .conftest import make_sim, render
-
 
 def test_png_round_trip(tmp_path: Path) -> None:
     rng = np.random.default_rng(0)

@@ -8,8 +8,6 @@ import numpy as np
 
 import hearth
 
-from .conftest import make_sim, render
-
 
 def _episode(floorplan: int) -> tuple[bytes, bytes]:
     sim = hearth.Sim(floorplan, 1)

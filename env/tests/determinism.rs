@@ -12,7 +12,7 @@ fn run(floorplan: u32, seed: u64, steps: usize) -> (Vec<u8>, Vec<u8>, Vec<String
     let mut policy = RandomActions::new(seed ^ 0xA5A5);
     let mut log = Vec::new();
     for _ in 0..steps {
-        let r = sim.step(policy.next());
+        let r = sim.step(policy.next_action());
         log.push(format!("{:?}", (r.success, r.failure, r.target, &r.events)));
         if r.done {
             break;
@@ -49,10 +49,10 @@ fn snapshot_restore_continues_identically() {
         let mut sim = Sim::new(fp, 11).unwrap();
         let mut policy = RandomActions::new(99);
         for _ in 0..150 {
-            sim.step(policy.next());
+            sim.step(policy.next_action());
         }
         let snap = sim.snapshot();
-        let tail: Vec<_> = (0..150).map(|_| policy.next()).collect();
+        let tail: Vec<_> = (0..150).map(|_| policy.next_action()).collect();
         let first: Vec<_> = tail.iter().map(|a| format!("{:?}", sim.step(*a))).collect();
         let end_a = sim.world().to_bytes();
         let frame_a = sim.render(64, 64).unwrap();

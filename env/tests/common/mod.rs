@@ -1,4 +1,5 @@
 //! Shared helpers of the integration tests: a seeded random-action policy.
+#![allow(dead_code)] // each test binary uses a different subset
 
 use hearth_env::{Action, ActionKind};
 use rand::{Rng, SeedableRng};
@@ -13,7 +14,7 @@ impl RandomActions {
         RandomActions(ChaCha8Rng::seed_from_u64(seed))
     }
 
-    pub fn next(&mut self) -> Action {
+    pub fn next_action(&mut self) -> Action {
         let id = self.0.random_range(1..17u8);
         let kind = ActionKind::from_id(id).expect("1..17 are valid ids");
         let (x, y) = if self.0.random_bool(0.25) {
@@ -35,7 +36,7 @@ impl RandomActions {
     /// that interactions succeed often enough to exercise every rule.
     pub fn next_aimed(&mut self, sim: &hearth_env::Sim, aim_every: u32) -> Action {
         use hearth_env::{ObjectId, ObjectType};
-        let a = self.next();
+        let a = self.next_action();
         if !a.kind.is_interaction() || self.0.random_range(0..aim_every) != 0 {
             return a;
         }
