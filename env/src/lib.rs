@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod action;
+pub mod benchmark;
 pub mod catalog;
 pub mod geom;
 pub mod interact;
