@@ -601,28 +601,12 @@ pub(crate) mod tests {
     use super::*;
     use crate::catalog::ObjectType;
     use crate::scene::RoomType;
-    use crate::world::{Agent, Room};
+    use crate::world::World;
 
     /// A 4 m x 4 m kitchen with a floor, the agent at (2, 1) facing +z, looking straight.
     pub(crate) fn empty_room() -> World {
-        let mut w = World {
-            floorplan: 0,
-            seed: 0,
-            room: Room {
-                kind: RoomType::Kitchen,
-                width: 4.0,
-                depth: 4.0,
-                height: 2.6,
-            },
-            objects: vec![],
-            agent: Agent {
-                gx: 8,
-                gz: 4,
-                heading: 0,
-                pitch: 0,
-                held: None,
-            },
-        };
+        let mut w = World::empty(RoomType::Kitchen, 4.0, 4.0);
+        w.agent.pitch = 0;
         w.add(
             ObjectType::Floor,
             Vec3::new(2.0, -0.01, 2.0),

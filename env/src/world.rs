@@ -255,6 +255,30 @@ pub enum InvariantError {
 }
 
 impl World {
+    /// An empty room (no objects, not even walls or a floor) of the given size, the agent
+    /// on the grid cell nearest (width / 2, 1 m), facing +z, looking 30 degrees down.
+    /// For hand-built scenarios; `scene::generate` builds the real homes.
+    pub fn empty(kind: RoomType, width: f32, depth: f32) -> World {
+        World {
+            floorplan: 0,
+            seed: 0,
+            room: Room {
+                kind,
+                width,
+                depth,
+                height: 2.6,
+            },
+            objects: Vec::new(),
+            agent: Agent {
+                gx: (width * 0.5 / GRID).round() as i32,
+                gz: (1.0 / GRID).round() as i32,
+                heading: 0,
+                pitch: 30,
+                held: None,
+            },
+        }
+    }
+
     /// The object with this id.
     pub fn obj(&self, id: ObjectId) -> &Object {
         &self.objects[id.index()]

@@ -2,28 +2,14 @@
 
 use super::*;
 use crate::scene::RoomType;
-use crate::world::{Agent, Room};
 use crate::ObjectType;
 
 fn empty_world() -> World {
-    World {
-        floorplan: 0,
-        seed: 0,
-        room: Room {
-            kind: RoomType::Kitchen,
-            width: 4.0,
-            depth: 4.0,
-            height: 2.6,
-        },
-        objects: vec![],
-        agent: Agent {
-            gx: 4,
-            gz: 4,
-            heading: 0,
-            pitch: 30,
-            held: None,
-        },
-    }
+    let mut w = World::empty(RoomType::Kitchen, 4.0, 4.0);
+    w.agent.gx = 4;
+    w.agent.gz = 4;
+    w.agent.pitch = 30;
+    w
 }
 
 /// A counter with aabb x [1.5, 2.5], y [0, 0.9], z [2.7, 3.3], plus a thick floor.

@@ -4,27 +4,14 @@ use super::*;
 use crate::catalog::ObjectType as T;
 use crate::geom::Aabb;
 use crate::scene::RoomType;
-use crate::world::{Liquid, ObjectId, Room};
+use crate::world::{Liquid, ObjectId};
 
 fn empty() -> World {
-    World {
-        floorplan: 0,
-        seed: 0,
-        room: Room {
-            kind: RoomType::Kitchen,
-            width: 4.0,
-            depth: 4.0,
-            height: 2.6,
-        },
-        objects: vec![],
-        agent: Agent {
-            gx: 8,
-            gz: 4,
-            heading: 0,
-            pitch: 0,
-            held: None,
-        },
-    }
+    let mut w = World::empty(RoomType::Kitchen, 4.0, 4.0);
+    w.agent.gx = 8;
+    w.agent.gz = 4;
+    w.agent.pitch = 0;
+    w
 }
 
 fn v(x: f32, y: f32, z: f32) -> Vec3 {

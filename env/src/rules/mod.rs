@@ -74,28 +74,15 @@ pub(crate) mod testutil {
     use crate::catalog::ObjectType;
     use crate::geom::Vec3;
     use crate::scene::RoomType;
-    use crate::world::{Agent, ObjectId, Room, World};
+    use crate::world::{ObjectId, World};
 
     /// An empty 4 x 4 m kitchen; the agent stands at (2.0, 1.0) looking along +z.
     pub fn kitchen() -> World {
-        World {
-            floorplan: 0,
-            seed: 0,
-            room: Room {
-                kind: RoomType::Kitchen,
-                width: 4.0,
-                depth: 4.0,
-                height: 2.6,
-            },
-            objects: vec![],
-            agent: Agent {
-                gx: 8,
-                gz: 4,
-                heading: 0,
-                pitch: 30,
-                held: None,
-            },
-        }
+        let mut w = World::empty(RoomType::Kitchen, 4.0, 4.0);
+        w.agent.gx = 8;
+        w.agent.gz = 4;
+        w.agent.pitch = 30;
+        w
     }
 
     /// Adds an object of its catalog size with its bottom-centre at `pos`.
