@@ -26,6 +26,7 @@ pub mod render;
 pub mod rules;
 pub mod scene;
 pub mod sim;
+pub mod task;
 pub mod world;
 
 pub use action::{Action, ActionKind, Failure};

@@ -1,0 +1,380 @@
+//! Parameter sampling: tasks a scene supports and that are not already done.
+//!
+//! A family is feasible in a world when the objects it needs exist or can be
+//! produced there: slices need their sliceable source and a knife; toast a
+//! toaster; cooked potato slices a burner or microwave; anything that must be
+//! clean, or a container that must be emptied, a faucet with its basin;
+//! Coffee a mug and a coffee machine; Boil a potato, water, and a pot on a
+//! burner or a pot/bowl in a microwave; Water Plant a plant and either a
+//! pickupable fillable container with a faucet, or a container already holding
+//! liquid. Placements must fit: the objects of a
+//! "Put All" task fit on one target instance (footprint area within 60 % of the
+//! target's), and slices fit their container the same way.
+//!
+//! Candidates are enumerated in a fixed order (Breakfast draws its items from
+//! the rng), built with [`Task::new`], and kept only if `!is_satisfied` at the
+//! start; [`sample_task`] picks one uniformly with the caller's rng.
+
+use super::families::FAMILIES;
+use super::Task;
+use crate::catalog::{Affordances, ObjectType as T, Surface};
+use crate::world::{Liquid, Object, World};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Large receptacles that "Put All" tasks target.
+const PUT_TARGETS: &[T] = &[
+    T::ArmChair,
+    T::Bathtub,
+    T::Bed,
+    T::Box,
+    T::Cabinet,
+    T::CoffeeTable,
+    T::CounterTop,
+    T::Desk,
+    T::DiningTable,
+    T::Drawer,
+    T::Dresser,
+    T::GarbageCan,
+    T::LaundryHamper,
+    T::Ottoman,
+    T::Safe,
+    T::Shelf,
+    T::SideTable,
+    T::Sink,
+    T::Sofa,
+    T::TVStand,
+];
+
+struct Scene<'a> {
+    w: &'a World,
+}
+
+impl Scene<'_> {
+    fn of(&self, t: T) -> impl Iterator<Item = &Object> + '_ {
+        self.w
+            .live()
+            .filter(move |o| o.kind.task_class() == t.task_class())
+    }
+    fn has(&self, t: T) -> bool {
+        self.of(t).next().is_some()
+    }
+    fn faucet(&self) -> bool {
+        self.w
+            .live()
+            .any(|o| o.kind == T::Faucet && o.link.is_some())
+    }
+    fn knife(&self) -> bool {
+        self.w.live().any(|o| o.kind.is_knife())
+    }
+    /// Instances of `t` usable as a clean container (clean, or cleanable).
+    fn usable(&self, t: T) -> usize {
+        let f = self.faucet();
+        self.of(t).filter(|o| f || !o.state.dirty).count()
+    }
+    fn cook_potato(&self) -> bool {
+        self.has(T::StoveBurner) || self.has(T::Microwave)
+    }
+    fn toast(&self) -> bool {
+        self.has(T::Toaster)
+    }
+}
+
+/// Footprint area of a catalog type (x * z).
+fn area(t: T) -> f32 {
+    let s = t.info().size;
+    s[0] * s[2]
+}
+
+/// Whether `n` objects of type `x` fit together on one instance `y`.
+fn fits(y: &Object, x: T, n: usize) -> bool {
+    let sb = y.support_box();
+    let (sx, sy, sz) = (
+        sb.max.x - sb.min.x,
+        sb.max.y - sb.min.y,
+        sb.max.z - sb.min.z,
+    );
+    let s = x.info().size;
+    let (a, b) = (s[0].max(s[2]), s[0].min(s[2]));
+    a <= sx.max(sz) && b <= sx.min(sz) && s[1] <= sy && n as f32 * area(x) <= 0.6 * sx * sz
+}
+
+fn strs(v: &[&str]) -> Vec<String> {
+    v.iter().map(|s| s.to_string()).collect()
+}
+
+/// Candidate parameter lists of `family` in this world (Breakfast: one random draw).
+fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>> {
+    let s = Scene { w };
+    let fillable = [
+        T::Bottle,
+        T::Bowl,
+        T::Cup,
+        T::Kettle,
+        T::Mug,
+        T::Pot,
+        T::WateringCan,
+        T::WineBottle,
+    ];
+    let sliceables = [T::Apple, T::Bread, T::Lettuce, T::Potato, T::Tomato];
+    let containers = [T::Plate, T::Bowl];
+    let mut out = vec![];
+    match family {
+        "Water Plant" => {
+            let water = s.faucet() && fillable.iter().any(|t| s.has(*t));
+            let carried = w.live().any(|o| {
+                o.kind.has(Affordances::PICKUPABLE)
+                    && o.kind.has(Affordances::FILLABLE)
+                    && o.state.liquid.is_some()
+            });
+            if s.has(T::HousePlant) && (water || carried) {
+                out.push(vec![]);
+            }
+        }
+        "Coffee" => {
+            let basin = s.has(T::SinkBasin);
+            let mug_ok = s.of(T::Mug).any(|m| {
+                (s.faucet() || !m.state.dirty)
+                    && (basin || matches!(m.state.liquid, None | Some(Liquid::Coffee)))
+            });
+            if mug_ok && s.has(T::CoffeeMachine) {
+                out.push(vec![]);
+            }
+        }
+        "Clean All X" if s.faucet() => {
+            for t in T::ALL
+                .iter()
+                .filter(|t| t.has(Affordances::DIRTYABLE | Affordances::PICKUPABLE))
+            {
+                if s.has(*t) {
+                    out.push(strs(&[t.name()]));
+                }
+            }
+            if s.has(T::Bowl) && s.has(T::Plate) {
+                out.push(strs(&["Dishware"]));
+            }
+        }
+        "Put All X On Y" | "Put All X In One Y" => {
+            let one = family == "Put All X In One Y";
+            for x in T::ALL.iter().filter(|t| t.has(Affordances::PICKUPABLE)) {
+                let n = s.of(*x).count();
+                if n == 0 || n > 4 || x.info().rooms.0 == 0 {
+                    continue;
+                }
+                for y in PUT_TARGETS.iter().filter(|y| **y != *x && s.has(**y)) {
+                    let need = if one { n } else { 1 };
+                    if !s.of(*y).any(|yo| fits(yo, *x, need)) {
+                        continue;
+                    }
+                    let prep = match y.info().surface {
+                        Surface::Top => "on",
+                        _ => "in",
+                    };
+                    out.push(strs(&[x.name(), prep, y.name()]));
+                }
+            }
+        }
+        "Boil X" => {
+            let vessel =
+                (s.has(T::Pot) && s.cook_potato()) || (s.has(T::Bowl) && s.has(T::Microwave));
+            if s.has(T::Potato) && s.faucet() && vessel {
+                out.push(strs(&["Potato"]));
+            }
+        }
+        "Plate Of Toast" => {
+            if s.has(T::Bread) && s.knife() && s.toast() && s.usable(T::Plate) > 0 {
+                out.push(vec![]);
+            }
+        }
+        "N Slices Of X In Y" | "N Cooked Slices Of X In Y" if s.knife() => {
+            let cooked = family == "N Cooked Slices Of X In Y";
+            for x in sliceables.iter().filter(|x| s.has(**x)) {
+                let (product, pieces) = x.info().slices_into.unwrap_or((*x, 1));
+                let can_cook = match x {
+                    T::Potato => s.cook_potato(),
+                    T::Bread => s.toast() || s.cook_potato(),
+                    _ => false,
+                };
+                if cooked && !can_cook {
+                    continue;
+                }
+                for y in containers.iter().filter(|y| s.usable(**y) > 0) {
+                    for n in 1..=pieces.min(3) as usize {
+                        if s.of(*y).any(|yo| fits(yo, product, n)) {
+                            out.push(strs(&[&n.to_string(), x.name(), "on", y.name()]));
+                        }
+                    }
+                }
+            }
+        }
+        "Sandwich" => {
+            let ok = [T::Bread, T::Lettuce, T::Tomato].iter().all(|t| s.has(*t));
+            if ok && s.knife() && s.toast() && s.usable(T::Plate) > 0 {
+                for (l, t) in [(1, 1), (1, 2), (2, 1), (2, 2)] {
+                    out.push(strs(&[&l.to_string(), &t.to_string()]));
+                }
+            }
+        }
+        "Salad" => {
+            if s.knife() && s.usable(T::Plate) > 0 {
+                for (l, t, p) in [
+                    (1, 1, 0),
+                    (1, 1, 1),
+                    (2, 1, 1),
+                    (1, 2, 2),
+                    (0, 1, 2),
+                    (1, 0, 1),
+                ] {
+                    let need = [(T::Lettuce, l), (T::Tomato, t), (T::Potato, p)];
+                    if need.iter().all(|(k, n)| *n == 0 || s.has(*k)) && (p == 0 || s.cook_potato())
+                    {
+                        out.push(strs(&[&l.to_string(), &t.to_string(), &p.to_string()]));
+                    }
+                }
+            }
+        }
+        "Breakfast" => out.extend(breakfast(w, rng)),
+        _ => {}
+    }
+    out
+}
+
+/// One random feasible breakfast (after up to 30 draws), or none.
+fn breakfast(w: &World, rng: &mut ChaCha8Rng) -> Option<Vec<String>> {
+    let serve: Vec<T> = [T::DiningTable, T::CounterTop]
+        .into_iter()
+        .filter(|t| w.live().any(|o| o.kind == *t))
+        .collect();
+    if serve.is_empty() {
+        return None;
+    }
+    let mut d = ChaCha8Rng::seed_from_u64(0);
+    let ok = |f: &str, d: &mut ChaCha8Rng| !candidates(w, f, d).is_empty();
+    let item = [
+        ok("Coffee", &mut d),
+        ok("Plate Of Toast", &mut d),
+        candidates(w, "N Cooked Slices Of X In Y", &mut d)
+            .iter()
+            .any(|p| p[1] == "Potato" && p[0] == "2"),
+        candidates(w, "N Slices Of X In Y", &mut d)
+            .iter()
+            .any(|p| p[1] == "Apple"),
+        ok("Sandwich", &mut d),
+        candidates(w, "Salad", &mut d)
+            .iter()
+            .any(|p| p == &strs(&["1", "1", "1"])),
+    ];
+    let plates = Scene { w }.usable(T::Plate);
+    let bowls = Scene { w }.usable(T::Bowl);
+    for _ in 0..30 {
+        let pick: Vec<u32> = item
+            .iter()
+            .map(|f| (*f && rng.random_bool(0.5)) as u32)
+            .collect();
+        if pick.iter().sum::<u32>() == 0 {
+            continue;
+        }
+        let (pc, ac) = (
+            if rng.random_bool(0.5) {
+                T::Plate
+            } else {
+                T::Bowl
+            },
+            if rng.random_bool(0.5) {
+                T::Plate
+            } else {
+                T::Bowl
+            },
+        );
+        let on_plates = pick[1] + pick[4] + pick[5];
+        let need = |c: T| {
+            on_plates * (c == T::Plate) as u32
+                + pick[2] * (pc == c) as u32
+                + pick[3] * (ac == c) as u32
+        };
+        if need(T::Plate) as usize > plates || need(T::Bowl) as usize > bowls {
+            continue;
+        }
+        let sv = serve[rng.random_range(0..serve.len())];
+        let n = |i: usize| pick[i].to_string();
+        return Some(vec![
+            n(0),
+            n(1),
+            n(2),
+            pc.name().into(),
+            n(3),
+            ac.name().into(),
+            n(4),
+            "1".into(),
+            "1".into(),
+            n(5),
+            "1".into(),
+            "1".into(),
+            "1".into(),
+            sv.name().into(),
+        ]);
+    }
+    None
+}
+
+/// A random task of `family` that `world` supports and that is not satisfied
+/// in it, or `None` when the family is infeasible there (or unknown).
+pub fn sample_task(world: &World, family: &str, rng: &mut ChaCha8Rng) -> Option<Task> {
+    let tasks: Vec<Task> = candidates(world, family, rng)
+        .into_iter()
+        .filter_map(|p| Task::new(family, &p).ok())
+        .filter(|t| !t.is_satisfied(world))
+        .collect();
+    if tasks.is_empty() {
+        return None;
+    }
+    let i = rng.random_range(0..tasks.len());
+    tasks.into_iter().nth(i)
+}
+
+/// Like [`sample_task`], but first stages the initial state TEACh's game setup
+/// would give the family, where the generated one leaves nothing to do: for
+/// "Clean All X" it dirties one random clean dirtyable pickupable object when
+/// none is dirty (bathroom cloths are generated clean); for "Water Plant"
+/// without a faucet it fills an empty pickupable fillable container with water
+/// (a full watering can). Other families sample unchanged. The world is changed
+/// only when a task is returned.
+pub fn sample_task_staged(world: &mut World, family: &str, rng: &mut ChaCha8Rng) -> Option<Task> {
+    if let Some(t) = sample_task(world, family, rng) {
+        return Some(t);
+    }
+    let mut staged = world.clone();
+    let pick = |w: &World, f: &dyn Fn(&Object) -> bool| -> Vec<crate::world::ObjectId> {
+        w.live()
+            .filter(|o| o.kind.has(Affordances::PICKUPABLE) && f(o))
+            .map(|o| o.id)
+            .collect()
+    };
+    let ids = match family {
+        "Clean All X" => pick(&staged, &|o| o.kind.has(Affordances::DIRTYABLE)),
+        "Water Plant" if Scene { w: &staged }.has(T::HousePlant) => pick(&staged, &|o| {
+            o.kind.has(Affordances::FILLABLE) && o.state.liquid.is_none()
+        }),
+        _ => vec![],
+    };
+    if ids.is_empty() {
+        return None;
+    }
+    let id = ids[rng.random_range(0..ids.len())];
+    match family {
+        "Clean All X" => staged.obj_mut(id).state.dirty = true,
+        _ => staged.obj_mut(id).state.liquid = Some(Liquid::Water),
+    }
+    let t = sample_task(&staged, family, rng)?;
+    *world = staged;
+    Some(t)
+}
+
+/// The families `world` supports (in TEACH_FACTS order).
+pub fn families_for(world: &World) -> Vec<&'static str> {
+    FAMILIES
+        .iter()
+        .copied()
+        .filter(|f| sample_task(world, f, &mut ChaCha8Rng::seed_from_u64(0)).is_some())
+        .collect()
+}
