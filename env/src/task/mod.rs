@@ -42,7 +42,7 @@
 //! (Plate, Clean, n = 1, k = 2), relation slices on Instance(container).
 //! Total = 1*2 + 2*1 + 2 (relation) = 6. A world with one dirty plate and
 //! three tomato slices, one of them on the plate: the plate scores 1 (class)
-//! + 0 (dirty) + the best two slices: (1 + 1 on it) + (1 + 0) = 4, so
+//! plus 0 (dirty) plus the best two slices, (1 + 1 on it) + (1 + 0), = 4, so
 //! satisfied = 4 of 6. Cleaning the plate makes it 5; a second slice on it, 6.
 
 pub mod eval;

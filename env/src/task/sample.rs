@@ -181,10 +181,8 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
                 out.push(strs(&["Potato"]));
             }
         }
-        "Plate Of Toast" => {
-            if s.has(T::Bread) && s.knife() && s.toast() && s.usable(T::Plate) > 0 {
-                out.push(vec![]);
-            }
+        "Plate Of Toast" if s.has(T::Bread) && s.knife() && s.toast() && s.usable(T::Plate) > 0 => {
+            out.push(vec![]);
         }
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" if s.knife() => {
             let cooked = family == "N Cooked Slices Of X In Y";
@@ -215,21 +213,18 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
                 }
             }
         }
-        "Salad" => {
-            if s.knife() && s.usable(T::Plate) > 0 {
-                for (l, t, p) in [
-                    (1, 1, 0),
-                    (1, 1, 1),
-                    (2, 1, 1),
-                    (1, 2, 2),
-                    (0, 1, 2),
-                    (1, 0, 1),
-                ] {
-                    let need = [(T::Lettuce, l), (T::Tomato, t), (T::Potato, p)];
-                    if need.iter().all(|(k, n)| *n == 0 || s.has(*k)) && (p == 0 || s.cook_potato())
-                    {
-                        out.push(strs(&[&l.to_string(), &t.to_string(), &p.to_string()]));
-                    }
+        "Salad" if s.knife() && s.usable(T::Plate) > 0 => {
+            for (l, t, p) in [
+                (1, 1, 0),
+                (1, 1, 1),
+                (2, 1, 1),
+                (1, 2, 2),
+                (0, 1, 2),
+                (1, 0, 1),
+            ] {
+                let need = [(T::Lettuce, l), (T::Tomato, t), (T::Potato, p)];
+                if need.iter().all(|(k, n)| *n == 0 || s.has(*k)) && (p == 0 || s.cook_potato()) {
+                    out.push(strs(&[&l.to_string(), &t.to_string(), &p.to_string()]));
                 }
             }
         }

@@ -43,15 +43,17 @@ fn feasible_families_per_room_type() {
             }
         }
     }
+    println!("feasible floorplans (plain / staged), seed 7");
+    let head = ["family", "kitchen", "living", "bedroom", "bathroom"];
     println!(
-        "{:<26} {:>8} {:>8} {:>8} {:>8}",
-        "family", "kitchen", "living", "bedroom", "bathroom"
+        "{:<26} {:>9} {:>9} {:>9} {:>9}",
+        head[0], head[1], head[2], head[3], head[4]
     );
     for (i, f) in FAMILIES.iter().enumerate() {
-        println!(
-            "{:<26} {:>8} {:>8} {:>8} {:>8}",
-            f, counts[0][i], counts[1][i], counts[2][i], counts[3][i]
-        );
+        let c: Vec<String> = (0..4)
+            .map(|r| format!("{}/{}", counts[r][i], staged[r][i]))
+            .collect();
+        println!("{:<26} {:>9} {:>9} {:>9} {:>9}", f, c[0], c[1], c[2], c[3]);
     }
     let k = RoomType::Kitchen as usize;
     // Kitchens support nearly everything; "Water Plant" needs a plant.
