@@ -4,10 +4,17 @@
 //! Every constructor checks its parameter count and values first and returns
 //! a [`TaskError`] naming the family, the parameter and what was expected.
 //! "Clean" is required of a receptacle only when its class has a dirtyable type
-//! (a clean counter top is no condition at all).
+//! (a clean counter top is no condition at all). "Put All X On Y" and "Put All
+//! X In One Y" both have an `x` component (`Count::All`, class only) and a `y`
+//! component (`Count::A`, class only, one condition once any Y exists); the
+//! first places every X on any Y ([`Target::Any`]), the second on the one
+//! chosen Y ([`Target::Instance`]). Slices are components of the slice type
+//! (TomatoSliced), so slicing the source already satisfies their class
+//! conditions.
 
+use super::params::{param_names, P};
 use super::{Class, Component, Count, Prep, Prop, Relation, SubTask, Target, TaskDef, TaskError};
-use crate::catalog::{classes, Affordances, ObjectType};
+use crate::catalog::{Affordances, ObjectType};
 use crate::world::Liquid;
 
 /// The family names, in TEACH_FACTS order.
@@ -25,109 +32,6 @@ pub const FAMILIES: [&str; 12] = [
     "Salad",
     "Breakfast",
 ];
-
-/// The parameter names of a family (empty for parameterless ones).
-pub fn param_names(family: &str) -> Option<&'static [&'static str]> {
-    Some(match family {
-        "Water Plant" | "Coffee" | "Plate Of Toast" => &[],
-        "Clean All X" | "Boil X" => &["X"],
-        "Put All X On Y" | "Put All X In One Y" => &["X", "on|in", "Y"],
-        "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => &["N", "X", "on|in", "Y"],
-        "Sandwich" => &["lettuce slices", "tomato slices"],
-        "Salad" => &["lettuce slices", "tomato slices", "cooked potato slices"],
-        "Breakfast" => &[
-            "#coffees",
-            "#plates of toast",
-            "#potato dishes",
-            "potato container",
-            "#apple dishes",
-            "apple container",
-            "#sandwiches",
-            "sandwich lettuce slices",
-            "sandwich tomato slices",
-            "#salads",
-            "salad lettuce slices",
-            "salad tomato slices",
-            "salad cooked potato slices",
-            "serving receptacle",
-        ],
-        _ => return None,
-    })
-}
-
-/// Parameter reader for one family call.
-struct P<'a> {
-    family: &'static str,
-    params: &'a [String],
-}
-
-impl P<'_> {
-    fn err(&self, i: usize, why: &str) -> TaskError {
-        let names = param_names(self.family).unwrap_or(&[]);
-        TaskError::BadParam {
-            family: self.family.to_string(),
-            index: i,
-            what: names.get(i).unwrap_or(&"?").to_string(),
-            value: self.params[i].clone(),
-            why: why.to_string(),
-        }
-    }
-    fn class(&self, i: usize) -> Result<Class, TaskError> {
-        let v = self.params[i].as_str();
-        match v {
-            "Tables" => Ok(Class::Set("Tables", classes::TABLES)),
-            "Drinkware" => Ok(Class::Set("Drinkware", classes::DRINKWARE)),
-            "Dishware" => Ok(Class::Set("Dishware", classes::DISHWARE)),
-            _ => ObjectType::from_name(v).map(Class::Type).ok_or_else(|| {
-                self.err(
-                    i,
-                    "is not a TEACh object type (e.g. Mug, Tomato, CounterTop) \
-                     or class (Tables, Drinkware, Dishware)",
-                )
-            }),
-        }
-    }
-    fn class_with(&self, i: usize, a: Affordances, what: &str) -> Result<Class, TaskError> {
-        let c = self.class(i)?;
-        if c.types().iter().any(|t| t.has(a)) {
-            Ok(c)
-        } else {
-            Err(self.err(i, &format!("must be {what}")))
-        }
-    }
-    fn prep(&self, i: usize) -> Result<Prep, TaskError> {
-        match self.params[i].as_str() {
-            "on" => Ok(Prep::On),
-            "in" => Ok(Prep::In),
-            _ => Err(self.err(i, "must be \"on\" or \"in\"")),
-        }
-    }
-    fn count(&self, i: usize, min: u32) -> Result<u32, TaskError> {
-        match self.params[i].trim().parse::<u32>() {
-            Ok(n) if n >= min && n <= 20 => Ok(n),
-            _ => Err(self.err(i, &format!("must be a whole number in {min}..=20"))),
-        }
-    }
-    /// A sliceable type; returns its slice product.
-    fn sliceable(&self, i: usize, cooked: bool) -> Result<ObjectType, TaskError> {
-        let c = self.class(i)?;
-        let product = match c {
-            Class::Type(t) => t.info().slices_into.map(|(p, _)| p),
-            Class::Set(..) => None,
-        };
-        match product {
-            Some(p) if !cooked || p.has(Affordances::COOKABLE) => Ok(p),
-            _ if cooked => Err(self.err(
-                i,
-                "must be a sliceable type whose slices cook (Bread, Potato, Egg)",
-            )),
-            _ => Err(self.err(
-                i,
-                "must be a sliceable type (Apple, Bread, Egg, Lettuce, Potato, Tomato)",
-            )),
-        }
-    }
-}
 
 fn comp(name: &str, class: Class, props: Vec<Prop>, count: Count) -> Component {
     Component {

@@ -48,6 +48,7 @@
 pub mod eval;
 pub mod families;
 pub mod metrics;
+pub mod params;
 pub mod sample;
 #[cfg(test)]
 mod tests;

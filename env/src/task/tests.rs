@@ -295,3 +295,31 @@ fn props_read_object_state() {
     assert!(Prop::Watered.holds(w.obj(plant)) && Prop::FilledWithLiquid.holds(w.obj(plant)));
     assert_eq!(task("Water Plant", &[]).goal_conditions(&w), (2, 2));
 }
+
+#[test]
+fn salad_and_boil_totals() {
+    // Salad [1, 2, 1]: lettuce 1 x (class + on) = 2, tomato 2 x 2 = 4, potato
+    // 1 x (class + cooked + on) = 3, plate class + clean = 2. Total 11.
+    let t = task("Salad", &["1", "2", "1"]);
+    let mut w = kitchen();
+    let c = counter(&mut w);
+    assert_eq!(t.goal_conditions(&w), (0, 11));
+    let plate = put_in(&mut w, T::Plate, c);
+    let l = put_in(&mut w, T::LettuceSliced, plate);
+    let p = put_in(&mut w, T::PotatoSliced, plate);
+    // plate 2 + lettuce 2 + potato (1 + 0 + 1) = 6.
+    assert_eq!(t.goal_conditions(&w), (6, 11));
+    w.obj_mut(p).state.cooked = true;
+    put_in(&mut w, T::TomatoSliced, plate);
+    put_in(&mut w, T::TomatoSliced, c);
+    // + 1 cooked + tomato on it 2 + tomato on the counter 1 = 10.
+    assert_eq!(t.goal_conditions(&w), (10, 11));
+    assert!(!t.is_satisfied(&w));
+    assert!(w.obj(l).parent == Some(plate));
+    // Boil X: a potato, class + boiled = 2.
+    let b = task("Boil X", &["Potato"]);
+    let pot = put_in(&mut w, T::Potato, c);
+    assert_eq!(b.goal_conditions(&w), (1, 2));
+    w.obj_mut(pot).state.boiled = true;
+    assert_eq!(b.goal_conditions(&w), (2, 2));
+}
