@@ -90,3 +90,63 @@ fn sampling_is_deterministic() {
     }
     assert!(sample_task(&w, "Cofee", &mut ChaCha8Rng::seed_from_u64(5)).is_none());
 }
+
+#[test]
+fn sampled_examples_per_room() {
+    for id in [1, 2, 201, 301, 401] {
+        let w = scene::generate(id, 7).expect("scene");
+        for f in families_for(&w) {
+            let t = sample_task(&w, f, &mut ChaCha8Rng::seed_from_u64(1)).expect("feasible");
+            let (s, tot) = t.goal_conditions(&w);
+            println!(
+                "{id:>3} {f:<26} {:?} {s}/{tot}: {}",
+                t.params(),
+                t.description()
+            );
+            assert!(!t.description().is_empty() && s < tot);
+        }
+    }
+}
+
+#[test]
+fn plate_of_toast_solved_by_edits_in_every_kitchen() {
+    use crate::catalog::ObjectType as T;
+    use crate::rules::{self, slice};
+    let t = crate::task::Task::new("Plate Of Toast", &[]).expect("task");
+    for id in 1..=30 {
+        let mut w = scene::generate(id, 7).expect("scene");
+        let find = |w: &crate::World, k: T| w.find(k).expect("in every kitchen");
+        let (bread, plate, toaster) =
+            (find(&w, T::Bread), find(&w, T::Plate), find(&w, T::Toaster));
+        let knife = w.live().find(|o| o.kind.is_knife()).expect("knife").id;
+        let mut last = t.goal_conditions(&w);
+        let mut step = |w: &mut crate::World, f: &dyn Fn(&mut crate::World)| {
+            f(w);
+            let now = t.goal_conditions(w);
+            assert!(
+                now.0 >= last.0 && now.1 == last.1,
+                "{id}: {last:?} -> {now:?}"
+            );
+            last = now;
+        };
+        step(&mut w, &|w| {
+            w.obj_mut(knife).parent = None;
+            w.agent.held = Some(knife);
+            slice::slice(w, bread, &mut Vec::new()).expect("slice");
+        });
+        let toast = w
+            .live()
+            .find(|o| o.kind == T::BreadSliced)
+            .expect("slice")
+            .id;
+        step(&mut w, &|w| {
+            w.obj_mut(toast).parent = Some(toaster);
+            w.obj_mut(toaster).state.on = true;
+            rules::run(w, &mut Vec::new());
+        });
+        step(&mut w, &|w| w.obj_mut(plate).state.dirty = false);
+        step(&mut w, &|w| w.obj_mut(toast).parent = Some(plate));
+        assert_eq!(last, (5, 5), "{id}");
+        assert!(t.is_satisfied(&w));
+    }
+}
