@@ -28,6 +28,7 @@ pub mod rules;
 pub mod scene;
 pub mod sim;
 pub mod subgoal;
+pub mod task;
 pub mod world;
 
 pub use action::{Action, ActionKind, Failure};
