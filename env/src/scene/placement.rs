@@ -430,7 +430,7 @@ fn initial_state(w: &mut World, id: ObjectId, rng: &mut ChaCha8Rng) {
     let o = w.obj_mut(id);
     if matches!(
         o.kind,
-        T::Mug | T::Cup | T::Bowl | T::Plate | T::Pan | T::Pot
+        T::Mug | T::Cup | T::Bowl | T::Plate | T::Pan | T::Pot | T::Cloth
     ) && rng.random_bool(0.4)
     {
         o.state.dirty = true;
