@@ -19,6 +19,7 @@
 
 pub mod action;
 pub mod catalog;
+pub mod expert;
 pub mod geom;
 pub mod interact;
 pub mod physics;

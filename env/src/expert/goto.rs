@@ -1,0 +1,149 @@
+//! Going to a target: choose the cheapest pose and pitch (motions + looks) from
+//! which the target shows usable pixels, walk there with real motions, replanning
+//! with the failed transition forbidden when a move fails, then pitch the camera.
+//!
+//! The choice scans reachable poses in breadth-first order; a pose is checked only
+//! when it passes the geometric prefilter (box within reach, in front), and the
+//! scan stops once no farther pose can be cheaper than the best found. Renders are
+//! capped at [`MAX_RENDERS`] per choice (after a pose has been found).
+
+use super::nav::{search, Pose};
+use super::view::{prefilter, usable_pixels, world_at, Pixel, PITCHES};
+use super::{human, step, Expert, Reason};
+use crate::action::{Action, ActionKind};
+use crate::sim::Sim;
+use crate::world::ObjectId;
+use std::collections::BTreeSet;
+
+/// Renders per pose choice after which the best pose so far is taken.
+const MAX_RENDERS: usize = 300;
+/// Renders after which the search gives up when nothing was found.
+const GIVE_UP_RENDERS: usize = 3000;
+/// Replans per goto (each after a failed move or a pose that turned out blind).
+const REPLANS: usize = 24;
+/// Fewest usable pixels a chosen pose must show.
+pub const MIN_PIXELS: usize = 3;
+
+/// A chosen destination: the motions to it, the pose and the pitch.
+struct Choice {
+    path: Vec<ActionKind>,
+    pose: Pose,
+    pitch: i16,
+}
+
+/// The cheapest pose and pitch showing `target`, avoiding `forbidden` motions and `bad` views.
+fn choose(
+    sim: &Sim,
+    target: ObjectId,
+    forbidden: &BTreeSet<(Pose, ActionKind)>,
+    bad: &BTreeSet<(Pose, i16)>,
+) -> Option<Choice> {
+    let s = search(sim, forbidden);
+    let world = sim.world();
+    let cur = world.agent.pitch;
+    let c = world.obj(target).center();
+    let mut best: Option<(u32, Pose, i16)> = None;
+    let mut renders = 0;
+    for p in &s.order {
+        let d = s.dist(*p);
+        if best.is_some_and(|(b, _, _)| d >= b) {
+            break;
+        }
+        if renders >= MAX_RENDERS && best.is_some() || renders >= GIVE_UP_RENDERS {
+            break;
+        }
+        if !prefilter(world, *p, target) {
+            continue;
+        }
+        // The pitch that centres the target breaks ties between equally cheap pitches.
+        let horiz =
+            ((c.x - p.gx as f32 * 0.25).powi(2) + (c.z - p.gz as f32 * 0.25).powi(2)).sqrt();
+        let ideal = (crate::world::CAMERA_HEIGHT - c.y)
+            .atan2(horiz)
+            .to_degrees();
+        let mut pitches = PITCHES;
+        pitches.sort_by(|a, b| {
+            let ca = (a - cur).abs();
+            let cb = (b - cur).abs();
+            ca.cmp(&cb).then(
+                (*a as f32 - ideal)
+                    .abs()
+                    .total_cmp(&(*b as f32 - ideal).abs()),
+            )
+        });
+        for pitch in pitches {
+            let cost = d + (pitch - cur).unsigned_abs() as u32 / 30;
+            if best.is_some_and(|(b, _, _)| cost >= b) || bad.contains(&(*p, pitch)) {
+                continue;
+            }
+            renders += 1;
+            let w = world_at(sim, *p, pitch);
+            if usable_pixels(&w, &w.agent, target).len() >= MIN_PIXELS {
+                best = Some((cost, *p, pitch));
+                break;
+            }
+        }
+    }
+    best.map(|(_, pose, pitch)| Choice {
+        path: s.path(pose),
+        pose,
+        pitch,
+    })
+}
+
+impl Expert {
+    /// Goes to a pose that shows `target` within reach; returns its usable pixels there.
+    pub(super) fn goto(
+        &mut self,
+        sim: &mut Sim,
+        target: ObjectId,
+        bad: &mut BTreeSet<(Pose, i16)>,
+        log: &mut Vec<crate::sim::StepResult>,
+    ) -> Result<Vec<Pixel>, Reason> {
+        let mut forbidden: BTreeSet<(Pose, ActionKind)> = BTreeSet::new();
+        if self.human() {
+            human::wander(self, sim, log)?;
+        }
+        for _ in 0..REPLANS {
+            let choice = choose(sim, target, &forbidden, bad).ok_or(Reason::Unreachable)?;
+            let mut ok = true;
+            for m in &choice.path {
+                if self.human() {
+                    human::fidget(self, sim, *m, log)?;
+                }
+                let from = Pose::of(&sim.world().agent);
+                let r = step(sim, Action::motion(*m), log)?;
+                if !r.success {
+                    forbidden.insert((from, *m));
+                    ok = false;
+                    break;
+                }
+            }
+            if !ok {
+                continue;
+            }
+            debug_assert_eq!(Pose::of(&sim.world().agent), choice.pose);
+            while sim.world().agent.pitch != choice.pitch {
+                let down = sim.world().agent.pitch < choice.pitch;
+                let kind = if down {
+                    ActionKind::LookDown
+                } else {
+                    ActionKind::LookUp
+                };
+                if !step(sim, Action::motion(kind), log)?.success {
+                    break;
+                }
+            }
+            if self.human() {
+                human::pause(self, sim, log)?;
+            }
+            let a = sim.world().agent;
+            let px = usable_pixels(sim.world(), &a, target);
+            if !px.is_empty() {
+                return Ok(px);
+            }
+            bad.insert((Pose::of(&a), a.pitch));
+        }
+        Err(Reason::Unreachable)
+    }
+}

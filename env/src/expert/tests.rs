@@ -1,0 +1,243 @@
+//! Expert tests on generated scenes.
+
+use super::*;
+use crate::catalog::ObjectType;
+use crate::world::World;
+
+/// The pick-and-place goal of the kitchen sweep: the apple onto the dining table,
+/// else onto the counter top farthest from it.
+fn apple_goal(w: &World) -> Option<(ObjectId, ObjectId)> {
+    let apple = w.find(ObjectType::Apple)?;
+    let rec = w.find(ObjectType::DiningTable).or_else(|| {
+        let a = w.obj(apple).center();
+        w.live()
+            .filter(|o| o.kind == ObjectType::CounterTop)
+            .max_by(|x, y| {
+                x.center()
+                    .distance_xz(a)
+                    .total_cmp(&y.center().distance_xz(a))
+                    .then(y.id.cmp(&x.id))
+            })
+            .map(|o| o.id)
+    })?;
+    Some((apple, rec))
+}
+
+/// Runs the apple goal in kitchen `fp`; returns the number of actions, or the error.
+fn apple_run(fp: u32, mode: Mode) -> Result<usize, Reason> {
+    let mut sim = Sim::new(fp, 0).unwrap();
+    let (apple, rec) = apple_goal(sim.world()).unwrap();
+    let steps = plan_pick_and_place(sim.world(), apple, rec);
+    let r = Expert::new(mode)
+        .run(&mut sim, &steps)
+        .map_err(|e| e.reason)?;
+    assert_eq!(sim.world().obj(apple).parent, Some(rec), "kitchen {fp}");
+    assert_eq!(sim.world().check_invariants(), Ok(()));
+    assert!(r
+        .iter()
+        .all(|s| s.action.kind.is_motion() || s.action.kind.is_interaction()));
+    Ok(r.len())
+}
+
+/// Runs the apple goal over kitchens `fps` in both modes; returns (successes,
+/// shortest lengths, human-like lengths, kitchens where the apple is out of reach).
+fn sweep(fps: std::ops::RangeInclusive<u32>) -> (usize, Vec<usize>, Vec<usize>, Vec<u32>) {
+    let (mut ok, mut short, mut human, mut unreachable) = (0, Vec::new(), Vec::new(), Vec::new());
+    for fp in fps {
+        let s = apple_run(fp, Mode::Shortest);
+        let h = apple_run(fp, Mode::HumanLike { seed: fp as u64 });
+        match (&s, &h) {
+            (Ok(a), Ok(b)) => {
+                ok += 1;
+                short.push(*a);
+                human.push(*b);
+            }
+            (Err(Reason::Unreachable), Err(Reason::Unreachable)) => unreachable.push(fp),
+            _ => panic!("kitchen {fp}: shortest {s:?}, human-like {h:?}"),
+        }
+    }
+    (ok, short, human, unreachable)
+}
+
+fn mean(v: &[usize]) -> f64 {
+    v.iter().sum::<usize>() as f64 / v.len().max(1) as f64
+}
+
+#[test]
+fn apple_to_table_in_every_kitchen() {
+    let (ok, short, human, unreachable) = sweep(1..=30);
+    eprintln!(
+        "apple sweep: {ok}/30, unreachable in {unreachable:?}, mean length shortest {:.1}, human-like {:.1}",
+        mean(&short),
+        mean(&human)
+    );
+    // The rest are scene placements the follower cannot reach (see the module docs).
+    assert!(ok >= 25, "{ok}");
+    assert!(mean(&human) > 2.0 * mean(&short));
+}
+
+/// The first kitchen (seed 0) holding every type of `kinds`, each with one
+/// object out in the open (not in a container: drawer and low-cabinet contents are
+/// often out of the follower's sight and reach, see the module docs).
+fn kitchen_with(kinds: &[ObjectType]) -> Sim {
+    (1..=30)
+        .map(|fp| Sim::new(fp, 0).unwrap())
+        .find(|s| kinds.iter().all(|k| in_open(s.world(), *k).is_some()))
+        .unwrap()
+}
+
+/// The first object of `kind` that is not in a container.
+fn in_open(w: &World, kind: ObjectType) -> Option<ObjectId> {
+    w.live()
+        .find(|o| o.kind == kind && plan::access_cost(w, o.id) == 0)
+        .map(|o| o.id)
+}
+
+#[test]
+fn slice_a_tomato_and_put_a_slice_on_a_plate() {
+    let mut sim = kitchen_with(&[ObjectType::Tomato, ObjectType::Plate, ObjectType::Knife]);
+    let w = sim.world();
+    let tomato = in_open(w, ObjectType::Tomato).unwrap();
+    let plate = in_open(w, ObjectType::Plate).unwrap();
+    let steps = plan_slice(w, tomato).unwrap();
+    assert_eq!(
+        steps.iter().filter(|s| matches!(s, Step::Slice(_))).count(),
+        1
+    );
+    let mut e = Expert::new(Mode::Shortest);
+    e.run(&mut sim, &steps).unwrap();
+    assert!(!sim.world().obj(tomato).alive);
+    let knife = sim
+        .world()
+        .live()
+        .find(|o| o.kind == ObjectType::Knife)
+        .unwrap()
+        .id;
+    let slice = sim.world().find(ObjectType::TomatoSliced).unwrap();
+    assert_eq!(sim.world().agent.held, None);
+    assert!(sim.world().obj(knife).parent.is_some());
+    let steps = plan_pick_and_place(sim.world(), slice, plate);
+    e.run(&mut sim, &steps).unwrap();
+    assert_eq!(sim.world().obj(slice).parent, Some(plate));
+    assert_eq!(sim.world().check_invariants(), Ok(()));
+}
+
+#[test]
+fn clean_a_dirty_mug_in_the_sink() {
+    let mut sim = kitchen_with(&[ObjectType::Mug, ObjectType::SinkBasin]);
+    let mug = in_open(sim.world(), ObjectType::Mug).unwrap();
+    sim.edit(|w| w.obj_mut(mug).state.dirty = true);
+    let steps = plan_clean(sim.world(), mug).unwrap();
+    let basin = match steps.iter().find(|s| matches!(s, Step::Place(_))) {
+        Some(Step::Place(b)) => *b,
+        _ => panic!("{steps:?}"),
+    };
+    assert_eq!(sim.world().obj(basin).kind, ObjectType::SinkBasin);
+    let r = Expert::new(Mode::Shortest).run(&mut sim, &steps).unwrap();
+    let m = sim.world().obj(mug);
+    assert!(!m.state.dirty);
+    assert_eq!(m.state.liquid, Some(crate::world::Liquid::Water));
+    assert_eq!(sim.world().agent.held, Some(mug));
+    assert!(r
+        .iter()
+        .any(|s| s.events.contains(&crate::rules::Event::Cleaned(mug))));
+}
+
+#[test]
+fn make_coffee_with_a_dirty_mug() {
+    let mut sim = kitchen_with(&[
+        ObjectType::Mug,
+        ObjectType::CoffeeMachine,
+        ObjectType::SinkBasin,
+    ]);
+    let mug = in_open(sim.world(), ObjectType::Mug).unwrap();
+    sim.edit(|w| w.obj_mut(mug).state.dirty = true);
+    let steps = plan_coffee(sim.world(), mug).unwrap();
+    assert!(
+        steps.iter().any(|s| matches!(s, Step::Pour(_))),
+        "{steps:?}"
+    );
+    Expert::new(Mode::Shortest).run(&mut sim, &steps).unwrap();
+    let m = sim.world().obj(mug);
+    assert_eq!(m.state.liquid, Some(crate::world::Liquid::Coffee));
+    assert!(!m.state.dirty);
+    assert_eq!(
+        sim.world().obj(m.parent.unwrap()).kind,
+        ObjectType::CoffeeMachine
+    );
+}
+
+#[test]
+fn toast_a_bread_slice() {
+    let mut sim = kitchen_with(&[ObjectType::Bread, ObjectType::Toaster, ObjectType::Knife]);
+    let bread = in_open(sim.world(), ObjectType::Bread).unwrap();
+    let mut e = Expert::new(Mode::Shortest);
+    let steps = plan_slice(sim.world(), bread).unwrap();
+    e.run(&mut sim, &steps).unwrap();
+    let slice = sim.world().find(ObjectType::BreadSliced).unwrap();
+    let steps = plan_toast(sim.world(), slice).unwrap();
+    e.run(&mut sim, &steps).unwrap();
+    assert!(sim.world().obj(slice).state.cooked);
+    assert_eq!(sim.world().agent.held, Some(slice));
+}
+
+#[test]
+fn cook_a_potato_in_the_microwave() {
+    let mut sim = kitchen_with(&[ObjectType::Potato, ObjectType::Microwave]);
+    let potato = in_open(sim.world(), ObjectType::Potato).unwrap();
+    let steps = plan_cook(sim.world(), potato).unwrap();
+    Expert::new(Mode::Shortest).run(&mut sim, &steps).unwrap();
+    assert!(sim.world().obj(potato).state.cooked);
+    assert_eq!(sim.world().agent.held, Some(potato));
+}
+
+#[test]
+fn same_inputs_give_the_same_actions() {
+    for mode in [Mode::Shortest, Mode::HumanLike { seed: 7 }] {
+        let run = || {
+            let mut sim = Sim::new(5, 3).unwrap();
+            let (apple, rec) = apple_goal(sim.world()).unwrap();
+            let steps = plan_pick_and_place(sim.world(), apple, rec);
+            let r = Expert::new(mode).run(&mut sim, &steps).unwrap();
+            (r, sim.world().to_bytes())
+        };
+        let (a, wa) = run();
+        let (b, wb) = run();
+        assert_eq!(a, b);
+        assert!(wa == wb);
+    }
+    let (s, h) = (
+        apple_run(5, Mode::Shortest),
+        apple_run(5, Mode::HumanLike { seed: 1 }),
+    );
+    assert_ne!(
+        s,
+        apple_run(5, Mode::HumanLike { seed: 2 }).map(|n| n + 1000)
+    );
+    assert!(h.unwrap() > s.unwrap());
+}
+
+#[test]
+fn a_hidden_target_fails_with_a_clear_error() {
+    let mut sim = kitchen_with(&[ObjectType::Fridge, ObjectType::Apple]);
+    let fridge = sim.world().find(ObjectType::Fridge).unwrap();
+    let apple = sim.world().find(ObjectType::Apple).unwrap();
+    let p = sim.world().obj(fridge).support_box().min;
+    sim.edit(|w| {
+        let a = w.obj_mut(apple);
+        a.parent = Some(fridge);
+        a.pos = crate::geom::Vec3::new(p.x + 0.1, p.y, p.z + 0.1);
+    });
+    let err = Expert::new(Mode::Shortest)
+        .run(&mut sim, &[Step::Pickup(apple)])
+        .unwrap_err();
+    assert_eq!((err.index, err.reason), (0, Reason::Hidden(fridge)));
+    assert!(err.results.is_empty());
+    let err = Expert::new(Mode::Shortest)
+        .run(&mut sim, &[Step::Close(fridge)])
+        .unwrap_err();
+    assert_eq!(
+        err.reason,
+        Reason::NotAfforded(crate::action::ActionKind::Close)
+    );
+}

@@ -1,0 +1,172 @@
+//! What the expert sees: the target's visible, reachable pixels at a pose, and
+//! the image point it clicks.
+//!
+//! Views are rendered at `sim::TARGET_RES` (the resolution at which `Sim`
+//! resolves points), so a pixel chosen here is the pixel `Sim::resolve` reads.
+//! A pixel is *usable* when it shows the target and its world hit point lies
+//! within [`REACH_MARGIN`] of the eye. A hypothetical pose is rendered from a
+//! copy of the world with the agent (and the held object) moved there; the real
+//! world is never edited.
+
+use super::nav::Pose;
+use crate::catalog::Surface;
+use crate::geom::Vec3;
+use crate::render::{render_region, Camera};
+use crate::sim::{Sim, TARGET_RES};
+use crate::world::{Agent, ObjectId, World, REACH};
+
+/// Hit points must be this close to the eye (metres): the reach less a margin.
+pub const REACH_MARGIN: f32 = REACH - 0.01;
+/// Candidate pitches, in degrees (positive looks down).
+pub const PITCHES: [i16; 4] = [-30, 0, 30, 60];
+
+/// A usable pixel: its column and row in the `TARGET_RES` frame and its hit point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pixel {
+    /// Column.
+    pub x: usize,
+    /// Row.
+    pub y: usize,
+    /// World point under it.
+    pub hit: Vec3,
+}
+
+impl Pixel {
+    /// The relative image point of the pixel's centre.
+    pub fn point(&self) -> [f32; 2] {
+        let r = TARGET_RES as f32;
+        [(self.x as f32 + 0.5) / r, (self.y as f32 + 0.5) / r]
+    }
+}
+
+/// The usable pixels of `target` seen by `agent` in `world`.
+pub fn usable_pixels(world: &World, agent: &Agent, target: ObjectId) -> Vec<Pixel> {
+    let cam = Camera::egocentric(agent, TARGET_RES, TARGET_RES);
+    let f = render_region(world, &cam, 0, 0, TARGET_RES, TARGET_RES);
+    let (fwd, _, _) = cam.basis();
+    let want = target.instance();
+    let mut out = Vec::new();
+    for (i, v) in f.instance.iter().enumerate() {
+        if *v != want {
+            continue;
+        }
+        let (x, y) = (i % TARGET_RES, i / TARGET_RES);
+        let r = TARGET_RES as f32;
+        let (o, dir) = cam.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
+        let t = f.depth[i] / dir.dot(fwd);
+        if t <= REACH_MARGIN {
+            out.push(Pixel {
+                x,
+                y,
+                hit: o + dir * t,
+            });
+        }
+    }
+    out
+}
+
+/// The world as it would be with the agent at `pose` and pitch `pitch`: the
+/// agent moved and the held object carried along (translated to the new carry point).
+pub fn world_at(sim: &Sim, pose: Pose, pitch: i16) -> World {
+    let mut w = sim.world().clone();
+    let mut a = pose.apply(&w.agent);
+    a.pitch = pitch;
+    if let (Some(h), Some(b)) = (a.held, sim.held_box(&a)) {
+        let to = Vec3::new(b.center().x, b.min.y, b.center().z);
+        let delta = to - w.obj(h).pos;
+        w.translate(h, delta);
+    }
+    w.agent = a;
+    w
+}
+
+/// Nearest point of `target`'s box to the eye of an agent at `pose` (metres), and
+/// whether some of the box lies within the horizontal field of view.
+pub fn prefilter(world: &World, pose: Pose, target: ObjectId) -> bool {
+    let b = world.obj(target).aabb();
+    let eye = Vec3::new(
+        pose.gx as f32 * crate::world::GRID,
+        crate::world::CAMERA_HEIGHT,
+        pose.gz as f32 * crate::world::GRID,
+    );
+    let near = Vec3::new(
+        eye.x.clamp(b.min.x, b.max.x),
+        eye.y.clamp(b.min.y, b.max.y),
+        eye.z.clamp(b.min.z, b.max.z),
+    );
+    if near.distance(eye) > REACH_MARGIN {
+        return false;
+    }
+    let (fx, fz) = crate::geom::heading_dir(pose.heading);
+    // Sample the footprint: a point in front within the 45-degree half-angle (plus slack).
+    const N: usize = 6;
+    for i in 0..=N {
+        for j in 0..=N {
+            let px = b.min.x + (b.max.x - b.min.x) * i as f32 / N as f32;
+            let pz = b.min.z + (b.max.z - b.min.z) * j as f32 / N as f32;
+            let (dx, dz) = (px - eye.x, pz - eye.z);
+            let len = (dx * dx + dz * dz).sqrt();
+            if len < 0.05 || (dx * fx as f32 + dz * fz as f32) / len > 0.65 {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Orders usable pixels by preference for clicking: for Place into an interior or
+/// basin, pixels whose hit point is inside the support box come first; within a
+/// group, nearest the group's centroid first. Returns at most `n` pixels, spread out.
+pub fn click_order(
+    world: &World,
+    target: ObjectId,
+    place: bool,
+    px: &[Pixel],
+    n: usize,
+) -> Vec<Pixel> {
+    let o = world.obj(target);
+    let interior = place && matches!(o.kind.info().surface, Surface::Inside | Surface::Basin);
+    let sb = o.support_box();
+    let grown = crate::geom::Aabb {
+        min: sb.min - Vec3::new(0.02, 0.02, 0.02),
+        max: sb.max + Vec3::new(0.02, 0.02, 0.02),
+    };
+    let inside: Vec<Pixel> = px
+        .iter()
+        .copied()
+        .filter(|p| grown.contains(p.hit))
+        .collect();
+    let group = if interior && !inside.is_empty() {
+        inside
+    } else {
+        px.to_vec()
+    };
+    if group.is_empty() {
+        return Vec::new();
+    }
+    let cx = group.iter().map(|p| p.x as f32).sum::<f32>() / group.len() as f32;
+    let cy = group.iter().map(|p| p.y as f32).sum::<f32>() / group.len() as f32;
+    let d2 = |p: &Pixel| (p.x as f32 - cx).powi(2) + (p.y as f32 - cy).powi(2);
+    let mut sorted = group.clone();
+    sorted.sort_by(|a, b| d2(a).total_cmp(&d2(b)).then((a.y, a.x).cmp(&(b.y, b.x))));
+    // Farthest-point spreading for the retries after the first choice.
+    let mut out = vec![sorted[0]];
+    while out.len() < n.min(sorted.len()) {
+        let far = sorted.iter().copied().max_by(|a, b| {
+            let da = out
+                .iter()
+                .map(|o| o.x.abs_diff(a.x).pow(2) + o.y.abs_diff(a.y).pow(2))
+                .min();
+            let db = out
+                .iter()
+                .map(|o| o.x.abs_diff(b.x).pow(2) + o.y.abs_diff(b.y).pow(2))
+                .min();
+            da.cmp(&db).then((b.y, b.x).cmp(&(a.y, a.x)))
+        });
+        match far {
+            Some(f) if !out.contains(&f) => out.push(f),
+            _ => break,
+        }
+    }
+    out
+}
