@@ -31,10 +31,35 @@ struct Choice {
     pitch: i16,
 }
 
-/// The cheapest pose and pitch showing `target`, avoiding `forbidden` motions and `bad` views.
+/// Whether picking `target` up from `pose` would collide: its box lifted to the
+/// carry point hits something other than itself and its containers (the test
+/// `interact::pickup` makes).
+fn lift_collides(sim: &Sim, pose: Pose, target: ObjectId) -> bool {
+    let w = sim.world();
+    let c = pose.apply(&w.agent).carry_point();
+    let s = w.obj(target).size;
+    let b = crate::geom::Aabb {
+        min: crate::geom::Vec3::new(c.x - s.x * 0.5, c.y, c.z - s.z * 0.5),
+        max: crate::geom::Vec3::new(c.x + s.x * 0.5, c.y + s.y, c.z + s.z * 0.5),
+    };
+    let mut ignore = vec![target];
+    let mut up = w.obj(target).parent;
+    while let Some(p) = up {
+        if ignore.len() > w.objects.len() {
+            break;
+        }
+        ignore.push(p);
+        up = w.obj(p).parent;
+    }
+    sim.physics().box_collides(w, &b, &ignore)
+}
+
+/// The cheapest pose and pitch showing `target`, avoiding `forbidden` motions and
+/// `bad` views (and, for a Pickup, poses from which lifting it would collide).
 fn choose(
     sim: &Sim,
     target: ObjectId,
+    lift: bool,
     forbidden: &BTreeSet<(Pose, ActionKind)>,
     bad: &BTreeSet<(Pose, i16)>,
 ) -> Option<Choice> {
@@ -52,7 +77,7 @@ fn choose(
         if renders >= MAX_RENDERS && best.is_some() || renders >= GIVE_UP_RENDERS {
             break;
         }
-        if !prefilter(world, *p, target) {
+        if !prefilter(world, *p, target) || lift && lift_collides(sim, *p, target) {
             continue;
         }
         // The pitch that centres the target breaks ties between equally cheap pitches.
@@ -92,11 +117,13 @@ fn choose(
 }
 
 impl Expert {
-    /// Goes to a pose that shows `target` within reach; returns its usable pixels there.
+    /// Goes to a pose that shows `target` within reach (and, with `lift`, from
+    /// which it can be picked up); returns its usable pixels there.
     pub(super) fn goto(
         &mut self,
         sim: &mut Sim,
         target: ObjectId,
+        lift: bool,
         bad: &mut BTreeSet<(Pose, i16)>,
         log: &mut Vec<crate::sim::StepResult>,
     ) -> Result<Vec<Pixel>, Reason> {
@@ -105,7 +132,7 @@ impl Expert {
             human::wander(self, sim, log)?;
         }
         for _ in 0..REPLANS {
-            let choice = choose(sim, target, &forbidden, bad).ok_or(Reason::Unreachable)?;
+            let choice = choose(sim, target, lift, &forbidden, bad).ok_or(Reason::Unreachable)?;
             let mut ok = true;
             for m in &choice.path {
                 if self.human() {

@@ -204,7 +204,8 @@ impl Expert {
         match step.action() {
             None => {
                 let goal = outermost_closed(sim, t).unwrap_or(t);
-                self.goto(sim, goal, &mut BTreeSet::new(), log).map(|_| ())
+                self.goto(sim, goal, false, &mut BTreeSet::new(), log)
+                    .map(|_| ())
             }
             Some(kind) => self.interact(sim, kind, t, log),
         }
@@ -227,7 +228,8 @@ impl Expert {
         let mut bad: BTreeSet<(Pose, i16)> = BTreeSet::new();
         let mut last = None;
         for _ in 0..ATTEMPTS {
-            let pixels = self.goto(sim, t, &mut bad, log)?;
+            let lift = kind == ActionKind::Pickup;
+            let pixels = self.goto(sim, t, lift, &mut bad, log)?;
             let a = sim.world().agent;
             if self.human() {
                 human::wrong_click(self, sim, kind, &pixels, log)?;
