@@ -22,6 +22,8 @@ mod human;
 pub mod nav;
 pub mod plan;
 #[cfg(test)]
+mod reach_tests;
+#[cfg(test)]
 mod tests;
 pub mod view;
 
