@@ -25,10 +25,22 @@ const REPLANS: usize = 24;
 pub const MIN_PIXELS: usize = 3;
 
 /// A chosen destination: the motions to it, the pose and the pitch.
-struct Choice {
-    path: Vec<ActionKind>,
-    pose: Pose,
-    pitch: i16,
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Choice {
+    /// The motions from the agent's pose to `pose` (turns, moves and strafes).
+    pub path: Vec<ActionKind>,
+    /// The destination pose.
+    pub pose: Pose,
+    /// The camera pitch to take there (reached with Look Up / Look Down).
+    pub pitch: i16,
+}
+
+/// The nearest view of `target` (counted in actions, looks included) from the
+/// agent's current pose: where the target shows usable pixels within reach, and,
+/// with `lift`, from where it can be picked up without collision. `None` if no
+/// reachable pose shows it. This is the pose a commander's SelectOid points at.
+pub fn nearest_view(sim: &Sim, target: ObjectId, lift: bool) -> Option<Choice> {
+    choose(sim, target, lift, &BTreeSet::new(), &BTreeSet::new())
 }
 
 /// Whether picking `target` up from `pose` would collide: its box lifted to the

@@ -18,6 +18,7 @@
 //! steps using the full state.
 
 mod goto;
+pub use goto::{nearest_view, Choice};
 mod human;
 pub mod nav;
 pub mod plan;
@@ -40,7 +41,9 @@ use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeSet;
 
 /// One symbolic step of a plan.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum Step {
     /// Go to a pose from which the object is in view and in reach (a hidden
     /// object: its outermost closed container).
@@ -95,7 +98,7 @@ impl Step {
 }
 
 /// How the expert moves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Mode {
     /// Shortest paths and no wasted actions.
     Shortest,

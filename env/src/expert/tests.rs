@@ -279,3 +279,23 @@ fn put_an_apple_into_the_closed_fridge_and_close_it() {
     assert_eq!(interactions.len(), 4);
     assert!(interactions.iter().all(|s| s.success));
 }
+
+#[test]
+fn nearest_view_is_where_goto_goes() {
+    let mut sim = kitchen_with(&[ObjectType::Apple]);
+    let apple = in_open(sim.world(), ObjectType::Apple).unwrap();
+    let v = nearest_view(&sim, apple, false).unwrap();
+    let start_pitch = sim.world().agent.pitch;
+    let r = Expert::new(Mode::Shortest)
+        .run(&mut sim, &[Step::Goto(apple)])
+        .unwrap();
+    let a = sim.world().agent;
+    assert_eq!((nav::Pose::of(&a), a.pitch), (v.pose, v.pitch));
+    let looks = (v.pitch - start_pitch).unsigned_abs() as usize / 30;
+    assert_eq!(r.len(), v.path.len() + looks);
+    let json = serde_json::to_string(&Step::Goto(apple)).unwrap();
+    assert_eq!(
+        serde_json::from_str::<Step>(&json).unwrap(),
+        Step::Goto(apple)
+    );
+}

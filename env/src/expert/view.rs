@@ -80,8 +80,9 @@ pub fn world_at(sim: &Sim, pose: Pose, pitch: i16) -> World {
     w
 }
 
-/// Nearest point of `target`'s box to the eye of an agent at `pose` (metres), and
-/// whether some of the box lies within the horizontal field of view.
+/// A necessary condition for `target` to be usable from `pose`: the nearest point
+/// of its box is within reach of the eye, and part of its footprint lies within
+/// the horizontal field of view (sampled on a 7 x 7 grid, with some slack).
 pub fn prefilter(world: &World, pose: Pose, target: ObjectId) -> bool {
     let b = world.obj(target).aabb();
     let eye = Vec3::new(
