@@ -21,6 +21,8 @@ const MAX_RENDERS: usize = 300;
 const GIVE_UP_RENDERS: usize = 3000;
 /// Replans per goto (each after a failed move or a pose that turned out blind).
 const REPLANS: usize = 24;
+/// Detours per goto at most (human-like mode).
+const MAX_DETOURS: usize = 2;
 /// Fewest usable pixels a chosen pose must show.
 pub const MIN_PIXELS: usize = 3;
 
@@ -143,12 +145,17 @@ impl Expert {
         if self.human() {
             human::wander(self, sim, log)?;
         }
-        for _ in 0..REPLANS {
+        // Detours (human-like mode) replan too, but do not count as failed plans.
+        let (mut replans, mut detours) = (0, 0);
+        while replans < REPLANS {
+            replans += 1;
             let choice = choose(sim, target, lift, &forbidden, bad).ok_or(Reason::Unreachable)?;
             let mut ok = true;
             for m in &choice.path {
-                if self.human() {
-                    human::fidget(self, sim, *m, log)?;
+                let may_detour = detours < MAX_DETOURS;
+                if self.human() && human::fidget(self, sim, *m, may_detour, log)? {
+                    (ok, detours, replans) = (false, detours + 1, replans - 1);
+                    break;
                 }
                 let from = Pose::of(&sim.world().agent);
                 let r = step(sim, Action::motion(*m), log)?;

@@ -1,8 +1,9 @@
 //! Human-like perturbations, all drawn from the expert's seeded generator:
 //! - [`wander`]: before navigating, a few random allowed motions (looking around,
 //!   heading off the wrong way) that the shortest path then has to undo;
-//! - [`fidget`]: on the way, an occasional turn there and back, or a bump into
-//!   a blocked cell (a failed move);
+//! - [`fidget`]: on the way, an occasional detour (a random walk off the path,
+//!   then a new path), a turn there and back, or a bump into a blocked cell (a
+//!   failed move);
 //! - [`pause`]: on arrival, a glance up and back down (or down and back up);
 //! - [`wrong_click`]: before an interaction, an occasional click beside the
 //!   target that `Sim::resolve` says hits nothing interactable (a failed action).
@@ -25,20 +26,27 @@ pub const FAILURE_CAP: u32 = 10;
 const P_WANDER: f64 = 0.9;
 /// Wander length range.
 const WANDER_LEN: std::ops::RangeInclusive<usize> = 3..=12;
+/// Probability of a detour (a short random walk, then a new path) before a path motion.
+const P_DETOUR: f64 = 0.04;
 /// Probability of a turn there and back before a path motion.
 const P_FIDGET: f64 = 0.12;
 /// Probability of bumping into a blocked cell ahead before a path motion.
 const P_BUMP: f64 = 0.04;
 /// Probability of a glance on arrival.
-const P_PAUSE: f64 = 0.5;
+const P_PAUSE: f64 = 0.6;
 /// Probability of a wrong click before an interaction.
 const P_WRONG: f64 = 0.2;
 
-/// A few random allowed motions.
+/// Maybe a few random allowed motions (before a navigation).
 pub fn wander(e: &mut Expert, sim: &mut Sim, log: &mut Vec<StepResult>) -> Result<(), Reason> {
     if !e.rng.random_bool(P_WANDER) {
         return Ok(());
     }
+    walk(e, sim, log)
+}
+
+/// A few random allowed motions, roughly in one direction.
+fn walk(e: &mut Expert, sim: &mut Sim, log: &mut Vec<StepResult>) -> Result<(), Reason> {
     let n = e.rng.random_range(WANDER_LEN);
     // Keep walking roughly one way: prefer repeating the last motion.
     let mut last: Option<ActionKind> = None;
@@ -62,13 +70,20 @@ pub fn wander(e: &mut Expert, sim: &mut Sim, log: &mut Vec<StepResult>) -> Resul
     Ok(())
 }
 
-/// Maybe a turn there and back, or a bump into a blocked cell, before motion `next`.
+/// Maybe a turn there and back, or a bump into a blocked cell, before motion
+/// `next`; or, if `may_detour`, a detour off the path, after which the caller
+/// must replan (returns `true`).
 pub fn fidget(
     e: &mut Expert,
     sim: &mut Sim,
     next: ActionKind,
+    may_detour: bool,
     log: &mut Vec<StepResult>,
-) -> Result<(), Reason> {
+) -> Result<bool, Reason> {
+    if e.rng.random_bool(P_DETOUR) && may_detour {
+        walk(e, sim, log)?;
+        return Ok(true);
+    }
     let from = Pose::of(&sim.world().agent);
     if e.rng.random_bool(P_FIDGET) {
         let (there, back) = if e.rng.random_bool(0.5) {
@@ -87,7 +102,7 @@ pub fn fidget(
             step(sim, Action::motion(ActionKind::Forward), log)?;
         }
     }
-    Ok(())
+    Ok(false)
 }
 
 /// Maybe a glance up and back (down and back at the upper limit).

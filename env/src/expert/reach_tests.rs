@@ -159,18 +159,27 @@ fn room_goal(w: &World, seed: u64) -> Option<(ObjectId, ObjectId)> {
 #[test]
 fn pick_and_place_in_every_room_type() {
     let (mut ok, mut unreachable, mut full, mut n) = (0, 0, 0, 0);
+    let (mut short, mut human) = (0, 0);
     for fp in crate::scene::floorplan_ids() {
         for seed in 0..=2u64 {
-            let mut sim = Sim::new(fp, seed).unwrap();
-            let Some((obj, rec)) = room_goal(sim.world(), seed) else {
+            let base = Sim::new(fp, seed).unwrap();
+            let Some((obj, rec)) = room_goal(base.world(), seed) else {
                 continue;
             };
             n += 1;
-            let steps = plan_pick_and_place(sim.world(), obj, rec);
+            let steps = plan_pick_and_place(base.world(), obj, rec);
+            let mut sim = base.clone();
             match Expert::new(Mode::HumanLike { seed }).run(&mut sim, &steps) {
-                Ok(_) => {
+                Ok(r) => {
                     assert_eq!(sim.world().obj(obj).parent, Some(rec));
                     ok += 1;
+                    human += r.len();
+                    let mut s = base.clone();
+                    short += Expert::new(Mode::Shortest)
+                        .run(&mut s, &steps)
+                        .unwrap()
+                        .len();
+                    assert_eq!(s.world().obj(obj).parent, Some(rec));
                 }
                 Err(e) if e.reason == Reason::Unreachable => unreachable += 1,
                 Err(e) if e.reason == Reason::Failed(Failure::ReceptacleFull) => full += 1,
@@ -178,6 +187,11 @@ fn pick_and_place_in_every_room_type() {
             }
         }
     }
-    eprintln!("rooms: {ok}/{n} done, {unreachable} unreachable objects, {full} full receptacles");
+    let (ms, mh) = (short as f64 / ok as f64, human as f64 / ok as f64);
+    eprintln!(
+        "rooms: {ok}/{n} done, {unreachable} unreachable objects, {full} full receptacles; \
+         mean length shortest {ms:.1}, human-like {mh:.1}"
+    );
     assert!(ok * 10 >= n * 8, "{ok}/{n}");
+    assert!(mh > 2.0 * ms);
 }
