@@ -6,13 +6,15 @@
 //! [`nav`]) to the nearest pose, counted in actions including the Look Up / Look
 //! Down needed, from which the target shows usable pixels (on it and within
 //! reach, see [`view`]), then clicks the usable pixel nearest their centroid
-//! and checks `success && target == Some(id)`. Moves that fail are forbidden and
-//! the path is replanned; interactions that fail for geometric reasons are
+//! and checks `success && target == Some(id)`. For a Pickup, poses from which
+//! lifting the object would collide are skipped. Moves that fail are forbidden
+//! and the path is replanned; interactions that fail for geometric reasons are
 //! retried at other pixels or other poses a bounded number of times.
+//! [`nearest_view`] exposes the pose choice (what a commander's SelectOid needs).
 //!
 //! [`Mode::HumanLike`] adds seeded detours, pauses and harmless failed actions
-//! ([`human`]) so trajectories are as long as people's; [`Mode::Shortest`] adds
-//! nothing. Invariant: the same world, steps and mode give the same actions.
+//! (module `human`) so trajectories are as long as people's (about 2.4 times
+//! the shortest on the test sets); [`Mode::Shortest`] adds nothing. Invariant: the same world, steps and mode give the same actions.
 //!
 //! [`plan`] turns symbolic goals (pick and place, slice, clean, cook, ...) into
 //! steps using the full state.
