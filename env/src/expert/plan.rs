@@ -1,6 +1,6 @@
 //! Symbolic goals to [`Step`]s, using the full state.
 //!
-//! A small [`Planner`] tracks what the steps change (the hand, which containers
+//! A small `Planner` tracks what the steps change (the hand, which containers
 //! were opened, which switches were flipped), so composed plans never open an
 //! open container, toggle a switch into the state it is in, or pick up with a
 //! full hand (a held object other than the one needed is first put on the
