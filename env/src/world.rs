@@ -100,29 +100,83 @@ impl Object {
     pub fn is_fixed(&self) -> bool {
         self.kind.info().fixed
     }
-    /// The box that holds contents: the interior of a container or basin, or a
-    /// thin slab above the top face.
+    /// Unit (x, z) direction its front faces: yaw 0 -z, 1 -x, 2 +z, 3 +x.
+    pub fn front(&self) -> (f32, f32) {
+        match self.yaw % 4 {
+            0 => (0.0, -1.0),
+            1 => (-1.0, 0.0),
+            2 => (0.0, 1.0),
+            _ => (1.0, 0.0),
+        }
+    }
+
+    /// Extent along the front axis.
+    pub fn depth(&self) -> f32 {
+        if self.yaw.is_multiple_of(2) {
+            self.size.z
+        } else {
+            self.size.x
+        }
+    }
+
+    /// How far the tray of an open drawer slides out of its carcass (0.8 of its
+    /// depth, along its front); zero for closed drawers and everything else. The
+    /// drawer's contents ride on the tray: `rules::open` moves them by this offset.
+    pub fn drawer_offset(&self) -> Vec3 {
+        if self.kind.info().shape != crate::catalog::Shape::Drawer || !self.state.open {
+            return Vec3::ZERO;
+        }
+        let (fx, fz) = self.front();
+        let s = 0.8 * self.depth();
+        Vec3::new(fx * s, 0.0, fz * s)
+    }
+
+    /// The box that holds contents: the interior of a container or basin (the
+    /// pulled-out tray of an open drawer), or a thin slab above the top face.
+    ///
+    /// Interiors are the front part of the container that a person reaches into
+    /// from where they stand: at most 0.45 m deep from the front face, and a fridge
+    /// holds things on a shelf at a third of its height rather than on its floor.
     pub fn support_box(&self) -> Aabb {
         let b = self.aabb();
         match self.kind.info().surface {
             Surface::Inside | Surface::Basin => {
                 let wall = 0.03f32.min(self.size.x * 0.1).min(self.size.z * 0.1);
-                let floor: f32 = if self.kind.info().surface == Surface::Inside {
-                    0.04
-                } else {
-                    0.02
+                let floor: f32 = match (self.kind.info().surface, self.kind) {
+                    (Surface::Inside, ObjectType::Fridge) => self.size.y * 0.33,
+                    // Tall containers standing on the floor (base cabinets) hold things
+                    // on a shelf 0.3 m up, where a standing person reaches.
+                    (Surface::Inside, _) if b.min.y < 0.1 && self.size.y > 0.6 => 0.3 - b.min.y,
+                    (Surface::Inside, _) => 0.04f32.min(self.size.y * 0.2),
+                    // Deep basins (tubs, hampers, bins): contents lie at most 0.3 m below
+                    // the rim, on what is already in there.
+                    _ => 0.02f32
+                        .max(self.size.y - 0.3)
+                        .min(b.max.y - 0.05 - b.min.y)
+                        .max(0.0),
                 };
-                Aabb {
-                    min: Vec3::new(
-                        b.min.x + wall,
-                        b.min.y + floor.min(self.size.y * 0.2),
-                        b.min.z + wall,
-                    ),
+                let mut inner = Aabb {
+                    min: Vec3::new(b.min.x + wall, b.min.y + floor, b.min.z + wall),
                     max: Vec3::new(
                         b.max.x - wall,
                         b.max.y - wall.min(self.size.y * 0.1),
                         b.max.z - wall,
                     ),
+                };
+                if self.kind.info().surface == Surface::Inside {
+                    // Keep the part within reach of the front face.
+                    let reach = 0.45;
+                    match self.yaw % 4 {
+                        0 => inner.max.z = inner.max.z.min(b.min.z + reach),
+                        1 => inner.max.x = inner.max.x.min(b.min.x + reach),
+                        2 => inner.min.z = inner.min.z.max(b.max.z - reach),
+                        _ => inner.min.x = inner.min.x.max(b.max.x - reach),
+                    }
+                }
+                let d = self.drawer_offset();
+                Aabb {
+                    min: inner.min + d,
+                    max: inner.max + d,
                 }
             }
             _ if self.kind.info().shape == crate::catalog::Shape::Seat => {

@@ -11,8 +11,10 @@
 //!   on cannot be opened, [`Failure::CannotOpenWhileRunning`];
 //! - Close: it is open, else [`Failure::AlreadyClosed`].
 //!
-//! **Effects.** `open` flips and [`Event::Opened`] reports it. A running
-//! microwave may be closed, and closing does not switch anything off.
+//! **Effects.** `open` flips and [`Event::Opened`] reports it. A drawer's tray
+//! slides out by `Object::drawer_offset` (back in on Close) and its contents move
+//! with it. A running microwave may be closed, and closing does not switch
+//! anything off.
 
 use super::Event;
 use crate::action::Failure;
@@ -44,6 +46,19 @@ pub fn set_open(
 ) -> Result<(), Failure> {
     check(world, target, open)?;
     world.obj_mut(target).state.open = open;
+    // A drawer's contents ride on its tray as it slides out or back in.
+    let slide = {
+        let mut o = world.obj(target).clone();
+        o.state.open = true;
+        o.drawer_offset()
+    };
+    if slide != crate::geom::Vec3::ZERO {
+        let delta = if open { slide } else { -slide };
+        let children: Vec<ObjectId> = world.children(target).map(|c| c.id).collect();
+        for c in children {
+            world.translate(c, delta);
+        }
+    }
     events.push(Event::Opened(target, open));
     Ok(())
 }

@@ -70,13 +70,33 @@ pub fn slice(
     src_obj.alive = false;
     src_obj.parent = None;
     let mut ids = Vec::with_capacity(n as usize);
+    // Slices lie in a row inside the source's extent along its long axis, and never
+    // stick out of the receptacle they rest on (an EggCracked is wider than the egg).
+    let thick = if along_z { size.z } else { size.x };
+    let span = (len - thick).max(0.0);
+    let area = src.parent.map(|p| world.obj(p).support_box());
     for i in 0..n {
-        let off = -0.5 * len + (i as f32 + 0.5) * len / n as f32;
-        let pos = if along_z {
+        let off = if n == 1 {
+            0.0
+        } else {
+            -0.5 * span + i as f32 * span / (n - 1) as f32
+        };
+        let mut pos = if along_z {
             Vec3::new(src.pos.x, src.pos.y, src.pos.z + off)
         } else {
             Vec3::new(src.pos.x + off, src.pos.y, src.pos.z)
         };
+        if let Some(a) = area {
+            let clamp = |v: f32, lo: f32, hi: f32, half: f32| {
+                if hi - lo >= 2.0 * half {
+                    v.clamp(lo + half, hi - half)
+                } else {
+                    v
+                }
+            };
+            pos.x = clamp(pos.x, a.min.x, a.max.x, size.x * 0.5);
+            pos.z = clamp(pos.z, a.min.z, a.max.z, size.z * 0.5);
+        }
         let id = world.add(product, pos, src.yaw, size, src.parent);
         if carry_cooking {
             let s = &mut world.obj_mut(id).state;
@@ -124,7 +144,8 @@ mod tests {
             assert_eq!(s.size, Vec3::new(0.11, 0.11, 0.03));
             assert_eq!(s.pos.y, 0.9);
             assert_eq!(s.pos.x, 2.0);
-            let want = 2.2 - 0.14 + (i as f32 + 0.5) * 0.28 / 6.0;
+            // Six 3 cm slices spread over the loaf's 28 cm: centres 5 cm apart.
+            let want = 2.2 - 0.125 + i as f32 * 0.05;
             assert!((s.pos.z - want).abs() < 1e-5, "{} vs {want}", s.pos.z);
         }
         assert_eq!(w.check_invariants(), Ok(()));

@@ -508,6 +508,7 @@ fn place(
                 max: Vec3::new(cx + sx / 2.0, pos.y + sy, cz + sz / 2.0),
             };
             if blocked(w, plan, rec, &bx)
+                || !within_reach(&plan.free, &bx)
                 || placed
                     .iter()
                     .any(|(o, p)| *o != rec && p.overlaps(&bx, -0.01))
@@ -520,6 +521,23 @@ fn place(
         }
     }
     None
+}
+
+/// Whether some free agent cell has its camera within reach of the box: the nearest
+/// point of the box at most 1.35 m from the eye (reach is 1.5 m to the hit point; the
+/// margin leaves room for where the object's visible pixels are). Occlusion is not
+/// checked here.
+fn within_reach(free: &[(i32, i32)], bx: &Aabb) -> bool {
+    use crate::world::{CAMERA_HEIGHT, GRID};
+    let dy = (CAMERA_HEIGHT - bx.max.y)
+        .max(bx.min.y - CAMERA_HEIGHT)
+        .max(0.0);
+    free.iter().any(|&(gx, gz)| {
+        let (x, z) = (gx as f32 * GRID, gz as f32 * GRID);
+        let dx = (bx.min.x - x).max(x - bx.max.x).max(0.0);
+        let dz = (bx.min.z - z).max(z - bx.max.z).max(0.0);
+        dx * dx + dy * dy + dz * dz <= 1.35 * 1.35
+    })
 }
 
 /// Whether `bx` (for an object in `rec`) overlaps furniture other than `rec` and its host.

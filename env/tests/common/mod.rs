@@ -64,11 +64,19 @@ impl RandomActions {
             .filter_map(ActionKind::from_id)
             .filter(|k| sim.affords(*k, id))
             .collect();
-        let kind = if afforded.is_empty() {
-            a.kind
-        } else {
-            afforded[self.0.random_range(0..afforded.len())]
-        };
+        let holds_knife = sim
+            .world()
+            .agent
+            .held
+            .is_some_and(|h| sim.world().obj(h).kind.is_knife());
+        let kind =
+            if holds_knife && afforded.contains(&ActionKind::Slice) && self.0.random_bool(0.5) {
+                ActionKind::Slice
+            } else if afforded.is_empty() {
+                a.kind
+            } else {
+                afforded[self.0.random_range(0..afforded.len())]
+            };
         let (x, y) = ((p % res) as f32 + 0.5, (p / res) as f32 + 0.5);
         Action::at(kind, x / res as f32, y / res as f32)
     }
