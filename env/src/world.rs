@@ -32,7 +32,7 @@ impl ObjectId {
 }
 
 /// A liquid held by a fillable object.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Liquid {
     /// Tap water.
     Water,

@@ -192,15 +192,20 @@ impl Recorder {
     /// Takes an action in `sim` and records it with its outcome.
     pub fn step(&mut self, sim: &mut Sim, action: Action) -> StepResult {
         let r = sim.step(action);
+        self.push(&r);
+        r
+    }
+    /// Records a step that was already taken on the game's simulator (by an expert
+    /// or an agent that calls `Sim::step` itself).
+    pub fn push(&mut self, r: &StepResult) {
         self.game.actions.push(ActionEntry {
-            action: action.kind.id(),
-            x: action.point[0],
-            y: action.point[1],
+            action: r.action.kind.id(),
+            x: r.action.point[0],
+            y: r.action.point[1],
             success: r.success,
             failure: r.failure,
             target: r.target,
         });
-        r
     }
     /// Records an utterance said now.
     pub fn say(&mut self, speaker: Speaker, text: impl Into<String>) {

@@ -2,4 +2,5 @@
 //! (`game`). EDH/TfD/TATC instances, the commander calls and dataset generation
 //! build on these records.
 
+pub mod edh;
 pub mod game;
