@@ -1,5 +1,6 @@
 //! The TEACh benchmark on top of the simulator: game records and their replay
-//! (`game`). EDH/TfD/TATC instances, the commander calls and dataset generation
-//! build on these records.
+//! (`game`) and the TATC commander's oracle calls (`oracle`). EDH/TfD/TATC
+//! instances and dataset generation build on these.
 
 pub mod game;
+pub mod oracle;

@@ -7,7 +7,7 @@
 //! `Count::All` component are counted even if another slot took them, since
 //! "all" means every one of them).
 
-use super::{Class, Component, Count, Prep, Relation, Target, TaskDef, TaskError};
+use super::{Class, Component, Count, Prep, Prop, Relation, Target, TaskDef, TaskError};
 use crate::world::{Object, ObjectId, World};
 
 /// A (satisfied, total) pair.
@@ -79,11 +79,103 @@ fn is_anchor(def: &TaskDef, name: &str) -> bool {
 /// (satisfied, total) goal conditions of `def` in `world`.
 pub fn goal_conditions(def: &TaskDef, world: &World) -> (u32, u32) {
     let mut used = vec![false; world.objects.len()];
-    let s = eval_def(def, world, &mut used, None);
+    let s = eval_def(def, world, &mut used, None, &mut None);
     (s.sat.min(s.total), s.total)
 }
 
-fn eval_def(def: &TaskDef, world: &World, used: &mut [bool], serve: Option<&Class>) -> Score {
+/// One slot of a component as the evaluator filled it: the chosen object (or
+/// none when no candidate was left) and which of its conditions are unmet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slot {
+    /// Sub-task path from the top task down: (index in `subtasks`, copy index)
+    /// per level; empty for the task's own components.
+    pub path: Vec<(usize, u32)>,
+    /// The component's name.
+    pub component: String,
+    /// The component's class.
+    pub class: Class,
+    /// The chosen object, if any candidate was left.
+    pub object: Option<ObjectId>,
+    /// The component's required properties, each with whether the object has it
+    /// (false for every one when `object` is `None`).
+    pub props: Vec<(Prop, bool)>,
+    /// The component's relations (a sub-task's serving relation included), each
+    /// with whether the object satisfies it.
+    pub relations: Vec<(Relation, bool)>,
+}
+
+/// The slots of `def` in `world`, in evaluation order, chosen by exactly the
+/// assignment [`goal_conditions`] counts (a `Count::N(n)` component always has
+/// `n` slots, a `Count::All` component one per live object of its class).
+pub fn slots(def: &TaskDef, world: &World) -> Vec<Slot> {
+    let mut used = vec![false; world.objects.len()];
+    let mut rec = Some(Recorder {
+        path: Vec::new(),
+        out: Vec::new(),
+    });
+    eval_def(def, world, &mut used, None, &mut rec);
+    rec.map(|r| r.out).unwrap_or_default()
+}
+
+/// Collects [`Slot`]s while evaluating.
+struct Recorder {
+    path: Vec<(usize, u32)>,
+    out: Vec<Slot>,
+}
+
+impl Recorder {
+    /// Records the slots of `c`: `ids` then empty slots up to `n`.
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &mut self,
+        c: &Component,
+        n: usize,
+        ids: &[ObjectId],
+        rels: &[Relation],
+        def: &TaskDef,
+        world: &World,
+        anchor: Option<(&str, ObjectId)>,
+    ) {
+        let own = relations_of(rels, &c.name);
+        for k in 0..n.max(ids.len()) {
+            let o = ids.get(k).map(|id| world.obj(*id));
+            self.out.push(Slot {
+                path: self.path.clone(),
+                component: c.name.clone(),
+                class: c.class.clone(),
+                object: o.map(|o| o.id),
+                props: c
+                    .props
+                    .iter()
+                    .map(|p| (*p, o.is_some_and(|o| p.holds(o))))
+                    .collect(),
+                relations: own
+                    .iter()
+                    .map(|r| {
+                        let met = o.is_some_and(|o| rel_holds(o, r, def, world, anchor));
+                        ((*r).clone(), met)
+                    })
+                    .collect(),
+            });
+        }
+    }
+}
+
+fn slot_count(c: &Component, picked: usize) -> usize {
+    match c.count {
+        Count::A => 1,
+        Count::N(n) => n as usize,
+        Count::All => picked,
+    }
+}
+
+fn eval_def(
+    def: &TaskDef,
+    world: &World,
+    used: &mut [bool],
+    serve: Option<&Class>,
+    rec: &mut Option<Recorder>,
+) -> Score {
     let mut rels: Vec<Relation> = def.relations.clone();
     if let (Some(root), Some(class)) = (&def.root, serve) {
         rels.push(Relation {
@@ -101,21 +193,39 @@ fn eval_def(def: &TaskDef, world: &World, used: &mut [bool], serve: Option<&Clas
             continue; // filled together with its instance
         }
         if is_anchor(def, &c.name) {
-            score.add(eval_anchor(def, c, &rels, world, used));
+            score.add(eval_anchor(def, c, &rels, world, used, rec));
         } else {
             let (s, picked) = fill(c, &rels, def, world, used, None);
+            if let Some(r) = rec.as_mut() {
+                r.record(
+                    c,
+                    slot_count(c, picked.len()),
+                    &picked,
+                    &rels,
+                    def,
+                    world,
+                    None,
+                );
+            }
             mark(used, &picked);
             score.add(s);
         }
     }
-    for sub in &def.subtasks {
-        for _ in 0..sub.copies {
+    for (i, sub) in def.subtasks.iter().enumerate() {
+        for copy in 0..sub.copies {
+            if let Some(r) = rec.as_mut() {
+                r.path.push((i, copy));
+            }
             score.add(eval_def(
                 &sub.def,
                 world,
                 used,
                 sub.serve.as_ref().map(|(_, c)| c),
+                rec,
             ));
+            if let Some(r) = rec.as_mut() {
+                r.path.pop();
+            }
         }
     }
     score
@@ -134,6 +244,7 @@ fn eval_anchor(
     rels: &[Relation],
     world: &World,
     used: &mut [bool],
+    rec: &mut Option<Recorder>,
 ) -> Score {
     let tails: Vec<&Component> = def
         .components
@@ -145,12 +256,14 @@ fn eval_anchor(
         .collect();
     let own_rels = relations_of(rels, &c.name);
     let k = 1 + c.props.len() as u32 + own_rels.len() as u32;
-    // (score, anchor, objects picked) of the best candidate so far.
-    let mut best: Option<(Score, Option<ObjectId>, Vec<ObjectId>)> = None;
+    // (score, anchor, objects picked, tail picks) of the best candidate so far.
+    type Best = (Score, Option<ObjectId>, Vec<ObjectId>, Vec<Vec<ObjectId>>);
+    let mut best: Option<Best> = None;
     let mut try_anchor = |h: Option<&Object>, used: &[bool]| {
         let mut tmp = used.to_vec();
         let mut s = Score { sat: 0, total: k };
         let mut picked = Vec::new();
+        let mut groups = Vec::new();
         if let Some(h) = h {
             s.sat = obj_score(h, c, &own_rels, def, world, None);
             tmp[h.id.index()] = true;
@@ -166,11 +279,12 @@ fn eval_anchor(
                 h.map(|h| (c.name.as_str(), h.id)),
             );
             mark(&mut tmp, &tp);
-            picked.extend(tp);
+            picked.extend(tp.iter().copied());
+            groups.push(tp);
             s.add(ts);
         }
         if best.as_ref().is_none_or(|b| s.sat > b.0.sat) {
-            best = Some((s, h.map(|h| h.id), picked));
+            best = Some((s, h.map(|h| h.id), picked, groups));
         }
     };
     let cands: Vec<&Object> = candidates(c, world, used).collect();
@@ -181,7 +295,15 @@ fn eval_anchor(
         try_anchor(Some(h), used);
     }
     match best {
-        Some((s, _, picked)) => {
+        Some((s, h, picked, groups)) => {
+            if let Some(r) = rec.as_mut() {
+                let hid: Vec<ObjectId> = h.into_iter().collect();
+                r.record(c, 1, &hid, rels, def, world, None);
+                let anchor = h.map(|h| (c.name.as_str(), h));
+                for (t, g) in tails.iter().zip(&groups) {
+                    r.record(t, slot_count(t, g.len()), g, rels, def, world, anchor);
+                }
+            }
             mark(used, &picked);
             s
         }
@@ -246,20 +368,29 @@ fn obj_score(
     let props = c.props.iter().filter(|p| p.holds(o)).count() as u32;
     let on = rels
         .iter()
-        .filter(|r| {
-            let Some(p) = o.parent.map(|p| world.obj(p)).filter(|p| p.alive) else {
-                return false;
-            };
-            match &r.y {
-                Target::Instance(y) => anchor.is_some_and(|(n, h)| n == y && h == p.id),
-                Target::Class(cl) => cl.matches(p.kind),
-                Target::Any(y) => def
-                    .components
-                    .iter()
-                    .find(|t| t.name == *y)
-                    .is_some_and(|t| t.class.matches(p.kind) && t.props.iter().all(|q| q.holds(p))),
-            }
-        })
+        .filter(|r| rel_holds(o, r, def, world, anchor))
         .count() as u32;
     1 + props + on
+}
+
+/// Whether `o` rests directly on or in the target of `r`.
+fn rel_holds(
+    o: &Object,
+    r: &Relation,
+    def: &TaskDef,
+    world: &World,
+    anchor: Option<(&str, ObjectId)>,
+) -> bool {
+    let Some(p) = o.parent.map(|p| world.obj(p)).filter(|p| p.alive) else {
+        return false;
+    };
+    match &r.y {
+        Target::Instance(y) => anchor.is_some_and(|(n, h)| n == y && h == p.id),
+        Target::Class(cl) => cl.matches(p.kind),
+        Target::Any(y) => def
+            .components
+            .iter()
+            .find(|t| t.name == *y)
+            .is_some_and(|t| t.class.matches(p.kind) && t.props.iter().all(|q| q.holds(p))),
+    }
 }

@@ -1,0 +1,316 @@
+use super::*;
+use crate::catalog::{Affordances, ObjectType as T};
+use crate::geom::Vec3;
+use crate::render::{render, Camera};
+use crate::sim::{Sim, TARGET_RES};
+use crate::task::Task;
+use crate::world::{Liquid, ObjectId};
+
+/// The first generated kitchen (seed 0..) holding every type in `need`.
+fn kitchen_with(need: &[T]) -> Sim {
+    (0..40)
+        .map(|s| Sim::new(1 + (s % 30) as u32, s).unwrap())
+        .find(|sim| need.iter().all(|t| sim.world().find(*t).is_some()))
+        .expect("some kitchen has them")
+}
+
+/// Whether `id` has pixels when the agent stands at `p`.
+fn visible_from(sim: &Sim, p: Pose, id: ObjectId) -> bool {
+    let mut w = sim.world().clone();
+    (w.agent.gx, w.agent.gz, w.agent.heading, w.agent.pitch) = (p.gx, p.gz, p.heading, p.pitch);
+    let f = render(&w, &Camera::egocentric(&w.agent, TARGET_RES, TARGET_RES));
+    f.instance.contains(&id.instance())
+}
+
+fn step<'a>(p: &'a Progress, text: &str) -> Vec<&'a StepStatus> {
+    p.subgoals
+        .iter()
+        .flat_map(|g| &g.steps)
+        .filter(|s| s.description == text)
+        .collect()
+}
+
+#[test]
+fn coffee_reports_the_dirty_mug_until_cleaned_and_filled() {
+    let mut sim = kitchen_with(&[T::Mug]);
+    sim.edit(|w| {
+        for o in w.objects.iter_mut().filter(|o| o.kind == T::Mug) {
+            o.state.dirty = true;
+            o.state.liquid = None;
+        }
+    });
+    let task = Task::new("Coffee", &[]).unwrap();
+    let p = progress_check(&sim, &task);
+    assert!(!p.success);
+    assert_eq!(p.description, task.description());
+    assert_eq!(p.subgoals.len(), 1);
+    assert!(!p.subgoals[0].done);
+    let rinse = step(&p, "Rinse the Mug");
+    assert_eq!(rinse.len(), 1);
+    assert_eq!(
+        rinse[0].failure.as_deref(),
+        Some("The mug is dirty. Rinse with water.")
+    );
+    assert_eq!(rinse[0].object_type, Some(T::Mug));
+    let mug = rinse[0].object_id.unwrap();
+    assert_eq!(sim.world().obj(mug).kind, T::Mug);
+    let fill = step(&p, "Fill the Mug with coffee");
+    assert_eq!(fill.len(), 1);
+    assert!(fill[0]
+        .failure
+        .as_deref()
+        .unwrap()
+        .contains("not filled with coffee"));
+    // Cleaning alone is not enough.
+    sim.edit(|w| w.obj_mut(mug).state.dirty = false);
+    let p = progress_check(&sim, &task);
+    assert!(!p.success && step(&p, "Rinse the Mug")[0].done);
+    assert_eq!(step(&p, "Rinse the Mug")[0].failure, None);
+    sim.edit(|w| w.obj_mut(mug).state.liquid = Some(Liquid::Coffee));
+    let p = progress_check(&sim, &task);
+    assert!(p.success && p.subgoals.iter().all(|g| g.done));
+    assert!(p.subgoals[0].steps.iter().all(|s| s.failure.is_none()));
+}
+
+#[test]
+fn slices_on_a_plate_show_partial_progress() {
+    let mut sim = kitchen_with(&[T::Tomato, T::Plate]);
+    let params: Vec<String> = ["2", "Tomato", "on", "Plate"].map(String::from).to_vec();
+    let task = Task::new("N Slices Of X In Y", &params).unwrap();
+    let p = progress_check(&sim, &task);
+    assert!(!p.success);
+    let slice = step(&p, "Slice the Tomato");
+    assert_eq!(slice.len(), 2, "{p:#?}");
+    assert_eq!(
+        slice[0].failure.as_deref(),
+        Some("The tomato needs to be sliced. Use a knife.")
+    );
+    let tomato = slice[0].object_id.unwrap();
+    assert_eq!(sim.world().obj(tomato).kind, T::Tomato);
+    let plate = sim.world().find(T::Plate).unwrap();
+    sim.edit(|w| {
+        for o in w.objects.iter_mut().filter(|o| o.kind == T::Plate) {
+            o.state.dirty = false;
+        }
+        let top = w.obj(plate).aabb().max;
+        let c = w.obj(plate).pos;
+        let sz = Vec3::new(0.06, 0.02, 0.06);
+        w.add(
+            T::TomatoSliced,
+            Vec3::new(c.x, top.y, c.z),
+            0,
+            sz,
+            Some(plate),
+        );
+        let far = w.obj(tomato).pos;
+        w.add(T::TomatoSliced, far, 0, sz, w.obj(tomato).parent);
+    });
+    let p = progress_check(&sim, &task);
+    let (sat, total) = task.goal_conditions(sim.world());
+    assert_eq!((sat, total), (5, 6));
+    assert!(!p.success);
+    assert!(step(&p, "Slice the Tomato").iter().all(|s| s.done));
+    let put = step(&p, "Put a Tomato slice on the clean Plate");
+    assert_eq!(put.len(), 2, "{p:#?}");
+    assert_eq!(put.iter().filter(|s| s.done).count(), 1);
+    let bad = put.iter().find(|s| !s.done).unwrap();
+    assert_eq!(
+        bad.failure.as_deref(),
+        Some("The tomato slice is not on the plate.")
+    );
+    assert_eq!(bad.object_type, Some(T::TomatoSliced));
+    let plate_sub = p
+        .subgoals
+        .iter()
+        .find(|g| g.description.ends_with("container"));
+    assert!(plate_sub.unwrap().done);
+    // Done: two slicings, one placement, the clean plate; not done: one placement.
+    let steps: Vec<&StepStatus> = p.subgoals.iter().flat_map(|g| &g.steps).collect();
+    assert_eq!(steps.iter().filter(|s| s.done).count(), 4);
+    assert_eq!(steps.iter().filter(|s| !s.done).count(), 1);
+}
+
+#[test]
+fn selected_poses_see_their_objects_in_every_room_type() {
+    let (mut ok, mut asked) = (0, 0);
+    for fp in [1, 12, 201, 215, 301, 322, 401, 407] {
+        let sim = Sim::new(fp, 3).unwrap();
+        let w = sim.world();
+        let ids: Vec<ObjectId> = w
+            .live()
+            .filter(|o| !matches!(o.kind, T::Floor | T::Wall) && !w.is_hidden(o.id))
+            .map(|o| o.id)
+            .step_by(3)
+            .take(10)
+            .collect();
+        for id in ids {
+            asked += 1;
+            if let Ok(l) = select_oid(&sim, id) {
+                ok += 1;
+                assert_eq!((l.requested, l.located), (id, id));
+                assert!(sim.nav().is_free(l.pose.gx, l.pose.gz) || l.path_cells == 0);
+                assert!(
+                    visible_from(&sim, l.pose, id),
+                    "{fp} {:?} {l:?}",
+                    w.obj(id).kind
+                );
+                let c = w.obj(id).aabb().center();
+                assert_eq!(l.world_xz, [c.x, c.z]);
+            }
+        }
+    }
+    assert!(ok * 10 >= asked * 9, "{ok} of {asked}");
+}
+
+#[test]
+fn hidden_objects_fall_back_to_the_closed_fridge() {
+    let mut sim = kitchen_with(&[T::Fridge, T::Apple]);
+    let (fridge, apple) = (
+        sim.world().find(T::Fridge).unwrap(),
+        sim.world().find(T::Apple).unwrap(),
+    );
+    sim.edit(|w| {
+        w.obj_mut(fridge).state.open = false;
+        let b = w.obj(fridge).aabb();
+        let c = b.center();
+        let a = w.obj_mut(apple);
+        a.pos = Vec3::new(c.x, b.min.y + 0.3, c.z);
+        a.parent = Some(fridge);
+    });
+    assert!(sim.world().is_hidden(apple));
+    let l = select_oid(&sim, apple).unwrap();
+    assert_eq!(
+        (l.requested, l.located, l.object_type),
+        (apple, fridge, T::Fridge)
+    );
+    assert!(visible_from(&sim, l.pose, fridge));
+    let c = sim.world().obj(fridge).aabb().center();
+    assert_eq!(l.map_px, map_pixel(sim.world(), c.x, c.z, MAP_PX_PER_METRE));
+}
+
+#[test]
+fn errors_name_the_problem() {
+    let mut sim = Sim::new(1, 0).unwrap();
+    assert_eq!(
+        select_oid(&sim, ObjectId(99_999)),
+        Err(OracleError::UnknownObject(99_999))
+    );
+    let id = sim
+        .world()
+        .live()
+        .find(|o| o.kind.has(Affordances::PICKUPABLE))
+        .unwrap()
+        .id;
+    sim.edit(|w| w.obj_mut(id).alive = false);
+    assert_eq!(select_oid(&sim, id), Err(OracleError::DeadObject(id.0)));
+    match search_object(&sim, "spaceship") {
+        Err(OracleError::NoMatch { name, suggestions }) => {
+            assert_eq!(name, "spaceship");
+            assert_eq!(suggestions.len(), 3);
+            assert!(suggestions.iter().all(|s| T::from_name(s).is_some()));
+        }
+        r => panic!("{r:?}"),
+    }
+}
+
+#[test]
+fn names_match_types_fuzzily() {
+    let m = |n: &str| match_types(n).unwrap();
+    assert_eq!(m("refrigerator"), vec![T::Fridge]);
+    assert_eq!(m("Knfe"), vec![T::Knife]);
+    assert_eq!(m("plates"), vec![T::Plate]);
+    assert_eq!(m("couch"), vec![T::Sofa]);
+    assert_eq!(m("coffee maker"), vec![T::CoffeeMachine]);
+    assert_eq!(m("Coffee_Machine"), vec![T::CoffeeMachine]);
+    assert_eq!(m("sink"), vec![T::SinkBasin]);
+    assert_eq!(m("stove"), vec![T::StoveBurner]);
+    assert_eq!(m("trash"), vec![T::GarbageCan]);
+    assert_eq!(m("TV"), vec![T::Television]);
+    assert_eq!(m("tomatos"), vec![T::Tomato]);
+    assert_eq!(m("potatoes"), vec![T::Potato]);
+    assert!(match_types("spaceship").is_err());
+}
+
+#[test]
+fn search_finds_the_nearest_unheld_instance() {
+    let mut sim = kitchen_with(&[T::Fridge, T::Knife, T::Plate]);
+    let l = search_object(&sim, "refrigerator").unwrap();
+    assert_eq!(l.object_type, T::Fridge);
+    assert!(visible_from(&sim, l.pose, l.located));
+    let k = search_object(&sim, "Knfe").unwrap();
+    assert_eq!(sim.world().obj(k.requested).kind, T::Knife);
+    let p = search_object(&sim, "plates").unwrap();
+    assert_eq!(sim.world().obj(p.requested).kind, T::Plate);
+    // The nearest plate wins.
+    let eye = sim.world().agent.eye();
+    let d = |id: ObjectId| (sim.world().obj(id).center() - eye).length();
+    assert!(sim
+        .world()
+        .live()
+        .filter(|o| o.kind == T::Plate)
+        .all(|o| d(o.id) >= d(p.requested)));
+    // A held knife is never returned.
+    let held = k.requested;
+    sim.edit(|w| w.agent.held = Some(held));
+    match search_object(&sim, "knife") {
+        Ok(l) => assert_ne!(l.requested, held),
+        Err(e) => assert!(matches!(e, OracleError::NotPresent { .. }), "{e}"),
+    }
+    let living = (0..30).map(|s| Sim::new(201 + s, s as u64).unwrap());
+    let sim = living
+        .into_iter()
+        .find(|s| s.world().find(T::Sofa).is_some())
+        .unwrap();
+    let s = search_object(&sim, "couch").unwrap();
+    assert_eq!(s.object_type, T::Sofa);
+    assert!(visible_from(&sim, s.pose, s.located));
+}
+
+#[test]
+fn hotspots_lie_on_the_visible_mask() {
+    let sim = Sim::new(1, 0).unwrap();
+    let f = render(sim.world(), &sim.camera(TARGET_RES, TARGET_RES));
+    let (id, _) = *sim
+        .visible_objects()
+        .iter()
+        .max_by_key(|(_, n)| *n)
+        .unwrap();
+    let l = select_oid(&sim, id).unwrap();
+    assert!(!l.hotspots.is_empty() && l.hotspots.len() <= MAX_HOTSPOTS);
+    for [x, y] in &l.hotspots {
+        let (i, j) = ((x * 300.0) as usize, (y * 300.0) as usize);
+        assert_eq!(f.instance[j * 300 + i], id.instance());
+    }
+    // Something out of view has none.
+    let seen: Vec<ObjectId> = sim.visible_objects().iter().map(|v| v.0).collect();
+    let unseen = sim
+        .world()
+        .live()
+        .find(|o| !seen.contains(&o.id) && o.kind != T::Floor);
+    if let Ok(l) = select_oid(&sim, unseen.unwrap().id) {
+        assert!(l.hotspots.is_empty());
+    }
+}
+
+#[test]
+fn calls_are_deterministic_and_read_only() {
+    let a = Sim::new(5, 9).unwrap();
+    let b = Sim::new(5, 9).unwrap();
+    let before = a.world().to_bytes();
+    for n in ["fridge", "counter", "mug", "apple"] {
+        assert_eq!(search_object(&a, n), search_object(&b, n));
+    }
+    let task = Task::new("Coffee", &[]).unwrap();
+    assert_eq!(progress_check(&a, &task), progress_check(&b, &task));
+    assert_eq!(a.world().to_bytes(), before);
+}
+
+#[test]
+fn map_pixels_follow_the_top_down_convention() {
+    let sim = Sim::new(1, 0).unwrap();
+    let w = sim.world();
+    let (mw, mh, _) = crate::render::top_down(w, 40.0);
+    assert_eq!(map_pixel(w, 0.0, 0.0, 40.0), [0, mh as i64]);
+    assert_eq!(map_pixel(w, w.room.width - 0.01, w.room.depth, 40.0)[1], 0);
+    assert!(map_pixel(w, w.room.width - 0.01, 1.0, 40.0)[0] < mw as i64);
+}
