@@ -268,6 +268,12 @@ fn slot_steps(world: &World, def: &TaskDef, slot: &eval::Slot) -> Vec<StepStatus
             true,
             String::new(),
         )),
+        // A bare class condition still gets a (done) step.
+        (Some(_), None) if slot.props.is_empty() && slot.relations.is_empty() => steps.push(step(
+            format!("Find a {}", slot.class.name()),
+            true,
+            String::new(),
+        )),
         (Some(_), None) => {}
     }
     for (p, met) in &slot.props {

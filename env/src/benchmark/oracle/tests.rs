@@ -132,7 +132,7 @@ fn slices_on_a_plate_show_partial_progress() {
 
 #[test]
 fn selected_poses_see_their_objects_in_every_room_type() {
-    let (mut ok, mut asked) = (0, 0);
+    let (mut ok, mut asked, mut near) = (0, 0, 0);
     for fp in [1, 12, 201, 215, 301, 322, 401, 407] {
         let sim = Sim::new(fp, 3).unwrap();
         let w = sim.world();
@@ -156,10 +156,14 @@ fn selected_poses_see_their_objects_in_every_room_type() {
                 );
                 let c = w.obj(id).aabb().center();
                 assert_eq!(l.world_xz, [c.x, c.z]);
+                let eye = Vec3::new(l.pose.gx as f32 * 0.25, 1.5, l.pose.gz as f32 * 0.25);
+                near += usize::from((c - eye).length() <= crate::world::REACH);
             }
         }
     }
-    assert!(ok * 10 >= asked * 9, "{ok} of {asked}");
+    assert!(asked >= 60);
+    assert_eq!(ok, asked);
+    assert!(near * 10 >= asked * 8, "{near} of {asked} within reach");
 }
 
 #[test]
@@ -313,4 +317,83 @@ fn map_pixels_follow_the_top_down_convention() {
     assert_eq!(map_pixel(w, 0.0, 0.0, 40.0), [0, mh as i64]);
     assert_eq!(map_pixel(w, w.room.width - 0.01, w.room.depth, 40.0)[1], 0);
     assert!(map_pixel(w, w.room.width - 0.01, 1.0, 40.0)[0] < mw as i64);
+}
+
+#[test]
+fn slots_account_for_every_goal_condition_of_sampled_tasks() {
+    use rand_chacha::rand_core::SeedableRng;
+    let mut checked = 0;
+    for fp in [1, 7, 203, 305, 402] {
+        let sim = Sim::new(fp, 1).unwrap();
+        let w = sim.world();
+        for fam in crate::task::families_for(w) {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(fp as u64);
+            let Some(task) = crate::task::sample_task(w, fam, &mut rng) else {
+                continue;
+            };
+            let slots = crate::task::eval::slots(task.def(), w);
+            let sat: usize = slots
+                .iter()
+                .map(|s| {
+                    usize::from(s.object.is_some())
+                        + s.props.iter().filter(|p| p.1).count()
+                        + s.relations.iter().filter(|r| r.1).count()
+                })
+                .sum();
+            let total: usize = slots
+                .iter()
+                .map(|s| 1 + s.props.len() + s.relations.len())
+                .sum();
+            let (gs, gt) = task.goal_conditions(w);
+            assert_eq!((sat as u32, total as u32), (gs, gt), "{fp} {fam}");
+            let p = progress_check(&sim, &task);
+            assert_eq!(p.success, task.is_satisfied(w));
+            assert!(
+                p.subgoals.iter().all(|g| !g.steps.is_empty()),
+                "{fam} {p:#?}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+}
+
+#[test]
+fn breakfast_subgoals_name_their_sub_task_copies() {
+    let sim = kitchen_with(&[T::Mug, T::Bread]);
+    let params: Vec<String> = [
+        "2",
+        "1",
+        "0",
+        "Plate",
+        "0",
+        "Plate",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "0",
+        "DiningTable",
+    ]
+    .map(String::from)
+    .to_vec();
+    let task = Task::new("Breakfast", &params).unwrap();
+    let p = progress_check(&sim, &task);
+    let names: Vec<&str> = p.subgoals.iter().map(|g| g.description.as_str()).collect();
+    for want in ["Coffee #1: mug", "Coffee #2: mug", "Plate Of Toast #1"] {
+        assert!(
+            names.iter().any(|n| n.contains(want)),
+            "{want} in {names:?}"
+        );
+    }
+    let serve = step(&p, "Put a Mug on a DiningTable");
+    assert_eq!(serve.len(), 2, "{p:#?}");
+    assert_eq!(
+        serve[0].failure.as_deref(),
+        Some("The mug is not on the dining table.")
+    );
+    let mugs: Vec<_> = serve.iter().map(|s| s.object_id).collect();
+    assert_ne!(mugs[0], mugs[1]);
 }
