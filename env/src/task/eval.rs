@@ -1,5 +1,6 @@
 //! Goal-condition counting for a [`TaskDef`] on a [`World`]: the rule in the
-//! [module docs](super), implemented as a deterministic greedy assignment.
+//! [module docs](super), implemented as a deterministic greedy assignment, and
+//! the assignment itself per slot ([`slots`]: chosen object, unmet conditions).
 //!
 //! Invariants: satisfied <= total; the result depends only on the world's
 //! objects (ids, types, states, parents), never on iteration order of a hash

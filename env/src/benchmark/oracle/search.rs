@@ -160,3 +160,35 @@ pub fn search_object(sim: &Sim, name: &str) -> Result<Located, OracleError> {
         type_name: types.first().map_or("object", |t| t.name()),
     }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog::ObjectType as T;
+
+    #[test]
+    fn edit_distance_counts_single_character_edits() {
+        assert_eq!(edit("knfe", "knife"), 1);
+        assert_eq!(edit("", "abc"), 3);
+        assert_eq!(edit("kitten", "sitting"), 3);
+        assert_eq!(norm("Coffee_Machine- x"), "coffeemachinex");
+    }
+
+    #[test]
+    fn names_match_types_fuzzily() {
+        let m = |n: &str| match_types(n).unwrap();
+        assert_eq!(m("refrigerator"), vec![T::Fridge]);
+        assert_eq!(m("Knfe"), vec![T::Knife]);
+        assert_eq!(m("plates"), vec![T::Plate]);
+        assert_eq!(m("couch"), vec![T::Sofa]);
+        assert_eq!(m("coffee maker"), vec![T::CoffeeMachine]);
+        assert_eq!(m("Coffee_Machine"), vec![T::CoffeeMachine]);
+        assert_eq!(m("sink"), vec![T::SinkBasin]);
+        assert_eq!(m("stove"), vec![T::StoveBurner]);
+        assert_eq!(m("trash"), vec![T::GarbageCan]);
+        assert_eq!(m("TV"), vec![T::Television]);
+        assert_eq!(m("tomatos"), vec![T::Tomato]);
+        assert_eq!(m("potatoes"), vec![T::Potato]);
+        assert!(match_types("spaceship").is_err());
+    }
+}

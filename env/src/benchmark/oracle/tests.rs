@@ -218,24 +218,6 @@ fn errors_name_the_problem() {
 }
 
 #[test]
-fn names_match_types_fuzzily() {
-    let m = |n: &str| match_types(n).unwrap();
-    assert_eq!(m("refrigerator"), vec![T::Fridge]);
-    assert_eq!(m("Knfe"), vec![T::Knife]);
-    assert_eq!(m("plates"), vec![T::Plate]);
-    assert_eq!(m("couch"), vec![T::Sofa]);
-    assert_eq!(m("coffee maker"), vec![T::CoffeeMachine]);
-    assert_eq!(m("Coffee_Machine"), vec![T::CoffeeMachine]);
-    assert_eq!(m("sink"), vec![T::SinkBasin]);
-    assert_eq!(m("stove"), vec![T::StoveBurner]);
-    assert_eq!(m("trash"), vec![T::GarbageCan]);
-    assert_eq!(m("TV"), vec![T::Television]);
-    assert_eq!(m("tomatos"), vec![T::Tomato]);
-    assert_eq!(m("potatoes"), vec![T::Potato]);
-    assert!(match_types("spaceship").is_err());
-}
-
-#[test]
 fn search_finds_the_nearest_unheld_instance() {
     let mut sim = kitchen_with(&[T::Fridge, T::Knife, T::Plate]);
     let l = search_object(&sim, "refrigerator").unwrap();
@@ -396,4 +378,26 @@ fn breakfast_subgoals_name_their_sub_task_copies() {
     );
     let mugs: Vec<_> = serve.iter().map(|s| s.object_id).collect();
     assert_ne!(mugs[0], mugs[1]);
+}
+
+#[test]
+fn an_object_behind_a_wall_has_no_reachable_pose() {
+    let mut sim = Sim::new(201, 0).unwrap();
+    let z = sim.world().room.depth * 0.5;
+    let mut id = ObjectId(0);
+    sim.edit(|w| {
+        id = w.add(
+            T::Vase,
+            Vec3::new(-0.6, 1.0, z),
+            0,
+            Vec3::new(0.2, 0.3, 0.2),
+            None,
+        )
+    });
+    assert_eq!(
+        select_oid(&sim, id),
+        Err(OracleError::NoReachablePose(id.0, "Vase"))
+    );
+    let e = select_oid(&sim, id).unwrap_err().to_string();
+    assert!(e.contains("no reachable pose") && e.contains("Vase"), "{e}");
 }
