@@ -8,6 +8,8 @@
 //! first, and a pose is accepted when the object has pixels in the
 //! [`TARGET_RES`] instance frame rendered from it (only the pixels of its
 //! projected box are rendered: `render_region` is bit-exact with `render`).
+//! An object hidden in a closed container is located through that container;
+//! one that no pose sees (occluded) through its receptacles, innermost first.
 //!
 //! Invariants: the episode is never changed (poses are set on a clone);
 //! results depend only on the world and the grid.
@@ -22,9 +24,9 @@ use std::collections::VecDeque;
 /// Most hotspots returned.
 pub const MAX_HOTSPOTS: usize = 16;
 /// Farthest eye-to-centre distance of the last tier (metres).
-const FAR: f32 = 4.0;
+const FAR: f32 = 8.0;
 /// Most candidate poses rendered per call.
-const MAX_RENDERS: usize = 160;
+const MAX_RENDERS: usize = 600;
 const PITCHES: [i16; 4] = [-30, 0, 30, 60];
 const HEADINGS: [u16; 4] = [0, 90, 180, 270];
 
@@ -65,10 +67,22 @@ pub fn select_oid_at(sim: &Sim, id: ObjectId, px_per_metre: f32) -> Result<Locat
         };
         (p, 0)
     } else {
-        find_pose(sim, target).ok_or(OracleError::NoReachablePose(
-            target.0,
-            w.obj(target).kind.name(),
-        ))?
+        // No pose sees it (occluded inside a shelf, say): its receptacles, innermost first.
+        let first = target;
+        let mut cur = Some(target);
+        loop {
+            let Some(t) = cur else {
+                return Err(OracleError::NoReachablePose(
+                    first.0,
+                    w.obj(first).kind.name(),
+                ));
+            };
+            if let Some(found) = find_pose(sim, t) {
+                target = t;
+                break found;
+            }
+            cur = w.obj(t).parent.filter(|p| w.obj(*p).alive);
+        }
     };
     let c = w.obj(target).aabb().center();
     Ok(Located {

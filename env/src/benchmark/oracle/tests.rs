@@ -132,38 +132,37 @@ fn slices_on_a_plate_show_partial_progress() {
 
 #[test]
 fn selected_poses_see_their_objects_in_every_room_type() {
-    let (mut ok, mut asked, mut near) = (0, 0, 0);
-    for fp in [1, 12, 201, 215, 301, 322, 401, 407] {
-        let sim = Sim::new(fp, 3).unwrap();
-        let w = sim.world();
-        let ids: Vec<ObjectId> = w
-            .live()
-            .filter(|o| !matches!(o.kind, T::Floor | T::Wall) && !w.is_hidden(o.id))
-            .map(|o| o.id)
-            .step_by(3)
-            .take(10)
-            .collect();
-        for id in ids {
-            asked += 1;
-            if let Ok(l) = select_oid(&sim, id) {
-                ok += 1;
-                assert_eq!((l.requested, l.located), (id, id));
+    let (mut asked, mut near, mut fallback) = (0, 0, 0);
+    for fp in [1, 12, 201, 207, 301, 310, 401, 430] {
+        for seed in [0, 2] {
+            let sim = Sim::new(fp, seed).unwrap();
+            let w = sim.world();
+            let shown = |o: &&crate::world::Object| {
+                !matches!(o.kind, T::Floor | T::Wall) && !w.is_hidden(o.id)
+            };
+            for o in w.live().filter(shown) {
+                asked += 1;
+                let l = select_oid(&sim, o.id).unwrap();
+                assert_eq!(l.requested, o.id);
+                // Itself, or (occluded) one of its receptacles.
+                assert!(l.located == o.id || w.is_inside(o.id, l.located), "{l:?}");
+                fallback += usize::from(l.located != o.id);
                 assert!(sim.nav().is_free(l.pose.gx, l.pose.gz) || l.path_cells == 0);
                 assert!(
-                    visible_from(&sim, l.pose, id),
+                    visible_from(&sim, l.pose, l.located),
                     "{fp} {:?} {l:?}",
-                    w.obj(id).kind
+                    o.kind
                 );
-                let c = w.obj(id).aabb().center();
+                let c = w.obj(l.located).aabb().center();
                 assert_eq!(l.world_xz, [c.x, c.z]);
                 let eye = Vec3::new(l.pose.gx as f32 * 0.25, 1.5, l.pose.gz as f32 * 0.25);
                 near += usize::from((c - eye).length() <= crate::world::REACH);
             }
         }
     }
-    assert!(asked >= 60);
-    assert_eq!(ok, asked);
-    assert!(near * 10 >= asked * 8, "{near} of {asked} within reach");
+    assert!(asked >= 500, "{asked}");
+    assert!(near * 100 >= asked * 90, "{near} of {asked} within reach");
+    assert!(fallback * 100 <= asked, "{fallback} of {asked} fell back");
 }
 
 #[test]
