@@ -206,6 +206,12 @@ fn errors_name_the_problem() {
         .id;
     sim.edit(|w| w.obj_mut(id).alive = false);
     assert_eq!(select_oid(&sim, id), Err(OracleError::DeadObject(id.0)));
+    let toilet = search_object(&sim, "toilet");
+    let want = OracleError::NotPresent {
+        name: "toilet".into(),
+        type_name: "Toilet",
+    };
+    assert_eq!(toilet, Err(want));
     match search_object(&sim, "spaceship") {
         Err(OracleError::NoMatch { name, suggestions }) => {
             assert_eq!(name, "spaceship");
