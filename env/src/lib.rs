@@ -20,6 +20,7 @@
 pub mod action;
 pub mod benchmark;
 pub mod catalog;
+pub mod dialog;
 pub mod geom;
 pub mod interact;
 pub mod physics;

@@ -1,0 +1,315 @@
+//! The commander/follower conversation of a game, aligned with the expert's
+//! plan (DESIGN 2.2 `dialog`).
+//!
+//! [`generate`] writes an opening (greetings, "what's my task?"), the task
+//! statement ([`statement::statement`], many paraphrases per family), then for
+//! each plan step the talk around it: an instruction when the follower reaches
+//! the step, location hints computed from the initial scene
+//! ([`location::hint`]), follower questions ("where is the knife?", "which
+//! plate?", "what next?"), acknowledgements, occasional corrections ("no, the
+//! other mug", "that's a cup, I need the mug"), fillers, and a closing.
+//!
+//! Invariants: `at` values are non-decreasing and lie in `[0, last step at]`
+//! (0 for an empty plan); the output depends only on the inputs and the rng
+//! state (same seed, same dialog); content choices draw from `rng`, noise from
+//! a generator seeded once from it, so noise rates never change content; with
+//! [`Style::clean`] no word is altered.
+
+pub mod location;
+pub mod names;
+pub mod noise;
+pub mod statement;
+pub mod templates;
+#[cfg(test)]
+mod tests;
+
+use crate::benchmark::game::{Speaker, Utterance};
+use crate::catalog::{ObjectType as T, Surface};
+use crate::subgoal::{Subgoal, Verb};
+use crate::task::Task;
+use crate::world::{ObjectId, World};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use templates as tp;
+
+/// One step of the expert's plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanStep {
+    /// What the step does.
+    pub subgoal: Subgoal,
+    /// The object it acts on (in the initial world; a slice step may name its source).
+    pub object: ObjectId,
+    /// Index of the follower action where this step starts.
+    pub at: u32,
+}
+
+/// How people talk: noise rates (per word or per utterance) and how often
+/// each kind of turn happens (probabilities in [0, 1]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Style {
+    /// Per word: a typo (swap, drop or double a letter).
+    pub typo_rate: f64,
+    /// Per utterance: all lower case.
+    pub lowercase_rate: f64,
+    /// Per utterance: final punctuation dropped.
+    pub drop_punct_rate: f64,
+    /// Per eligible word: chat spelling ("u", "pls", "ok").
+    pub slang_rate: f64,
+    /// Per step: the commander gives an instruction.
+    pub instruction_rate: f64,
+    /// Per pickup: a location hint comes with it.
+    pub hint_rate: f64,
+    /// Per step: the follower asks a question first ("where is", "what next").
+    pub question_rate: f64,
+    /// Per pickup: the commander corrects the choice.
+    pub correction_rate: f64,
+    /// Per step: a filler or acknowledgement.
+    pub chatter_rate: f64,
+}
+
+impl Default for Style {
+    fn default() -> Style {
+        Style {
+            typo_rate: 0.05,
+            lowercase_rate: 0.8,
+            drop_punct_rate: 0.4,
+            slang_rate: 0.15,
+            instruction_rate: 0.7,
+            hint_rate: 0.5,
+            question_rate: 0.3,
+            correction_rate: 0.06,
+            chatter_rate: 0.3,
+        }
+    }
+}
+
+impl Style {
+    /// The default turn rates with no noise at all.
+    pub fn clean() -> Style {
+        Style {
+            typo_rate: 0.0,
+            lowercase_rate: 0.0,
+            drop_punct_rate: 0.0,
+            slang_rate: 0.0,
+            ..Style::default()
+        }
+    }
+}
+
+/// The dialog builder: content rng, noise rng, style, output.
+struct Talk<'a> {
+    rng: &'a mut ChaCha8Rng,
+    noise: ChaCha8Rng,
+    style: &'a Style,
+    out: Vec<Utterance>,
+}
+
+impl Talk<'_> {
+    fn pick(&mut self, t: &[&str]) -> String {
+        t[self.rng.random_range(0..t.len())].to_string()
+    }
+    fn chance(&mut self, p: f64) -> bool {
+        p > 0.0 && self.rng.random_bool(p.min(1.0))
+    }
+    fn say(&mut self, speaker: Speaker, text: &str, at: u32) {
+        let at = self.out.last().map_or(at, |u| u.at.max(at));
+        let text = statement::capitalise_sentences(text);
+        let text = noise::apply(&text, self.style, &mut self.noise);
+        self.out.push(Utterance { speaker, text, at });
+    }
+    fn noun(&mut self, t: T) -> String {
+        names::noun(t, self.rng)
+    }
+    fn loc(&mut self, world: &World, id: ObjectId) -> (String, String) {
+        let h = location::hint(world, id);
+        let loc = location::phrase(&h, &mut |n| self.rng.random_range(0..n));
+        let np = loc
+            .strip_prefix("in ")
+            .or_else(|| loc.strip_prefix("on "))
+            .unwrap_or(&loc)
+            .to_string();
+        (loc, np)
+    }
+}
+
+/// Generates the dialog of a game: `task` in the initial `world`, following `plan`.
+pub fn generate(
+    task: &Task,
+    world: &World,
+    plan: &[PlanStep],
+    rng: &mut ChaCha8Rng,
+    style: &Style,
+) -> Vec<Utterance> {
+    let noise = ChaCha8Rng::seed_from_u64(rng.random());
+    let mut t = Talk {
+        rng,
+        noise,
+        style,
+        out: vec![],
+    };
+    let last = plan.iter().map(|s| s.at).max().unwrap_or(0);
+    opening(&mut t, task);
+    for (i, step) in plan.iter().enumerate() {
+        let at = step.at.min(last);
+        let next_at = plan.get(i + 1).map_or(last, |s| s.at.min(last));
+        step_talk(&mut t, world, step, at, next_at);
+    }
+    closing(&mut t, last);
+    t.out
+}
+
+fn opening(t: &mut Talk, task: &Task) {
+    use Speaker::*;
+    match t.rng.random_range(0..4) {
+        0 => {
+            let g = t.pick(tp::COMMANDER_GREET);
+            t.say(Commander, &g, 0);
+        }
+        1 => {
+            let g = t.pick(tp::FOLLOWER_OPEN);
+            t.say(Follower, &g, 0);
+        }
+        2 => {
+            let g = t.pick(tp::FOLLOWER_OPEN);
+            t.say(Follower, &g, 0);
+            let c = t.pick(tp::COMMANDER_GREET);
+            t.say(Commander, &c, 0);
+            if t.chance(0.5) {
+                let a = t.pick(tp::FOLLOWER_ASK_TASK);
+                t.say(Follower, &a, 0);
+            }
+        }
+        _ => {}
+    }
+    let s = statement::statement(task, t.rng);
+    t.say(Commander, &s, 0);
+    if t.chance(t.style.chatter_rate) {
+        let a = t.pick(tp::ACK);
+        t.say(Follower, &a, 0);
+    }
+}
+
+fn step_talk(t: &mut Talk, world: &World, step: &PlanStep, at: u32, next_at: u32) {
+    use Speaker::*;
+    let verb = step.subgoal.verb;
+    if verb == Verb::Navigate {
+        return;
+    }
+    let kind = step.subgoal.class;
+    let o = t.noun(kind);
+    let obj = world.obj(step.object);
+    let others = world
+        .live()
+        .filter(|x| x.kind == obj.kind && x.id != obj.id)
+        .count();
+    if t.chance(t.style.question_rate) {
+        if verb == Verb::Pickup {
+            let q = t.pick(tp::WHERE).replace("{o}", &o);
+            t.say(Follower, &q, at);
+            hint(t, world, step.object, &o, at);
+        } else {
+            let q = t.pick(tp::NEXT);
+            t.say(Follower, &q, at);
+            instruct(t, verb, kind, obj.kind, &o, at);
+        }
+    } else if t.chance(instruction_rate(t.style, verb)) {
+        instruct(t, verb, kind, obj.kind, &o, at);
+        if verb == Verb::Pickup && obj.parent.is_some() && t.chance(t.style.hint_rate) {
+            hint(t, world, step.object, &o, at);
+        }
+        if verb == Verb::Pickup && others > 0 && t.chance(t.style.question_rate * 0.5) {
+            let q = t.pick(tp::WHICH).replace("{o}", &o);
+            t.say(Follower, &q, at);
+            let (loc, _) = t.loc(world, step.object);
+            let a = t.pick(tp::WHICH_ANSWER);
+            t.say(Commander, &a.replace("{o}", &o).replace("{loc}", &loc), at);
+        } else if t.chance(t.style.chatter_rate) {
+            let a = t.pick(tp::ACK);
+            t.say(Follower, &a, at);
+        }
+    }
+    if verb == Verb::Pickup && t.chance(t.style.correction_rate) {
+        correct(t, world, kind, &o, others, next_at);
+    }
+    if t.chance(t.style.chatter_rate * 0.5) {
+        let (who, table) = if t.chance(0.5) {
+            let f = t.chance(0.5);
+            (Follower, if f { tp::DONE } else { tp::FOLLOWER_FILLER })
+        } else {
+            let p = t.chance(0.6);
+            (Commander, if p { tp::PRAISE } else { tp::COMMANDER_FILLER })
+        };
+        let f = t.pick(table);
+        t.say(who, &f, next_at);
+    }
+}
+
+/// How often the commander instructs a step of this verb.
+fn instruction_rate(style: &Style, verb: Verb) -> f64 {
+    match verb {
+        Verb::Pickup | Verb::Slice | Verb::Place | Verb::ToggleOn | Verb::Pour => {
+            style.instruction_rate
+        }
+        _ => style.instruction_rate * 0.25,
+    }
+}
+
+/// The commander's instruction for one step; `target` is the acted-on object's type.
+fn instruct(t: &mut Talk, verb: Verb, class: T, target: T, o: &str, at: u32) {
+    let inside = matches!(target.info().surface, Surface::Inside | Surface::Basin)
+        || matches!(target.task_class(), T::Sink | T::Bathtub);
+    let ins = t.pick(tp::instruction(verb, class));
+    let ins = ins
+        .replace("{o}", o)
+        .replace("{prep}", if inside { "in" } else { "on" });
+    t.say(Speaker::Commander, &ins, at);
+}
+
+/// The commander says where object `id` is.
+fn hint(t: &mut Talk, world: &World, id: ObjectId, o: &str, at: u32) {
+    let (loc, np) = t.loc(world, id);
+    let h = t.pick(tp::HINT);
+    let h = h
+        .replace("{o}", o)
+        .replace("{loc}", &loc)
+        .replace("{np}", &np);
+    t.say(Speaker::Commander, &h, at);
+}
+
+/// A correction after a pickup: a confusable type in the scene, or the other
+/// object of the same type; the follower apologises.
+fn correct(t: &mut Talk, world: &World, kind: T, o: &str, others: usize, at: u32) {
+    let wrong: Vec<T> = tp::confusable(kind)
+        .iter()
+        .copied()
+        .filter(|w| world.live().any(|x| x.kind == *w))
+        .collect();
+    let c = match wrong.first() {
+        Some(&w) if others == 0 || t.chance(0.5) => {
+            let wn = t.noun(w);
+            let c = t.pick(tp::CORRECT_WRONG);
+            Some(c.replace("{w}", &wn).replace("{o}", o))
+        }
+        _ if others > 0 => Some(t.pick(tp::CORRECT_OTHER).replace("{o}", o)),
+        _ => None,
+    };
+    if let Some(c) = c {
+        t.say(Speaker::Commander, &c, at);
+        let s = t.pick(tp::SORRY);
+        t.say(Speaker::Follower, &s, at);
+    }
+}
+
+fn closing(t: &mut Talk, last: u32) {
+    use Speaker::*;
+    if t.chance(0.7) {
+        let f = t.pick(tp::FOLLOWER_CLOSE);
+        t.say(Follower, &f, last);
+    }
+    let c = t.pick(tp::COMMANDER_CLOSE);
+    t.say(Commander, &c, last);
+    if t.chance(0.3) {
+        let b = t.pick(tp::BYE);
+        t.say(Follower, &b, last);
+    }
+}
