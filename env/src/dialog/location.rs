@@ -131,13 +131,22 @@ pub fn relation(b: Aabb, l: Aabb, yaw: u8) -> Relation {
     }
 }
 
+/// Whether people say "in" (not "on") for things held by a receptacle of
+/// type `t`: closed interiors, basins, and vessels (bowls, pots, pans, cups).
+pub fn holds_inside(t: T) -> bool {
+    matches!(t.info().surface, Surface::Inside | Surface::Basin)
+        || matches!(
+            t.task_class(),
+            T::Sink | T::Bathtub | T::Bowl | T::Pot | T::Pan | T::Cup | T::Mug | T::Toaster
+        )
+}
+
 /// The hint for object `id` in `world`.
 pub fn hint(world: &World, id: ObjectId) -> Hint {
     let o = world.obj(id);
     let parent = o.parent.map(|p| world.obj(p));
     let parent_class = parent.map(|p| p.kind.task_class());
-    let inside =
-        parent.is_some_and(|p| matches!(p.kind.info().surface, Surface::Inside | Surface::Basin));
+    let inside = parent.is_some_and(|p| holds_inside(p.kind));
     let b = o.aabb();
     let c = b.center();
     let mut best: Option<(f32, T, Aabb, u8)> = None;

@@ -24,7 +24,7 @@ pub mod templates;
 mod tests;
 
 use crate::benchmark::game::{Speaker, Utterance};
-use crate::catalog::{ObjectType as T, Surface};
+use crate::catalog::ObjectType as T;
 use crate::subgoal::{Subgoal, Verb};
 use crate::task::Task;
 use crate::world::{ObjectId, World};
@@ -256,8 +256,7 @@ fn instruction_rate(style: &Style, verb: Verb) -> f64 {
 
 /// The commander's instruction for one step; `target` is the acted-on object's type.
 fn instruct(t: &mut Talk, verb: Verb, class: T, target: T, o: &str, at: u32) {
-    let inside = matches!(target.info().surface, Surface::Inside | Surface::Basin)
-        || matches!(target.task_class(), T::Sink | T::Bathtub);
+    let inside = location::holds_inside(target);
     let ins = t.pick(tp::instruction(verb, class));
     let ins = ins
         .replace("{o}", o)

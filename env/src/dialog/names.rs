@@ -56,7 +56,7 @@ pub fn synonyms(t: T) -> Vec<String> {
         T::AppleSliced => &["apple slice", "slice of apple"],
         T::Drawer => &["drawer", "drawer"],
         T::Cabinet => &["cabinet", "cupboard", "cabinet"],
-        T::Shelf => &["shelf", "shelves"],
+        T::Shelf => &["shelf", "shelf"],
         T::Dresser => &["dresser", "chest of drawers"],
         T::Bathtub => &["bathtub", "tub", "bath"],
         T::Toilet => &["toilet", "toilet"],

@@ -231,7 +231,7 @@ pub fn statement(task: &Task, rng: &mut ChaCha8Rng) -> String {
     let p = task.params();
     let ts = templates(fam);
     let mut s = ts[rng.random_range(0..ts.len())].to_string();
-    if rng.random_bool(0.35) {
+    if rng.random_bool(0.35) && !s.starts_with("Today") {
         let lead = LEADS[rng.random_range(0..LEADS.len())];
         if !lead.ends_with("! ") {
             s = lower_first(&s);
