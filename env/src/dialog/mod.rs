@@ -13,7 +13,8 @@
 //! (0 for an empty plan); the output depends only on the inputs and the rng
 //! state (same seed, same dialog); content choices draw from `rng`, noise from
 //! a generator seeded once from it, so noise rates never change content; with
-//! [`Style::clean`] no word is altered.
+//! [`Style::clean`] no word is altered. Location hints describe the initial
+//! scene, so they are given only before an object's first pickup.
 
 pub mod location;
 pub mod names;
@@ -30,6 +31,7 @@ use crate::task::Task;
 use crate::world::{ObjectId, World};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeSet;
 use templates as tp;
 
 /// One step of the expert's plan.
@@ -59,7 +61,8 @@ pub struct Style {
     pub instruction_rate: f64,
     /// Per pickup: a location hint comes with it.
     pub hint_rate: f64,
-    /// Per step: the follower asks a question first ("where is", "what next").
+    /// Per pickup: the follower asks where the object is (half this rate per
+    /// other step: "what next?").
     pub question_rate: f64,
     /// Per pickup: the commander corrects the choice.
     pub correction_rate: f64,
@@ -102,6 +105,10 @@ struct Talk<'a> {
     noise: ChaCha8Rng,
     style: &'a Style,
     out: Vec<Utterance>,
+    /// Objects whose location was already given.
+    hinted: BTreeSet<ObjectId>,
+    /// Objects picked up by an earlier step (no longer where the scene has them).
+    moved: BTreeSet<ObjectId>,
 }
 
 impl Talk<'_> {
@@ -146,6 +153,8 @@ pub fn generate(
         noise,
         style,
         out: vec![],
+        hinted: BTreeSet::new(),
+        moved: BTreeSet::new(),
     };
     let last = plan.iter().map(|s| s.at).max().unwrap_or(0);
     opening(&mut t, task);
@@ -202,8 +211,19 @@ fn step_talk(t: &mut Talk, world: &World, step: &PlanStep, at: u32, next_at: u32
         .live()
         .filter(|x| x.kind == obj.kind && x.id != obj.id)
         .count();
-    if t.chance(t.style.question_rate) {
-        if verb == Verb::Pickup {
+    let pickup = verb == Verb::Pickup;
+    // Hints describe the initial scene: only for objects not yet moved.
+    let unmoved = !t.moved.contains(&step.object);
+    if pickup {
+        t.moved.insert(step.object);
+    }
+    let ask = if pickup {
+        t.style.question_rate
+    } else {
+        t.style.question_rate * 0.5
+    };
+    if t.chance(ask) {
+        if pickup && unmoved {
             let q = t.pick(tp::WHERE).replace("{o}", &o);
             t.say(Follower, &q, at);
             hint(t, world, step.object, &o, at);
@@ -214,7 +234,8 @@ fn step_talk(t: &mut Talk, world: &World, step: &PlanStep, at: u32, next_at: u32
         }
     } else if t.chance(instruction_rate(t.style, verb)) {
         instruct(t, verb, kind, obj.kind, &o, at);
-        if verb == Verb::Pickup && obj.parent.is_some() && t.chance(t.style.hint_rate) {
+        let fresh = unmoved && !t.hinted.contains(&step.object);
+        if pickup && fresh && obj.parent.is_some() && t.chance(t.style.hint_rate) {
             hint(t, world, step.object, &o, at);
         }
         if verb == Verb::Pickup && others > 0 && t.chance(t.style.question_rate * 0.5) {
@@ -266,6 +287,7 @@ fn instruct(t: &mut Talk, verb: Verb, class: T, target: T, o: &str, at: u32) {
 
 /// The commander says where object `id` is.
 fn hint(t: &mut Talk, world: &World, id: ObjectId, o: &str, at: u32) {
+    t.hinted.insert(id);
     let (loc, np) = t.loc(world, id);
     let h = t.pick(tp::HINT);
     let h = h

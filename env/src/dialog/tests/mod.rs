@@ -345,3 +345,40 @@ fn diversity_over_a_thousand_games() {
     assert!(games >= 950, "{games}");
     assert!(unique > 0.99, "{unique}");
 }
+#[test]
+fn where_questions_only_before_the_first_pickup() {
+    let w = scene::generate(1, 0).unwrap();
+    let knife = plan::find(&w, T::Knife).unwrap();
+    let step = |verb, at| PlanStep {
+        subgoal: Subgoal {
+            verb,
+            class: T::Knife,
+        },
+        object: knife,
+        at,
+    };
+    let plan = [
+        step(Verb::Pickup, 5),
+        step(Verb::Place, 9),
+        step(Verb::Pickup, 14),
+    ];
+    let style = Style {
+        question_rate: 1.0,
+        chatter_rate: 0.0,
+        correction_rate: 0.0,
+        ..Style::clean()
+    };
+    let t = task("Put All X On Y", &["Knife", "on", "CounterTop"]);
+    for seed in 0..20 {
+        let d = generate(&t, &w, &plan, &mut ChaCha8Rng::seed_from_u64(seed), &style);
+        let wheres: Vec<u32> = d
+            .iter()
+            .filter(|u| u.speaker == Speaker::Follower)
+            .filter(|u| u.text.contains("knife") && !u.text.contains("should"))
+            .map(|u| u.at)
+            .collect();
+        assert_eq!(wheres, vec![5], "{d:?}");
+        check_times(&d, &plan);
+        assert_eq!(d.last().unwrap().at, 14);
+    }
+}
