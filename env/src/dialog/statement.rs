@@ -29,6 +29,8 @@ pub fn templates(family: &str) -> &'static [&'static str] {
             "Let's water the plant.",
             "Today you'll water the plant.",
             "Get some water and water the plant.",
+            "The house plant looks dry, can you water it?",
+            "Fill something with water and pour it on the plant.",
         ],
         "Coffee" => &[
             "Make a cup of coffee.",
@@ -41,6 +43,8 @@ pub fn templates(family: &str) -> &'static [&'static str] {
             "Today you make coffee.",
             "Let's make some coffee. The mug has to be clean.",
             "Fill a clean mug with coffee.",
+            "Coffee please! Use a clean mug.",
+            "I need a coffee. Rinse the mug first if it's dirty.",
         ],
         "Clean All X" => &[
             "Clean all the {xs}.",
@@ -87,6 +91,7 @@ pub fn templates(family: &str) -> &'static [&'static str] {
             "Put a {x} in water and boil it.",
             "Today we boil a {x}.",
             "I want a boiled {x}.",
+            "Boil a {x} in a pot of water.",
         ],
         "Plate Of Toast" => &[
             "Make a slice of toast.",
@@ -98,6 +103,7 @@ pub fn templates(family: &str) -> &'static [&'static str] {
             "We need one slice of toast on a clean plate.",
             "Slice the bread, toast it, and put the toast on a plate.",
             "Prepare toast please, on a clean plate.",
+            "Toast please. Serve it on a clean plate.",
         ],
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => &[
             "Serve {slices} {prep} a clean {y}.",
@@ -284,6 +290,9 @@ pub fn statement(task: &Task, rng: &mut ChaCha8Rng) -> String {
         _ => String::new(),
     };
     s = s.replace("{parts}", &parts);
+    if rng.random_bool(0.2) {
+        s.push_str(TAILS[rng.random_range(0..TAILS.len())]);
+    }
     capitalise_sentences(&s)
 }
 
@@ -297,6 +306,15 @@ const LEADS: &[&str] = &[
     "So, ",
     "Today's task: ",
     "Hello! ",
+];
+
+/// Optional endings after a statement.
+const TAILS: &[&str] = &[
+    " Thanks!",
+    " Thank you.",
+    " Let's start.",
+    " Ready?",
+    " Thanks in advance.",
 ];
 
 fn lower_first(s: &str) -> String {
