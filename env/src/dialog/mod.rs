@@ -139,7 +139,9 @@ impl Talk<'_> {
     }
 }
 
-/// Generates the dialog of a game: `task` in the initial `world`, following `plan`.
+/// Generates the dialog of a game: `task` in the initial `world`, following
+/// `plan` (steps in order, `at` non-decreasing; every step's object must be an
+/// object of `world`, or this panics on the index).
 pub fn generate(
     task: &Task,
     world: &World,
