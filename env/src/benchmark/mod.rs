@@ -5,3 +5,4 @@
 pub mod edh;
 pub mod game;
 pub mod oracle;
+pub mod solve;
