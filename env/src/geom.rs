@@ -167,3 +167,15 @@ pub fn heading_dir(heading_deg: u16) -> (i32, i32) {
         _ => (-1, 0),
     }
 }
+
+/// The front direction (x, z) of an object with yaw `k` quarter turns: (0, 0, -1)
+/// turned `k` quarter turns clockwise seen from above: 0 -> -z, 1 -> -x, 2 -> +z,
+/// 3 -> +x. THE yaw convention of scenes, rendering and dialog.
+pub fn yaw_front(yaw: u8) -> (f32, f32) {
+    match yaw % 4 {
+        0 => (0.0, -1.0),
+        1 => (-1.0, 0.0),
+        2 => (0.0, 1.0),
+        _ => (1.0, 0.0),
+    }
+}

@@ -102,12 +102,7 @@ impl Object {
     }
     /// Unit (x, z) direction its front faces: yaw 0 -z, 1 -x, 2 +z, 3 +x.
     pub fn front(&self) -> (f32, f32) {
-        match self.yaw % 4 {
-            0 => (0.0, -1.0),
-            1 => (-1.0, 0.0),
-            2 => (0.0, 1.0),
-            _ => (1.0, 0.0),
-        }
+        crate::geom::yaw_front(self.yaw)
     }
 
     /// Extent along the front axis.

@@ -16,7 +16,7 @@
 
 use super::names;
 use crate::catalog::{ObjectType as T, Surface};
-use crate::geom::Aabb;
+use crate::geom::{yaw_front as front, Aabb};
 use crate::world::{ObjectId, World};
 
 /// The farthest a landmark may be from the object it locates (metres).
@@ -94,16 +94,6 @@ fn landmarks(world: &World) -> Vec<(T, Aabb, u8)> {
         }
     }
     out
-}
-
-/// The front direction (x, z) of yaw `k`.
-pub fn front(yaw: u8) -> (f32, f32) {
-    match yaw % 4 {
-        0 => (0.0, -1.0),
-        1 => (-1.0, 0.0),
-        2 => (0.0, 1.0),
-        _ => (1.0, 0.0),
-    }
 }
 
 /// Where box `b` is relative to landmark box `l` with yaw `yaw`.

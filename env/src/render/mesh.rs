@@ -9,7 +9,7 @@
 use super::raster::{Mat, Target};
 use super::texture::{self, UNIT};
 use crate::catalog::{ObjectType, Shape};
-use crate::geom::{Aabb, Vec3};
+use crate::geom::{yaw_front as front, Aabb, Vec3};
 use crate::scene::RoomType;
 use crate::world::{Liquid, Object};
 
@@ -64,17 +64,6 @@ impl Look {
             emissive: true,
             ..self
         }
-    }
-}
-
-/// The front direction (x, z) of yaw `k`: (0, 0, -1) turned `k` quarter turns
-/// clockwise seen from above: 0 -> -z, 1 -> -x, 2 -> +z, 3 -> +x.
-pub fn front(yaw: u8) -> (f32, f32) {
-    match yaw % 4 {
-        0 => (0.0, -1.0),
-        1 => (-1.0, 0.0),
-        2 => (0.0, 1.0),
-        _ => (1.0, 0.0),
     }
 }
 

@@ -34,7 +34,7 @@ mod tests;
 mod texture;
 mod topdown;
 
-pub use mesh::front;
+pub use crate::geom::yaw_front as front;
 pub use topdown::{side_by_side, top_down, write_png};
 
 use crate::geom::Vec3;
