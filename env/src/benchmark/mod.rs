@@ -4,5 +4,6 @@
 
 pub mod edh;
 pub mod game;
+pub mod generate;
 pub mod oracle;
 pub mod solve;

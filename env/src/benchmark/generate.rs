@@ -1,0 +1,404 @@
+//! The deterministic game generator: splits of floorplans, one game from
+//! (floorplan, seed, family), and whole splits of games with their EDH and TfD
+//! instances.
+//!
+//! Splits (DESIGN 4.3): of each room type's 30 floorplans, the first 24 ids
+//! (1-24, 201-224, 301-324, 401-424) are "seen" and serve train, valid_seen and
+//! test_seen; the last 6 (25-30, 225-230, 325-330, 425-430) are "unseen" and
+//! serve valid_unseen and test_unseen only. Seen splits share floorplans but
+//! never scene seeds (the split is mixed into every seed).
+//!
+//! A game starts from exactly `Sim::new(floorplan, seed)`: tasks are sampled
+//! with [`sample_task`] only (never the staged variant, which edits the world),
+//! so [`Game::replay`] reproduces the generated scene. The expert executes the
+//! plan of [`solve::plan_task`] one step at a time; the dialog comes from
+//! [`dialog::generate`] over the executed steps; the commander makes a
+//! ProgressCheck at the start, after every [`CHECK_EVERY`] interaction steps and
+//! at the end. Invariant: the output depends only on the arguments (seeded
+//! `ChaCha8Rng`s, ordered maps), and every slot of a split is generated
+//! independently from (split, base seed, slot index).
+
+use super::edh::{self, EdhInstance, TfdInstance};
+use super::game::{CommanderCall, Game, Recorder, TaskSpec};
+use super::solve;
+use crate::dialog::{self, PlanStep, Style};
+use crate::expert::{Expert, Mode, Step};
+use crate::scene::{self, RoomType, FLOORPLANS_PER_ROOM};
+use crate::sim::Sim;
+use crate::subgoal::{Subgoal, Verb};
+use crate::task::{families_for, sample_task, Task};
+use crate::world::{ObjectId, World};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::str::FromStr;
+
+/// Floorplans per room type reserved for the unseen splits (the last ids).
+pub const UNSEEN_PER_ROOM: u32 = 6;
+/// The commander checks progress after this many interaction steps.
+pub const CHECK_EVERY: usize = 3;
+/// Attempts (family, seed) per split slot before the slot is given up.
+pub const ATTEMPTS_PER_SLOT: u64 = 6;
+
+/// A dataset split.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Split {
+    /// Training games (seen floorplans).
+    Train,
+    /// Validation on seen floorplans.
+    ValidSeen,
+    /// Validation on unseen floorplans.
+    ValidUnseen,
+    /// Test on seen floorplans.
+    TestSeen,
+    /// Test on unseen floorplans.
+    TestUnseen,
+}
+
+impl Split {
+    /// All splits.
+    pub const ALL: [Split; 5] = [
+        Split::Train,
+        Split::ValidSeen,
+        Split::ValidUnseen,
+        Split::TestSeen,
+        Split::TestUnseen,
+    ];
+    /// Its name: "train", "valid_seen", "valid_unseen", "test_seen", "test_unseen".
+    pub fn name(self) -> &'static str {
+        match self {
+            Split::Train => "train",
+            Split::ValidSeen => "valid_seen",
+            Split::ValidUnseen => "valid_unseen",
+            Split::TestSeen => "test_seen",
+            Split::TestUnseen => "test_unseen",
+        }
+    }
+    /// Whether it draws from the unseen floorplans.
+    pub fn unseen(self) -> bool {
+        matches!(self, Split::ValidUnseen | Split::TestUnseen)
+    }
+}
+
+impl fmt::Display for Split {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// An unknown split name.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "unknown split {0:?}: expected one of train, valid_seen, valid_unseen, test_seen, test_unseen"
+)]
+pub struct SplitError(pub String);
+
+impl FromStr for Split {
+    type Err = SplitError;
+    fn from_str(s: &str) -> Result<Split, SplitError> {
+        Split::ALL
+            .into_iter()
+            .find(|x| x.name() == s)
+            .ok_or_else(|| SplitError(s.to_string()))
+    }
+}
+
+/// The floorplans of a split, ascending (see the module docs).
+pub fn split_floorplans(split: Split) -> Vec<u32> {
+    let seen = FLOORPLANS_PER_ROOM - UNSEEN_PER_ROOM;
+    let range = if split.unseen() {
+        seen + 1..=FLOORPLANS_PER_ROOM
+    } else {
+        1..=seen
+    };
+    RoomType::ALL
+        .iter()
+        .flat_map(|r| range.clone().map(move |i| r.base_id() + i))
+        .collect()
+}
+
+/// Why a (floorplan, seed, family) gave no game.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Rejection {
+    /// The home could not be built.
+    #[error("scene: {0}")]
+    Scene(String),
+    /// The scene supports no unsatisfied task of the family (or it is unknown).
+    #[error("no task of this family in this scene")]
+    Infeasible,
+    /// The solver cannot plan the task.
+    #[error("the task cannot be planned")]
+    Unsolvable,
+    /// The expert failed or left the task unsatisfied.
+    #[error("expert failed: {reason}")]
+    ExpertFailed {
+        /// What went wrong.
+        reason: String,
+    },
+    /// The recorded game could not be cut into instances.
+    #[error("cut: {0}")]
+    Cut(String),
+}
+
+/// One generated game with its task and instances.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeneratedGame {
+    /// The record.
+    pub game: Game,
+    /// The task.
+    pub task: Task,
+    /// Its EDH instances.
+    pub edh: Vec<EdhInstance>,
+    /// Its TfD instance.
+    pub tfd: TfdInstance,
+}
+
+fn verb_of(step: Step) -> Verb {
+    match step {
+        Step::Goto(_) => Verb::Navigate,
+        Step::Pickup(_) => Verb::Pickup,
+        Step::Place(_) => Verb::Place,
+        Step::Open(_) => Verb::Open,
+        Step::Close(_) => Verb::Close,
+        Step::ToggleOn(_) => Verb::ToggleOn,
+        Step::ToggleOff(_) => Verb::ToggleOff,
+        Step::Slice(_) => Verb::Slice,
+        Step::Pour(_) => Verb::Pour,
+    }
+}
+
+/// The initial-world object a step's target stands for: itself, or for an object
+/// created during the game (a slice) the nearest initial object that has since
+/// died (its sliced source).
+fn initial_object(initial: &World, now: &World, id: ObjectId) -> Option<ObjectId> {
+    if id.index() < initial.objects.len() {
+        return Some(id);
+    }
+    let pos = now.objects.get(id.index())?.pos;
+    initial
+        .live()
+        .filter(|o| !now.obj(o.id).alive)
+        .min_by(|a, b| a.pos.distance(pos).total_cmp(&b.pos.distance(pos)))
+        .map(|o| o.id)
+}
+
+/// A 64-bit mix (splitmix64 finaliser): derived seeds from several parts.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Generates one game of `family` in (floorplan, seed), played by an expert in
+/// `mode`; its id is `id`.
+pub fn generate_game(
+    id: &str,
+    floorplan: u32,
+    seed: u64,
+    family: &str,
+    mode: Mode,
+) -> Result<GeneratedGame, Rejection> {
+    let mut sim = Sim::new(floorplan, seed).map_err(|e| Rejection::Scene(e.to_string()))?;
+    let initial = sim.world().clone();
+    let mut rng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0x7a5c));
+    let task = sample_task(&initial, family, &mut rng).ok_or(Rejection::Infeasible)?;
+    let steps = solve::plan_task(&task, &initial).ok_or(Rejection::Unsolvable)?;
+    let spec = TaskSpec {
+        family: task.family().to_string(),
+        params: task.params().to_vec(),
+    };
+    let mut rec = Recorder::new(id, floorplan, seed, spec);
+    let mut expert = Expert::new(mode);
+    let mut plan = Vec::with_capacity(steps.len());
+    let mut calls = vec![CommanderCall {
+        call: "ProgressCheck".into(),
+        arg: None,
+        at: 0,
+    }];
+    let (mut at, mut interactions) = (0u32, 0usize);
+    for (i, &step) in steps.iter().enumerate() {
+        let class = sim
+            .world()
+            .objects
+            .get(step.target().index())
+            .map(|o| o.kind.task_class());
+        let results = match expert.run(&mut sim, &[step]) {
+            Ok(r) => r,
+            Err(e) => {
+                return Err(Rejection::ExpertFailed {
+                    reason: format!("step {i} ({step:?}): {}", e.reason),
+                })
+            }
+        };
+        for r in &results {
+            rec.push(r);
+        }
+        if let (Some(class), Some(object)) =
+            (class, initial_object(&initial, sim.world(), step.target()))
+        {
+            plan.push(PlanStep {
+                subgoal: Subgoal {
+                    verb: verb_of(step),
+                    class,
+                },
+                object,
+                at,
+            });
+        }
+        at += results.len() as u32;
+        if step.action().is_some() {
+            interactions += 1;
+            if interactions % CHECK_EVERY == 0 && i + 1 < steps.len() {
+                calls.push(CommanderCall {
+                    call: "ProgressCheck".into(),
+                    arg: None,
+                    at,
+                });
+            }
+        }
+    }
+    if !task.is_satisfied(sim.world()) {
+        let (done, total) = task.goal_conditions(sim.world());
+        return Err(Rejection::ExpertFailed {
+            reason: format!("task unsatisfied at the end ({done}/{total} goal conditions)"),
+        });
+    }
+    calls.push(CommanderCall {
+        call: "ProgressCheck".into(),
+        arg: None,
+        at,
+    });
+    let mut game = rec.finish(&sim);
+    let mut drng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0xd1a1));
+    game.dialog = dialog::generate(&task, &initial, &plan, &mut drng, &Style::default());
+    game.commander = calls;
+    let (edh, tfd) = edh::cut(&game, &task).map_err(|e| Rejection::Cut(e.to_string()))?;
+    Ok(GeneratedGame {
+        game,
+        task,
+        edh,
+        tfd,
+    })
+}
+
+/// Options of [`generate_split_with`].
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct SplitConfig {
+    /// Only these families (all of `FAMILIES` when `None`).
+    pub families: Option<Vec<String>>,
+    /// Shortest-path experts instead of human-like ones.
+    pub shortest: bool,
+}
+
+/// A generated split.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct SplitOutput {
+    /// The games, in slot order.
+    pub games: Vec<Game>,
+    /// Their EDH instances.
+    pub edh: Vec<EdhInstance>,
+    /// Their TfD instances.
+    pub tfd: Vec<TfdInstance>,
+    /// Per family: (attempts, rejected attempts).
+    pub rejections: BTreeMap<String, (usize, usize)>,
+}
+
+/// What one split slot gave: maybe a game, and the (family, rejected) attempts.
+pub type SlotOutcome = (Option<GeneratedGame>, Vec<(String, bool)>);
+
+/// Generates slot `index` of a split: the floorplan cycles over the split's room
+/// types and floorplans; each attempt draws a fresh seed and takes the next
+/// family (round robin) among those the scene supports and `config` allows.
+pub fn generate_slot(
+    split: Split,
+    base_seed: u64,
+    index: usize,
+    config: &SplitConfig,
+) -> SlotOutcome {
+    let fps = split_floorplans(split);
+    let per_room = fps.len() / RoomType::ALL.len();
+    let room = index % RoomType::ALL.len();
+    let j = index / RoomType::ALL.len();
+    // Stride 7 is coprime with 6 and 24: every floorplan of the room comes up.
+    let floorplan = fps[room * per_room + (j * 7) % per_room];
+    let mut tries = Vec::new();
+    for a in 0..ATTEMPTS_PER_SLOT {
+        let seed = mix(mix(base_seed ^ ((split as u64) << 56)) ^ ((index as u64) << 8) ^ a);
+        let Ok(world) = scene::generate(floorplan, seed) else {
+            continue;
+        };
+        let allowed: Vec<&str> = families_for(&world)
+            .into_iter()
+            .filter(|f| {
+                config
+                    .families
+                    .as_ref()
+                    .is_none_or(|fs| fs.iter().any(|x| x == f))
+            })
+            .collect();
+        if allowed.is_empty() {
+            continue;
+        }
+        let family = allowed[(j + a as usize) % allowed.len()];
+        let mode = if config.shortest {
+            Mode::Shortest
+        } else {
+            Mode::HumanLike { seed: mix(seed) }
+        };
+        let id = format!("{}-{index:05}", split.name());
+        match generate_game(&id, floorplan, seed, family, mode) {
+            Ok(g) => {
+                tries.push((family.to_string(), false));
+                return (Some(g), tries);
+            }
+            Err(_) => tries.push((family.to_string(), true)),
+        }
+    }
+    (None, tries)
+}
+
+/// Generates `n_games` games of `split` with all families and human-like experts.
+pub fn generate_split(
+    split: Split,
+    n_games: usize,
+    base_seed: u64,
+    progress: impl FnMut(usize, usize),
+) -> SplitOutput {
+    generate_split_with(split, n_games, base_seed, &SplitConfig::default(), progress)
+}
+
+/// Generates up to `n_games` games of `split`: slots 0, 1, ... in order until
+/// `n_games` succeeded or `20 * n_games` slots were tried; `progress(done,
+/// n_games)` is called after each game.
+pub fn generate_split_with(
+    split: Split,
+    n_games: usize,
+    base_seed: u64,
+    config: &SplitConfig,
+    mut progress: impl FnMut(usize, usize),
+) -> SplitOutput {
+    let mut out = SplitOutput::default();
+    for index in 0..n_games.saturating_mul(20) {
+        if out.games.len() >= n_games {
+            break;
+        }
+        let (game, tries) = generate_slot(split, base_seed, index, config);
+        for (family, rejected) in tries {
+            let e = out.rejections.entry(family).or_insert((0, 0));
+            e.0 += 1;
+            e.1 += rejected as usize;
+        }
+        if let Some(g) = game {
+            out.games.push(g.game);
+            out.edh.extend(g.edh);
+            out.tfd.push(g.tfd);
+            progress(out.games.len(), n_games);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;

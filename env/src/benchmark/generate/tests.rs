@@ -1,0 +1,149 @@
+use super::*;
+use crate::benchmark::edh::judge;
+use std::collections::BTreeSet;
+
+fn coffee() -> SplitConfig {
+    SplitConfig {
+        families: Some(vec!["Coffee".into()]),
+        shortest: false,
+    }
+}
+
+#[test]
+fn splits_are_disjoint_and_unseen_floorplans_never_in_train() {
+    let train = split_floorplans(Split::Train);
+    assert_eq!(train.len(), 96);
+    assert_eq!(split_floorplans(Split::ValidSeen), train);
+    assert_eq!(split_floorplans(Split::TestSeen), train);
+    let unseen = split_floorplans(Split::ValidUnseen);
+    assert_eq!(unseen, split_floorplans(Split::TestUnseen));
+    assert_eq!(unseen.len(), 24);
+    assert_eq!(&unseen[..6], &[25, 26, 27, 28, 29, 30]);
+    assert_eq!(&unseen[18..], &[425, 426, 427, 428, 429, 430]);
+    assert_eq!(&train[..2], &[1, 2]);
+    assert_eq!(train[95], 424);
+    let a: BTreeSet<u32> = train.iter().copied().collect();
+    assert!(unseen.iter().all(|f| !a.contains(f)));
+    let mut all: Vec<u32> = train.iter().chain(&unseen).copied().collect();
+    all.sort_unstable();
+    assert_eq!(all, scene::floorplan_ids());
+}
+
+#[test]
+fn split_names_parse_and_unknown_names_list_the_allowed_ones() {
+    for s in Split::ALL {
+        assert_eq!(s.name().parse::<Split>(), Ok(s));
+        assert_eq!(s.to_string(), s.name());
+    }
+    let e = "validation".parse::<Split>().unwrap_err();
+    assert_eq!(e, SplitError("validation".into()));
+    let msg = e.to_string();
+    for s in Split::ALL {
+        assert!(msg.contains(s.name()), "{msg}");
+    }
+    assert!("Train".parse::<Split>().is_err());
+}
+
+#[test]
+fn unknown_families_and_floorplans_are_rejected() {
+    assert_eq!(
+        generate_game("x", 1, 0, "Fly To The Moon", Mode::Shortest).unwrap_err(),
+        Rejection::Infeasible
+    );
+    assert!(matches!(
+        generate_game("x", 31, 0, "Coffee", Mode::Shortest),
+        Err(Rejection::Scene(_))
+    ));
+}
+
+#[test]
+fn unsolvable_families_are_skipped_and_counted() {
+    // Any family but Coffee: with the current solver none plans, so every
+    // attempt is a rejection and no game comes out.
+    let cfg = SplitConfig {
+        families: Some(vec!["Plate Of Toast".into(), "Clean All X".into()]),
+        shortest: true,
+    };
+    let (game, tries) = generate_slot(Split::ValidUnseen, 1, 0, &cfg);
+    if solve::plan_task(
+        &Task::new("Plate Of Toast", &[]).unwrap(),
+        &scene::generate(25, 0).unwrap(),
+    )
+    .is_none()
+    {
+        assert!(game.is_none());
+        assert_eq!(tries.len(), ATTEMPTS_PER_SLOT as usize);
+        assert!(tries.iter().all(|(f, rejected)| *rejected && f != "Coffee"));
+    }
+}
+
+#[test]
+fn a_small_split_replays_exactly_and_its_edh_instances_are_sound() {
+    let mut calls = vec![];
+    let out = generate_split_with(Split::ValidUnseen, 12, 7, &coffee(), |d, n| {
+        calls.push((d, n))
+    });
+    assert_eq!(out.games.len(), 12, "rejections {:?}", out.rejections);
+    assert_eq!(calls.last(), Some(&(12, 12)));
+    assert_eq!(out.tfd.len(), 12);
+    let (tried, rejected) = out.rejections["Coffee"];
+    assert_eq!(tried - rejected, 12);
+    let unseen: BTreeSet<u32> = split_floorplans(Split::ValidUnseen).into_iter().collect();
+    let ids: BTreeSet<&str> = out.games.iter().map(|g| g.id.as_str()).collect();
+    assert_eq!(ids.len(), 12);
+    let mut rooms = BTreeSet::new();
+    for g in &out.games {
+        assert!(unseen.contains(&g.floorplan));
+        rooms.insert(scene::room_type_of(g.floorplan));
+        assert_eq!(g.task.family, "Coffee");
+        let (sim, results) = g.replay().unwrap();
+        let task = Task::new(&g.task.family, &g.task.params).unwrap();
+        assert!(task.is_satisfied(sim.world()), "{}", g.id);
+        assert!(!task.is_satisfied(Sim::new(g.floorplan, g.seed).unwrap().world()));
+        assert_eq!(results.len(), g.actions.len());
+        assert!(!g.dialog.is_empty());
+        assert!(g.dialog.windows(2).all(|w| w[0].at <= w[1].at));
+        assert!(g.dialog.iter().all(|u| u.at as usize <= g.actions.len()));
+        assert!(g.commander.len() >= 2);
+        assert_eq!(g.commander[0].at, 0);
+        assert_eq!(g.commander.last().unwrap().at as usize, g.actions.len());
+        assert!(g.commander.iter().all(|c| c.call == "ProgressCheck"));
+        // Round trip through JSON.
+        assert_eq!(&Game::from_json(&g.to_json()).unwrap(), g);
+    }
+    assert!(rooms.len() >= 2, "{rooms:?}");
+    assert!(!out.edh.is_empty());
+    for e in &out.edh {
+        let g = out.games.iter().find(|g| g.id == e.game).unwrap();
+        let (_, results) = g.replay().unwrap();
+        let mut sim = Sim::new(g.floorplan, g.seed).unwrap();
+        for r in &results[..e.start as usize] {
+            sim.step(r.action);
+        }
+        assert!(!e.expected.is_empty());
+        assert!(
+            !judge(sim.world(), &e.expected),
+            "{} met at its start",
+            e.id
+        );
+        for r in &results[e.start as usize..e.end as usize] {
+            sim.step(r.action);
+        }
+        assert!(judge(sim.world(), &e.expected), "{} unmet at its end", e.id);
+    }
+}
+
+#[test]
+fn generation_is_deterministic() {
+    let a = generate_split_with(Split::TestUnseen, 2, 3, &coffee(), |_, _| {});
+    let b = generate_split_with(Split::TestUnseen, 2, 3, &coffee(), |_, _| {});
+    assert_eq!(a.games.len(), 2);
+    let json = |o: &SplitOutput| o.games.iter().map(Game::to_json).collect::<Vec<_>>();
+    assert_eq!(json(&a), json(&b));
+    assert_eq!(a, b);
+    let c = generate_split_with(Split::TestSeen, 2, 3, &coffee(), |_, _| {});
+    assert_ne!(json(&a), json(&c));
+    let one = generate_game("g", 1, 5, "Coffee", Mode::HumanLike { seed: 2 });
+    let two = generate_game("g", 1, 5, "Coffee", Mode::HumanLike { seed: 2 });
+    assert_eq!(one, two);
+}
