@@ -111,7 +111,11 @@ fn a_small_split_replays_exactly_and_its_edh_instances_are_sound() {
         // Round trip through JSON.
         assert_eq!(&Game::from_json(&g.to_json()).unwrap(), g);
     }
-    assert!(rooms.len() >= 2, "{rooms:?}");
+    // Coffee needs a coffee machine: only kitchen slots give games, and the
+    // stride visits all six unseen kitchens.
+    assert_eq!(rooms, BTreeSet::from([Some(RoomType::Kitchen)]));
+    let fps: BTreeSet<u32> = out.games.iter().map(|g| g.floorplan).collect();
+    assert_eq!(fps, (25..=30).collect());
     assert!(!out.edh.is_empty());
     for e in &out.edh {
         let g = out.games.iter().find(|g| g.id == e.game).unwrap();
