@@ -145,6 +145,9 @@ fn generation_is_deterministic() {
     let json = |o: &SplitOutput| o.games.iter().map(Game::to_json).collect::<Vec<_>>();
     assert_eq!(json(&a), json(&b));
     assert_eq!(a, b);
+    // Slots are independent: slot 0 alone (a kitchen) gives the split's first game.
+    let (slot0, _) = generate_slot(Split::TestUnseen, 3, 0, &coffee());
+    assert_eq!(slot0.unwrap().game, a.games[0]);
     let c = generate_split_with(Split::TestSeen, 2, 3, &coffee(), |_, _| {});
     assert_ne!(json(&a), json(&c));
     let one = generate_game("g", 1, 5, "Coffee", Mode::HumanLike { seed: 2 });
