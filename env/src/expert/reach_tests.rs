@@ -83,8 +83,11 @@ fn unreachable_means_no_pose_shows_the_object() {
 
 /// Pickup census over all 120 floorplans (seed 0), by container: a diagnostic of
 /// the scenes (run with `--ignored --nocapture`); about 15 s.
+/// Most small objects of every home can be picked up by a real action sequence
+/// (the scene generator places things within reach; see the drawer, fridge and
+/// cabinet interiors in `World::support_box`). The census prints per-receptacle
+/// counts with `--nocapture`.
 #[test]
-#[ignore]
 fn pickup_census() {
     let mut stats: std::collections::BTreeMap<String, (u32, u32)> = Default::default();
     for fp in crate::scene::floorplan_ids() {
@@ -111,7 +114,10 @@ fn pickup_census() {
     for (k, (ok, un)) in &stats {
         eprintln!("{k:>18}: picked up {ok:4}, unreachable {un:4}");
     }
-    assert!(stats.values().map(|v| v.0).sum::<u32>() > 1000);
+    let ok: u32 = stats.values().map(|v| v.0).sum();
+    let all: u32 = stats.values().map(|v| v.0 + v.1).sum();
+    eprintln!("picked up {ok} of {all} small objects");
+    assert!(ok * 100 >= all * 93, "only {ok} of {all} small objects can be picked up");
 }
 
 #[test]
