@@ -271,3 +271,76 @@ pub fn plan_coffee(world: &World, mug: ObjectId) -> Option<Vec<Step>> {
     p.toggle(machine, true);
     Some(p.steps)
 }
+
+/// Pick `id` up (opening its containers, putting down anything else held).
+pub fn plan_hold(world: &World, id: ObjectId) -> Vec<Step> {
+    let mut p = Planner::new(world);
+    p.hold(id);
+    p.steps
+}
+
+/// Water `plant`: fill `container` at the nearest sink unless it already holds
+/// liquid, then pour it on the plant. `None` without a sink to fill at.
+pub fn plan_water(world: &World, container: ObjectId, plant: ObjectId) -> Option<Vec<Step>> {
+    let mut p = Planner::new(world);
+    if world.obj(container).state.liquid.is_none() {
+        p.rinse(container)?;
+    }
+    p.hold(container);
+    p.steps.push(Step::Pour(plant));
+    Some(p.steps)
+}
+
+/// Boil `obj` on the stove: fill `pot` with water at the nearest sink (unless it
+/// holds liquid), put it on `burner`, put `obj` in it and light the burner.
+pub fn plan_boil_stove(
+    world: &World,
+    obj: ObjectId,
+    pot: ObjectId,
+    burner: ObjectId,
+) -> Option<Vec<Step>> {
+    let mut p = Planner::new(world);
+    if world.obj(pot).state.liquid.is_none() {
+        p.rinse(pot)?;
+    }
+    if world.obj(pot).parent != Some(burner) || p.held == Some(pot) {
+        p.hold(pot);
+        p.place(burner);
+    }
+    p.hold(obj);
+    p.place(pot);
+    p.toggle(burner, true);
+    Some(p.steps)
+}
+
+/// Boil `obj` in the nearest microwave: fill `bowl` with water (unless it holds
+/// liquid), put the bowl in the microwave, `obj` in the bowl, close and run it.
+pub fn plan_boil_microwave(world: &World, obj: ObjectId, bowl: ObjectId) -> Option<Vec<Step>> {
+    let mw = nearest(world, &[ObjectType::Microwave], world.obj(obj).center())?;
+    let mut p = Planner::new(world);
+    p.toggle(mw, false);
+    if world.obj(bowl).state.liquid.is_none() {
+        p.rinse(bowl)?;
+    }
+    p.hold(bowl);
+    p.place(mw);
+    p.hold(obj);
+    p.place(bowl);
+    p.close(mw);
+    p.toggle(mw, true);
+    p.toggle(mw, false);
+    Some(p.steps)
+}
+
+/// Clean (or fill) `dish` in the given sink or bathtub `basin` (see [`plan_clean`]).
+/// `None` when the basin has no faucet.
+pub fn plan_clean_in(world: &World, dish: ObjectId, basin: ObjectId) -> Option<Vec<Step>> {
+    let faucet = *crate::rules::sink::faucets_of(world, basin).first()?;
+    let mut p = Planner::new(world);
+    p.hold(dish);
+    p.place(basin);
+    p.toggle(faucet, true);
+    p.toggle(faucet, false);
+    p.hold(dish);
+    Some(p.steps)
+}

@@ -1,0 +1,489 @@
+//! Turning a task into expert steps and running them: [`solve`] completes a
+//! [`Task`] in a live [`Sim`] with an [`Expert`], for all 12 TEACh families.
+//!
+//! The solver walks the task definition (components, relations, sub-tasks)
+//! rather than hand-coding families, and works in stages: each stage plans a
+//! few steps from the live world with the expert's planners
+//! ([`crate::expert::plan`]), runs them, and re-reads the world. Staging is
+//! what makes slicing plannable: slice products get their ids only when the
+//! Slice action runs, so the stage after a slice picks the new slices by type.
+//!
+//! Per definition: first each component that relations target as one chosen
+//! instance (the plate, the one Y) is chosen (ranked: already holding the most
+//! placed objects, fewest unmet properties, easiest to get at, nearest, lower
+//! id), given its properties (rinsed when dirty) and, in a Breakfast, put on
+//! the serving receptacle; then every other component gets its objects
+//! (slicing sources while too few slices exist), their properties (clean,
+//! toasted or microwaved, boiled, coffee, watered) and their placement. Every
+//! object fills one slot of the whole task (`used`), so Breakfast copies take
+//! distinct objects. Boiling tries the stove (a pot of water on a burner) and
+//! falls back to a bowl of water in the microwave, restoring the snapshot
+//! between the two; a top-level task whose run fails retries with the next
+//! instance candidate (at most [`RETRIES`] times).
+//!
+//! Invariant: the same world, task and expert mode give the same actions.
+
+#[cfg(test)]
+mod tests;
+
+use crate::catalog::{Affordances, ObjectType};
+use crate::expert::plan::access_cost;
+use crate::expert::{
+    plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_in, plan_coffee, plan_cook,
+    plan_fill, plan_pick_and_place, plan_slice, plan_toast, plan_water, Expert, ExpertError, Mode,
+    Step,
+};
+use crate::sim::{Sim, StepResult};
+use crate::task::{Class, Component, Count, Prop, Target, Task, TaskDef};
+use crate::world::{Liquid, ObjectId, World};
+use std::collections::{BTreeMap, BTreeSet};
+
+/// How many more instance candidates a failed top-level run tries.
+pub const RETRIES: usize = 2;
+
+/// Why a task could not be solved: the stage and the reason.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// No plan for a stage (a missing object, tool or fixture).
+    #[error("stage {stage}: no plan: {why}")]
+    NoPlan {
+        /// The stage.
+        stage: String,
+        /// What was missing.
+        why: String,
+    },
+    /// A planned step failed when run.
+    #[error("stage {stage}: {error}")]
+    Step {
+        /// The stage.
+        stage: String,
+        /// The expert's failure.
+        error: Box<ExpertError>,
+    },
+    /// Every stage ran but goal conditions are still unmet.
+    #[error("every stage ran but only {0} of {1} goal conditions hold")]
+    Unsatisfied(u32, u32),
+}
+
+/// The expert steps that complete `task` from state `world`, if it can be
+/// solved: [`solve`] run with a shortest-path expert in a copy of the world,
+/// returning the steps it executed. Replaying them from `world` repeats the
+/// same run (slices get the same ids since the simulator is deterministic).
+pub fn plan_task(task: &Task, world: &World) -> Option<Vec<Step>> {
+    let mut sim = Sim::from_world(world.clone());
+    let mut expert = Expert::new(Mode::Shortest);
+    let mut s = Solver::new(&mut sim, &mut expert);
+    s.top(task).ok()?;
+    Some(s.steps)
+}
+
+/// Same as [`solve`] (the staged runner: plan a stage, run it, re-read the world).
+pub fn plan_task_staged(
+    task: &Task,
+    sim: &mut Sim,
+    expert: &mut Expert,
+) -> Result<Vec<StepResult>, SolveError> {
+    solve(task, sim, expert)
+}
+
+/// Completes `task` in `sim` with `expert`, stage by stage; returns every
+/// action's result, or the stage that failed and why. On success the task is
+/// satisfied in `sim.world()`.
+pub fn solve(
+    task: &Task,
+    sim: &mut Sim,
+    expert: &mut Expert,
+) -> Result<Vec<StepResult>, SolveError> {
+    let mut s = Solver::new(sim, expert);
+    s.top(task)?;
+    Ok(s.log)
+}
+
+/// The staged solver's state.
+struct Solver<'a> {
+    sim: &'a mut Sim,
+    expert: &'a mut Expert,
+    log: Vec<StepResult>,
+    steps: Vec<Step>,
+    /// Objects already filling a slot of the task.
+    used: BTreeSet<ObjectId>,
+    /// Instance candidates excluded after a failed run.
+    skip: BTreeSet<ObjectId>,
+    /// The instances chosen in the current run.
+    chosen: Vec<ObjectId>,
+}
+
+fn no_plan(stage: &str, why: &str) -> SolveError {
+    SolveError::NoPlan {
+        stage: stage.to_string(),
+        why: why.to_string(),
+    }
+}
+
+impl<'a> Solver<'a> {
+    fn new(sim: &'a mut Sim, expert: &'a mut Expert) -> Solver<'a> {
+        Solver {
+            sim,
+            expert,
+            log: Vec::new(),
+            steps: Vec::new(),
+            used: BTreeSet::new(),
+            skip: BTreeSet::new(),
+            chosen: Vec::new(),
+        }
+    }
+    fn w(&self) -> &World {
+        self.sim.world()
+    }
+
+    /// Solves the whole task, retrying with other instances on failure.
+    fn top(&mut self, task: &Task) -> Result<(), SolveError> {
+        let snap = self.sim.snapshot();
+        let (nlog, nsteps) = (self.log.len(), self.steps.len());
+        let mut last = None;
+        for _ in 0..=RETRIES {
+            self.used.clear();
+            self.chosen.clear();
+            let r = self.solve_def(task.def(), None).and_then(|_| {
+                let (s, t) = task.goal_conditions(self.w());
+                if s == t {
+                    Ok(())
+                } else {
+                    Err(SolveError::Unsatisfied(s, t))
+                }
+            });
+            match r {
+                Ok(()) => return Ok(()),
+                Err(e) => last = Some(e),
+            }
+            if self.chosen.is_empty() || !task.def().subtasks.is_empty() {
+                break;
+            }
+            self.skip.extend(self.chosen.iter().copied());
+            self.sim.restore(&snap);
+            self.log.truncate(nlog);
+            self.steps.truncate(nsteps);
+        }
+        Err(last.unwrap_or(SolveError::Unsatisfied(0, 0)))
+    }
+
+    /// Runs planned steps as stage `stage`.
+    fn run(&mut self, stage: &str, steps: Option<Vec<Step>>) -> Result<(), SolveError> {
+        let steps = steps.ok_or_else(|| no_plan(stage, "a needed tool or fixture is missing"))?;
+        match self.expert.run(self.sim, &steps) {
+            Ok(r) => {
+                self.log.extend(r);
+                self.steps.extend(steps);
+                Ok(())
+            }
+            Err(e) => {
+                self.log.extend(e.results.iter().cloned());
+                self.steps.extend(&steps[..e.index]);
+                Err(SolveError::Step {
+                    stage: stage.to_string(),
+                    error: Box::new(e),
+                })
+            }
+        }
+    }
+
+    /// Tries alternative plans, restoring the state between them.
+    fn run_alts(&mut self, stage: &str, alts: Vec<Option<Vec<Step>>>) -> Result<(), SolveError> {
+        let snap = self.sim.snapshot();
+        let (nlog, nsteps) = (self.log.len(), self.steps.len());
+        let mut last = no_plan(stage, "no alternative applies");
+        for alt in alts.into_iter().flatten() {
+            match self.run(stage, Some(alt)) {
+                Ok(()) => return Ok(()),
+                Err(e) => last = e,
+            }
+            self.sim.restore(&snap);
+            self.log.truncate(nlog);
+            self.steps.truncate(nsteps);
+        }
+        Err(last)
+    }
+
+    /// Solves one definition; roots go on `serve` when given.
+    fn solve_def(
+        &mut self,
+        def: &TaskDef,
+        serve: Option<(ObjectId, Class)>,
+    ) -> Result<(), SolveError> {
+        let mut inst: BTreeMap<String, ObjectId> = BTreeMap::new();
+        let targeted: Vec<&str> = def
+            .relations
+            .iter()
+            .filter_map(|r| match &r.y {
+                Target::Instance(y) | Target::Any(y) => Some(y.as_str()),
+                Target::Class(_) => None,
+            })
+            .collect();
+        // Objects of the other components that a chosen instance should already hold.
+        let placed: Vec<&Component> = def
+            .components
+            .iter()
+            .filter(|c| !targeted.contains(&c.name.as_str()))
+            .collect();
+        for c in def
+            .components
+            .iter()
+            .filter(|c| targeted.contains(&c.name.as_str()))
+        {
+            let id = self.choose_instance(c, &placed)?;
+            self.used.insert(id);
+            self.chosen.push(id);
+            self.ensure_props(c, id)?;
+            if def.root.as_deref() == Some(c.name.as_str()) {
+                self.serve(id, &serve)?;
+            }
+            inst.insert(c.name.clone(), id);
+        }
+        for c in placed {
+            let ids = self.acquire(c)?;
+            let rel = def.relations.iter().find(|r| r.x == c.name);
+            for id in ids {
+                self.ensure_props(c, id)?;
+                if let Some(r) = rel {
+                    let target = match &r.y {
+                        Target::Instance(y) | Target::Any(y) => inst.get(y).copied(),
+                        Target::Class(k) => self.rank(k, &[], &[]).first().copied(),
+                    };
+                    let target = target.ok_or_else(|| no_plan(&c.name, "no target"))?;
+                    if self.w().obj(id).parent != Some(target) {
+                        let steps = plan_pick_and_place(self.w(), id, target);
+                        self.run(&format!("place {}", c.name), Some(steps))?;
+                    }
+                }
+                if def.root.as_deref() == Some(c.name.as_str()) {
+                    self.serve(id, &serve)?;
+                }
+            }
+        }
+        if !def.subtasks.is_empty() {
+            let mut server = None;
+            for sub in &def.subtasks {
+                let s = match (&sub.serve, server) {
+                    (Some(_), Some(s)) => Some(s),
+                    (Some((_, k)), None) => {
+                        let id = *self
+                            .rank(k, &[], &[])
+                            .first()
+                            .ok_or_else(|| no_plan("serve", "no serving receptacle"))?;
+                        server = Some(id);
+                        Some(id)
+                    }
+                    (None, _) => None,
+                };
+                let serve = s.zip(sub.serve.as_ref().map(|(_, k)| k.clone()));
+                for _ in 0..sub.copies {
+                    self.solve_def(&sub.def, serve.clone())?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Puts a root object on the serving receptacle (unless on one of its class).
+    fn serve(&mut self, id: ObjectId, serve: &Option<(ObjectId, Class)>) -> Result<(), SolveError> {
+        let Some((s, k)) = serve else { return Ok(()) };
+        let w = self.w();
+        if w.obj(id).parent.is_some_and(|p| k.matches(w.obj(p).kind)) {
+            return Ok(());
+        }
+        let steps = plan_pick_and_place(w, id, *s);
+        self.run("serve", Some(steps))
+    }
+
+    /// Live, unused objects of class `k`, best first: holding the most objects
+    /// of `placed`, fewest unmet `props`, easiest to get at, nearest, lower id.
+    fn rank(&self, k: &Class, props: &[Prop], placed: &[&Component]) -> Vec<ObjectId> {
+        let w = self.w();
+        let here = w.agent.position();
+        let mut c: Vec<(i64, usize, u32, f32, ObjectId)> = w
+            .live()
+            .filter(|o| k.matches(o.kind) && !self.used.contains(&o.id))
+            .map(|o| {
+                let held = w
+                    .children(o.id)
+                    .filter(|ch| placed.iter().any(|p| p.class.matches(ch.kind)))
+                    .count() as i64;
+                let unmet = props.iter().filter(|p| !p.holds(o)).count();
+                let d = o.center().distance_xz(here);
+                (-held, unmet, access_cost(w, o.id), d, o.id)
+            })
+            .collect();
+        c.sort_by(|a, b| {
+            (a.0, a.1, a.2)
+                .cmp(&(b.0, b.1, b.2))
+                .then(a.3.total_cmp(&b.3))
+                .then(a.4.cmp(&b.4))
+        });
+        c.into_iter().map(|x| x.4).collect()
+    }
+
+    fn choose_instance(
+        &self,
+        c: &Component,
+        placed: &[&Component],
+    ) -> Result<ObjectId, SolveError> {
+        self.rank(&c.class, &c.props, placed)
+            .into_iter()
+            .find(|id| !self.skip.contains(id))
+            .ok_or_else(|| no_plan(&c.name, "no instance of the class"))
+    }
+
+    /// The objects filling component `c`'s slots, slicing sources as needed.
+    fn acquire(&mut self, c: &Component) -> Result<Vec<ObjectId>, SolveError> {
+        let n = match c.count {
+            Count::A => 1,
+            Count::N(n) => n as usize,
+            Count::All => {
+                let w = self.w();
+                return Ok(w
+                    .live()
+                    .filter(|o| c.class.matches(o.kind))
+                    .map(|o| o.id)
+                    .collect());
+            }
+        };
+        let mut guard = 0;
+        loop {
+            let have = self.rank(&c.class, &c.props, &[]);
+            if have.len() >= n {
+                let ids: Vec<ObjectId> = have.into_iter().take(n).collect();
+                self.used.extend(ids.iter().copied());
+                return Ok(ids);
+            }
+            guard += 1;
+            let source = match &c.class {
+                Class::Type(t) => slice_source(*t),
+                Class::Set(..) => None,
+            };
+            let Some(src) = source.filter(|_| guard <= 4) else {
+                return Err(no_plan(&c.name, "too few objects of the class"));
+            };
+            let target = *self
+                .rank(&Class::Type(src), &[], &[])
+                .first()
+                .ok_or_else(|| no_plan(&c.name, "nothing to slice"))?;
+            let steps = plan_slice(self.w(), target);
+            self.run(&format!("slice {}", src.name()), steps)?;
+        }
+    }
+
+    /// Gives `id` the properties of component `c`.
+    fn ensure_props(&mut self, c: &Component, id: ObjectId) -> Result<(), SolveError> {
+        for p in &c.props {
+            let o = self.w().obj(id);
+            if p.holds(o) {
+                continue;
+            }
+            let w = self.w();
+            let stage = format!("{:?} {}", p, c.name);
+            match p {
+                Prop::Clean => {
+                    let alts = self.clean_alts(id);
+                    self.run_alts(&stage, alts)?
+                }
+                Prop::Cooked if o.kind == ObjectType::BreadSliced => {
+                    self.run(&stage, plan_toast(w, id))?
+                }
+                Prop::Cooked => self.run(&stage, plan_cook(w, id))?,
+                Prop::Boiled => self.boil(id)?,
+                Prop::FilledWith(Liquid::Coffee) => self.run(&stage, plan_coffee(w, id))?,
+                Prop::FilledWith(_) | Prop::FilledWithLiquid => {
+                    self.run(&stage, plan_fill(w, id))?
+                }
+                Prop::Watered => {
+                    let can = self.water_container()?;
+                    self.run(&stage, plan_water(w, can, id))?
+                }
+                Prop::ToggledOn | Prop::Open | Prop::Sliced => {
+                    return Err(no_plan(&stage, "property not plannable"))
+                }
+            }
+        }
+        // Make sure the object is free to move on (a later Place needs it held or reachable).
+        Ok(())
+    }
+
+    /// A pickupable fillable container for watering: full ones first.
+    fn water_container(&self) -> Result<ObjectId, SolveError> {
+        let w = self.w();
+        let here = w.agent.position();
+        w.live()
+            .filter(|o| {
+                o.kind.has(Affordances::PICKUPABLE)
+                    && o.kind.has(Affordances::FILLABLE)
+                    && !self.used.contains(&o.id)
+            })
+            .map(|o| {
+                let empty = o.state.liquid.is_none();
+                (
+                    empty,
+                    access_cost(w, o.id),
+                    o.center().distance_xz(here),
+                    o.id,
+                )
+            })
+            .min_by(|a, b| {
+                (a.0, a.1)
+                    .cmp(&(b.0, b.1))
+                    .then(a.2.total_cmp(&b.2))
+                    .then(a.3.cmp(&b.3))
+            })
+            .map(|x| x.3)
+            .ok_or_else(|| no_plan("water", "no container to carry water"))
+    }
+
+    /// Boils `id`: a pot of water on a burner, else a bowl of water in the microwave.
+    fn boil(&mut self, id: ObjectId) -> Result<(), SolveError> {
+        let w = self.w();
+        let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[]).into_iter();
+        let mut alts = Vec::new();
+        let burners: Vec<ObjectId> = first(ObjectType::StoveBurner).collect();
+        for pot in first(ObjectType::Pot).take(2) {
+            let on = w.obj(pot).parent.filter(|p| burners.contains(p));
+            let free = burners
+                .iter()
+                .copied()
+                .find(|b| w.children(*b).next().is_none());
+            if let Some(b) = on.or(free) {
+                alts.push(plan_boil_stove(w, id, pot, b));
+            }
+        }
+        for bowl in first(ObjectType::Bowl).take(2) {
+            alts.push(plan_boil_microwave(w, id, bowl));
+        }
+        self.run_alts("boil", alts)
+    }
+
+    /// Cleaning plans: the nearest basin first, then every other one by distance.
+    fn clean_alts(&self, id: ObjectId) -> Vec<Option<Vec<Step>>> {
+        let w = self.w();
+        let near = w.obj(id).center();
+        let mut basins: Vec<(f32, ObjectId)> = w
+            .live()
+            .filter(|o| matches!(o.kind, ObjectType::SinkBasin | ObjectType::BathtubBasin))
+            .map(|o| (o.center().distance_xz(near), o.id))
+            .collect();
+        basins.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut alts = vec![plan_clean(w, id)];
+        alts.extend(
+            basins
+                .into_iter()
+                .skip(1)
+                .map(|(_, b)| plan_clean_in(w, id, b)),
+        );
+        alts
+    }
+}
+
+/// The type whose slices are `product`, if `product` is a slice type.
+fn slice_source(product: ObjectType) -> Option<ObjectType> {
+    ObjectType::ALL
+        .iter()
+        .copied()
+        .find(|t| t.info().slices_into.is_some_and(|(p, _)| p == product))
+}
