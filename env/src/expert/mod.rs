@@ -32,7 +32,7 @@ pub mod view;
 
 pub use plan::{
     plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_in, plan_coffee, plan_cook,
-    plan_fill, plan_hold, plan_pick_and_place, plan_slice, plan_toast, plan_water,
+    plan_cook_stove, plan_fill, plan_hold, plan_pick_and_place, plan_slice, plan_toast, plan_water,
 };
 
 use crate::action::{Action, ActionKind, Failure};

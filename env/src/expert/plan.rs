@@ -344,3 +344,19 @@ pub fn plan_clean_in(world: &World, dish: ObjectId, basin: ObjectId) -> Option<V
     p.hold(dish);
     Some(p.steps)
 }
+
+/// Cook `obj` on the stove: put `pan` on `burner` (unless there), `obj` in the
+/// pan, light the burner, switch it off again and pick `obj` up.
+pub fn plan_cook_stove(world: &World, obj: ObjectId, pan: ObjectId, burner: ObjectId) -> Vec<Step> {
+    let mut p = Planner::new(world);
+    if world.obj(pan).parent != Some(burner) {
+        p.hold(pan);
+        p.place(burner);
+    }
+    p.hold(obj);
+    p.place(pan);
+    p.toggle(burner, true);
+    p.toggle(burner, false);
+    p.hold(obj);
+    p.steps
+}

@@ -30,8 +30,8 @@ use crate::catalog::{Affordances, ObjectType};
 use crate::expert::plan::access_cost;
 use crate::expert::{
     plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_in, plan_coffee, plan_cook,
-    plan_fill, plan_pick_and_place, plan_slice, plan_toast, plan_water, Expert, ExpertError, Mode,
-    Step,
+    plan_cook_stove, plan_fill, plan_pick_and_place, plan_slice, plan_toast, plan_water, Expert,
+    ExpertError, Mode, Step,
 };
 use crate::sim::{Sim, StepResult};
 use crate::task::{Class, Component, Count, Prop, Target, Task, TaskDef};
@@ -109,8 +109,10 @@ struct Solver<'a> {
     used: BTreeSet<ObjectId>,
     /// Instance candidates excluded after a failed run.
     skip: BTreeSet<ObjectId>,
-    /// The instances chosen in the current run.
+    /// The instances and objects chosen in the current run (initial objects only).
     chosen: Vec<ObjectId>,
+    /// How many objects the initial world had (later ids are slices).
+    base: usize,
 }
 
 fn no_plan(stage: &str, why: &str) -> SolveError {
@@ -130,6 +132,7 @@ impl<'a> Solver<'a> {
             used: BTreeSet::new(),
             skip: BTreeSet::new(),
             chosen: Vec::new(),
+            base: 0,
         }
     }
     fn w(&self) -> &World {
@@ -140,6 +143,7 @@ impl<'a> Solver<'a> {
     fn top(&mut self, task: &Task) -> Result<(), SolveError> {
         let snap = self.sim.snapshot();
         let (nlog, nsteps) = (self.log.len(), self.steps.len());
+        self.base = self.w().objects.len();
         let mut last = None;
         for _ in 0..=RETRIES {
             self.used.clear();
@@ -154,7 +158,9 @@ impl<'a> Solver<'a> {
             });
             match r {
                 Ok(()) => return Ok(()),
-                Err(e) => last = Some(e),
+                Err(e) => {
+                    last.get_or_insert(e);
+                }
             }
             if self.chosen.is_empty() || !task.def().subtasks.is_empty() {
                 break;
@@ -302,7 +308,9 @@ impl<'a> Solver<'a> {
         let here = w.agent.position();
         let mut c: Vec<(i64, usize, u32, f32, ObjectId)> = w
             .live()
-            .filter(|o| k.matches(o.kind) && !self.used.contains(&o.id))
+            .filter(|o| {
+                k.matches(o.kind) && !self.used.contains(&o.id) && !self.skip.contains(&o.id)
+            })
             .map(|o| {
                 let held = w
                     .children(o.id)
@@ -353,6 +361,9 @@ impl<'a> Solver<'a> {
             if have.len() >= n {
                 let ids: Vec<ObjectId> = have.into_iter().take(n).collect();
                 self.used.extend(ids.iter().copied());
+                let base = self.base;
+                self.chosen
+                    .extend(ids.iter().copied().filter(|i| i.index() < base));
                 return Ok(ids);
             }
             guard += 1;
@@ -389,15 +400,26 @@ impl<'a> Solver<'a> {
                 Prop::Cooked if o.kind == ObjectType::BreadSliced => {
                     self.run(&stage, plan_toast(w, id))?
                 }
-                Prop::Cooked => self.run(&stage, plan_cook(w, id))?,
+                Prop::Cooked => {
+                    let mut alts = vec![plan_cook(w, id)];
+                    alts.extend(self.stove_alts(ObjectType::Pan, |pan, b| {
+                        Some(plan_cook_stove(w, id, pan, b))
+                    }));
+                    self.run_alts(&stage, alts)?
+                }
                 Prop::Boiled => self.boil(id)?,
                 Prop::FilledWith(Liquid::Coffee) => self.run(&stage, plan_coffee(w, id))?,
                 Prop::FilledWith(_) | Prop::FilledWithLiquid => {
                     self.run(&stage, plan_fill(w, id))?
                 }
                 Prop::Watered => {
-                    let can = self.water_container()?;
-                    self.run(&stage, plan_water(w, can, id))?
+                    let alts = self
+                        .water_containers()
+                        .into_iter()
+                        .take(3)
+                        .map(|can| plan_water(w, can, id))
+                        .collect();
+                    self.run_alts(&stage, alts)?
                 }
                 Prop::ToggledOn | Prop::Open | Prop::Sliced => {
                     return Err(no_plan(&stage, "property not plannable"))
@@ -408,11 +430,13 @@ impl<'a> Solver<'a> {
         Ok(())
     }
 
-    /// A pickupable fillable container for watering: full ones first.
-    fn water_container(&self) -> Result<ObjectId, SolveError> {
+    /// Pickupable fillable containers for watering, best first: full ones,
+    /// easiest to get at, nearest, lower id.
+    fn water_containers(&self) -> Vec<ObjectId> {
         let w = self.w();
         let here = w.agent.position();
-        w.live()
+        let mut c: Vec<(bool, u32, f32, ObjectId)> = w
+            .live()
             .filter(|o| {
                 o.kind.has(Affordances::PICKUPABLE)
                     && o.kind.has(Affordances::FILLABLE)
@@ -427,36 +451,48 @@ impl<'a> Solver<'a> {
                     o.id,
                 )
             })
-            .min_by(|a, b| {
-                (a.0, a.1)
-                    .cmp(&(b.0, b.1))
-                    .then(a.2.total_cmp(&b.2))
-                    .then(a.3.cmp(&b.3))
-            })
-            .map(|x| x.3)
-            .ok_or_else(|| no_plan("water", "no container to carry water"))
+            .collect();
+        c.sort_by(|a, b| {
+            (a.0, a.1)
+                .cmp(&(b.0, b.1))
+                .then(a.2.total_cmp(&b.2))
+                .then(a.3.cmp(&b.3))
+        });
+        c.into_iter().map(|x| x.3).collect()
     }
 
     /// Boils `id`: a pot of water on a burner, else a bowl of water in the microwave.
     fn boil(&mut self, id: ObjectId) -> Result<(), SolveError> {
         let w = self.w();
         let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[]).into_iter();
-        let mut alts = Vec::new();
-        let burners: Vec<ObjectId> = first(ObjectType::StoveBurner).collect();
-        for pot in first(ObjectType::Pot).take(2) {
-            let on = w.obj(pot).parent.filter(|p| burners.contains(p));
-            let free = burners
-                .iter()
-                .copied()
-                .find(|b| w.children(*b).next().is_none());
-            if let Some(b) = on.or(free) {
-                alts.push(plan_boil_stove(w, id, pot, b));
-            }
-        }
+        let mut alts = self.stove_alts(ObjectType::Pot, |pot, b| plan_boil_stove(w, id, pot, b));
         for bowl in first(ObjectType::Bowl).take(2) {
             alts.push(plan_boil_microwave(w, id, bowl));
         }
         self.run_alts("boil", alts)
+    }
+
+    /// Plans `f(vessel, burner)` for the first two vessels of kind `vessel`,
+    /// each on the burner it sits on or else the first free burner.
+    fn stove_alts(
+        &self,
+        vessel: ObjectType,
+        f: impl Fn(ObjectId, ObjectId) -> Option<Vec<Step>>,
+    ) -> Vec<Option<Vec<Step>>> {
+        let w = self.w();
+        let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[]).into_iter();
+        let burners: Vec<ObjectId> = first(ObjectType::StoveBurner).collect();
+        let free = burners
+            .iter()
+            .copied()
+            .find(|b| w.children(*b).next().is_none());
+        first(vessel)
+            .take(2)
+            .filter_map(|v| {
+                let on = w.obj(v).parent.filter(|p| burners.contains(p));
+                on.or(free).map(|b| f(v, b))
+            })
+            .collect()
     }
 
     /// Cleaning plans: the nearest basin first, then every other one by distance.

@@ -95,7 +95,9 @@ fn families_are_mostly_solved() {
         let (n, ok, ls, lh) = census(f, &scenes(f, per, 1), true);
         eprintln!("{f}: {ok}/{n} solved, mean actions shortest {ls:.1} human {lh:.1}");
         assert!(n > 0, "{f}: no task sampled");
-        let _ = ok;
+        // Floors a little under the measured rates (see the module report).
+        let floor = if f == "Clean All X" { 6 } else { 7 };
+        assert!(ok * 10 >= n * floor, "{f}: only {ok} of {n} solved");
     }
 }
 
