@@ -117,7 +117,10 @@ fn pickup_census() {
     let ok: u32 = stats.values().map(|v| v.0).sum();
     let all: u32 = stats.values().map(|v| v.0 + v.1).sum();
     eprintln!("picked up {ok} of {all} small objects");
-    assert!(ok * 100 >= all * 93, "only {ok} of {all} small objects can be picked up");
+    assert!(
+        ok * 100 >= all * 93,
+        "only {ok} of {all} small objects can be picked up"
+    );
 }
 
 #[test]

@@ -57,24 +57,19 @@ fn unknown_families_and_floorplans_are_rejected() {
 }
 
 #[test]
-fn unsolvable_families_are_skipped_and_counted() {
-    // Any family but Coffee: with the current solver none plans, so every
-    // attempt is a rejection and no game comes out.
-    let cfg = SplitConfig {
-        families: Some(vec!["Plate Of Toast".into(), "Clean All X".into()]),
-        shortest: true,
-    };
-    let (game, tries) = generate_slot(Split::ValidUnseen, 1, 0, &cfg);
-    if solve::plan_task(
-        &Task::new("Plate Of Toast", &[]).unwrap(),
-        &scene::generate(25, 0).unwrap(),
-    )
-    .is_none()
-    {
-        assert!(game.is_none());
-        assert_eq!(tries.len(), ATTEMPTS_PER_SLOT as usize);
-        assert!(tries.iter().all(|(f, rejected)| *rejected && f != "Coffee"));
+fn infeasible_families_are_skipped_and_counted() {
+    // Coffee needs a coffee machine: only kitchens have one. Slots cycle over the
+    // room types, so slots 1-3 (living room, bedroom, bathroom) yield no game: the
+    // family is not even tried there (not feasible), or every try is rejected.
+    let cfg = coffee();
+    for index in 1..4 {
+        let (game, tries) = generate_slot(Split::ValidUnseen, 1, index, &cfg);
+        assert!(game.is_none(), "slot {index}");
+        assert!(tries.iter().all(|(_, rejected)| *rejected), "slot {index}");
     }
+    let (game, tries) = generate_slot(Split::ValidUnseen, 1, 0, &cfg);
+    assert!(game.is_some(), "a kitchen makes coffee");
+    assert!(!tries.last().expect("at least one attempt").1);
 }
 
 #[test]
