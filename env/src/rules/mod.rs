@@ -203,16 +203,12 @@ mod tests {
         use crate::physics::Physics;
         use rand::{Rng, SeedableRng};
         use rand_chacha::ChaCha8Rng;
-        const KINDS: [ActionKind; 8] = [
-            ActionKind::Pickup,
-            ActionKind::Place,
-            ActionKind::Open,
-            ActionKind::Close,
-            ActionKind::ToggleOn,
-            ActionKind::ToggleOff,
-            ActionKind::Slice,
-            ActionKind::Pour,
-        ];
+        // The eight interactions: ids 9..=16 of the stable action encoding.
+        let kinds: Vec<ActionKind> = ActionKind::ALL
+            .iter()
+            .copied()
+            .filter(|k| k.is_interaction())
+            .collect();
         let start = stocked();
         assert_eq!(start.check_invariants(), Ok(()));
         let mut successes = [0u32; 8];
@@ -221,12 +217,12 @@ mod tests {
             let mut w = start.clone();
             let mut p = Physics::new(&w);
             for _ in 0..150 {
-                let k = rng.random_range(0..KINDS.len());
+                let k = rng.random_range(0..kinds.len());
                 // Mostly targets that `Sim` would resolve (live, with the affordance),
                 // sometimes any object, to reach the type failures too.
                 let cands: Vec<ObjectId> = w
                     .live()
-                    .filter(|o| rng.random_range(0..4) == 0 || affords(&w, KINDS[k], o.id))
+                    .filter(|o| rng.random_range(0..4) == 0 || affords(&w, kinds[k], o.id))
                     .map(|o| o.id)
                     .collect();
                 if cands.is_empty() {
@@ -236,7 +232,7 @@ mod tests {
                 let hit = w.obj(t).center();
                 let before = w.to_bytes();
                 let mut ev = Vec::new();
-                match crate::interact::apply(&mut w, &p, KINDS[k], t, hit, &mut ev) {
+                match crate::interact::apply(&mut w, &p, kinds[k], t, hit, &mut ev) {
                     Err(f) => {
                         assert!(w.to_bytes() == before, "{f:?} on {t:?} changed the world");
                         assert!(ev.is_empty());
@@ -250,7 +246,7 @@ mod tests {
                         run(&mut w, &mut again);
                         assert!(again.is_empty() && w.to_bytes() == after, "not idempotent");
                         if let Err(e) = w.check_invariants() {
-                            panic!("seed {seed}: {:?} on {t:?}: {e}", KINDS[k]);
+                            panic!("seed {seed}: {:?} on {t:?}: {e}", kinds[k]);
                         }
                     }
                 }
