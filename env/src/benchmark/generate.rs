@@ -200,10 +200,28 @@ pub fn generate_game(
     family: &str,
     mode: Mode,
 ) -> Result<GeneratedGame, Rejection> {
+    let world = scene::generate(floorplan, seed).map_err(|e| Rejection::Scene(e.to_string()))?;
+    let mut rng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0x7a5c));
+    let task = sample_task(&world, family, &mut rng).ok_or(Rejection::Infeasible)?;
+    play_task(id, floorplan, seed, task, mode)
+}
+
+/// Plays `task` in (floorplan, seed) with an expert in `mode` and records the
+/// game (dialog, commander calls, EDH and TfD instances); its id is `id`. The
+/// task may be any valid task (e.g. one a user wrote); it is rejected as
+/// [`Rejection::Infeasible`] when already satisfied at the start.
+pub fn play_task(
+    id: &str,
+    floorplan: u32,
+    seed: u64,
+    task: Task,
+    mode: Mode,
+) -> Result<GeneratedGame, Rejection> {
     let mut sim = Sim::new(floorplan, seed).map_err(|e| Rejection::Scene(e.to_string()))?;
     let initial = sim.world().clone();
-    let mut rng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0x7a5c));
-    let task = sample_task(&initial, family, &mut rng).ok_or(Rejection::Infeasible)?;
+    if task.is_satisfied(&initial) {
+        return Err(Rejection::Infeasible);
+    }
     let steps = solve::plan_task(&task, &initial).ok_or(Rejection::Unsolvable)?;
     let spec = TaskSpec {
         family: task.family().to_string(),
