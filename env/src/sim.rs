@@ -253,6 +253,15 @@ impl Sim {
             .collect()
     }
 
+    /// Starts counting steps and failures from zero again (and reopens a
+    /// finished episode): an EDH episode replays its history, then the agent's
+    /// own 1000-step / 30-failure budget starts.
+    pub fn reset_counters(&mut self) {
+        self.steps = 0;
+        self.failures = 0;
+        self.done = false;
+    }
+
     /// Takes one action.
     pub fn step(&mut self, action: Action) -> StepResult {
         let mut events = Vec::new();

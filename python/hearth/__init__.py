@@ -1,7 +1,8 @@
 """Hearth: a fast, deterministic household simulator (TEACh in Rust), used from Python.
 
 The compiled core lives in :mod:`hearth._core`; this package re-exports it and adds
-the command line (``python -m hearth``) and, later, the Gymnasium environments.
+the command line (``python -m hearth``), the datasets (:mod:`hearth.data`) and,
+later, the Gymnasium environments.
 
 Example:
     >>> import hearth
@@ -10,11 +11,15 @@ Example:
     >>> frame = sim.render(300, 300)  # dict of rgb / depth / instance arrays
 """
 
+from hearth import data
 from hearth._core import (
+    GAME_FORMAT_VERSION,
+    GENERATOR_VERSION,
     MAX_FAILURES,
     MAX_STEPS,
     NUM_ACTIONS,
     TARGET_RES,
+    DatasetError,
     EpisodeFinishedError,
     HearthError,
     InternalError,
@@ -23,9 +28,12 @@ from hearth._core import (
     InvalidResolutionError,
     InvalidSeedError,
     InvalidSnapshotError,
+    InvalidTaskError,
+    ReplayError,
     Sim,
     Snapshot,
     UnknownFloorplanError,
+    UnknownSplitError,
     __version__,
     action_names,
     failure_codes,
@@ -33,13 +41,20 @@ from hearth._core import (
     floorplan_ids,
     object_types,
     room_type,
+    split_floorplans,
+    task_description,
+    task_families,
+    task_params,
 )
 
 __all__ = [
+    "GAME_FORMAT_VERSION",
+    "GENERATOR_VERSION",
     "MAX_FAILURES",
     "MAX_STEPS",
     "NUM_ACTIONS",
     "TARGET_RES",
+    "DatasetError",
     "EpisodeFinishedError",
     "HearthError",
     "InternalError",
@@ -48,14 +63,22 @@ __all__ = [
     "InvalidResolutionError",
     "InvalidSeedError",
     "InvalidSnapshotError",
+    "InvalidTaskError",
+    "ReplayError",
     "Sim",
     "Snapshot",
     "UnknownFloorplanError",
+    "UnknownSplitError",
     "__version__",
     "action_names",
+    "data",
     "failure_codes",
     "failure_info",
     "floorplan_ids",
     "object_types",
     "room_type",
+    "split_floorplans",
+    "task_description",
+    "task_families",
+    "task_params",
 ]

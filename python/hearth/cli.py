@@ -1,4 +1,4 @@
-"""The ``hearth`` command line: ``demo``, ``render`` and ``bench``.
+"""The ``hearth`` command line: ``demo``, ``render``, ``bench`` and ``generate``.
 
 Run ``python -m hearth --help`` (or the ``hearth`` console script) for usage.
 Every subcommand returns a process exit code; hearth errors are printed as one
@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 import hearth
+from hearth import cli_data
 from hearth.png import write_png
 
 #: One floorplan of each room type, shown by ``hearth demo``.
@@ -288,6 +289,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=int, default=0, help="seed of scenes and actions")
     bench.add_argument("--json", help="also write the JSON report to this file")
     bench.set_defaults(func=cmd_bench)
+
+    cli_data.add_parser(sub)
     return p
 
 

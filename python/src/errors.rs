@@ -9,6 +9,10 @@
 //! ├── InvalidResolutionError(HearthError, ValueError)
 //! ├── InvalidSnapshotError(HearthError, ValueError)
 //! ├── InvalidSeedError(HearthError, ValueError)
+//! ├── InvalidTaskError(HearthError, ValueError)
+//! ├── UnknownSplitError(HearthError, ValueError)
+//! ├── DatasetError(HearthError, ValueError)
+//! │   └── ReplayError(DatasetError)
 //! ├── EpisodeFinishedError(HearthError, RuntimeError)
 //! └── InternalError(HearthError, RuntimeError)
 //! ```
@@ -43,6 +47,14 @@ pub enum Kind {
     InvalidSnapshot,
     /// An episode seed that is not an integer in 0..2**64.
     InvalidSeed,
+    /// An unknown task family or parameters it does not accept.
+    InvalidTask,
+    /// A split name that does not exist.
+    UnknownSplit,
+    /// A dataset that is missing, corrupt, edited or of another version.
+    Dataset,
+    /// A game record that does not replay to its recorded outcome.
+    Replay,
     /// Stepping an episode that is over.
     EpisodeFinished,
     /// A bug: a panic caught inside the simulator.
@@ -115,6 +127,30 @@ const SPECS: &[Spec] = &[
         name: "InvalidSeedError",
         bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
         doc: "The episode seed is not an integer in 0..2**64.",
+    },
+    Spec {
+        kind: Kind::InvalidTask,
+        name: "InvalidTaskError",
+        bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
+        doc: "An unknown task family, or parameters the family does not accept.",
+    },
+    Spec {
+        kind: Kind::UnknownSplit,
+        name: "UnknownSplitError",
+        bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
+        doc: "The split is not one of train, valid_seen, valid_unseen, test_seen, test_unseen.",
+    },
+    Spec {
+        kind: Kind::Dataset,
+        name: "DatasetError",
+        bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
+        doc: "A dataset file is missing, truncated, edited or of another version.",
+    },
+    Spec {
+        kind: Kind::Replay,
+        name: "ReplayError",
+        bases: &[Base::Tree(Kind::Dataset)],
+        doc: "A game record does not replay to its recorded outcomes and final state.",
     },
     Spec {
         kind: Kind::EpisodeFinished,

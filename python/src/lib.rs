@@ -7,6 +7,7 @@
 //! (in `python/hearth/`) re-exports these and adds the CLI and environments.
 
 mod convert;
+mod data;
 mod errors;
 mod sim;
 
@@ -90,5 +91,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(action_names, m)?)?;
     m.add_function(wrap_pyfunction!(failure_codes, m)?)?;
     m.add_function(wrap_pyfunction!(failure_info, m)?)?;
+    data::register(m)?;
     sim::register(m)
 }

@@ -21,19 +21,26 @@
 use super::edh::{self, EdhInstance, TfdInstance};
 use super::game::{CommanderCall, Game, Recorder, TaskSpec};
 use super::solve;
+use super::tatc::TatcInstance;
 use crate::dialog::{self, PlanStep, Style};
 use crate::expert::{Expert, Mode, Step};
 use crate::scene::{self, RoomType, FLOORPLANS_PER_ROOM};
 use crate::sim::Sim;
 use crate::subgoal::{Subgoal, Verb};
-use crate::task::{families_for, sample_task, Task};
+use crate::task::families::FAMILIES;
+use crate::task::{sample_task, Task};
 use crate::world::{ObjectId, World};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// Version of the generator's output: bumped whenever the same arguments would
+/// give different games (scenes, tasks, expert, dialog, cutting), so that a
+/// dataset on disk is never mixed with a build that would generate another.
+pub const GENERATOR_VERSION: u32 = 1;
 /// Floorplans per room type reserved for the unseen splits (the last ids).
 pub const UNSEEN_PER_ROOM: u32 = 6;
 /// The commander checks progress after this many interaction steps.
@@ -308,6 +315,18 @@ pub struct SplitConfig {
     pub families: Option<Vec<String>>,
     /// Shortest-path experts instead of human-like ones.
     pub shortest: bool,
+    /// Worker threads (0: one per available core). Never changes the output.
+    pub workers: usize,
+}
+
+impl SplitConfig {
+    /// The families slots cycle over, in order.
+    pub fn families(&self) -> Vec<String> {
+        match &self.families {
+            Some(fs) => fs.clone(),
+            None => FAMILIES.iter().map(|f| f.to_string()).collect(),
+        }
+    }
 }
 
 /// A generated split.
@@ -319,16 +338,55 @@ pub struct SplitOutput {
     pub edh: Vec<EdhInstance>,
     /// Their TfD instances.
     pub tfd: Vec<TfdInstance>,
-    /// Per family: (attempts, rejected attempts).
+    /// Their TATC instances.
+    pub tatc: Vec<TatcInstance>,
+    /// Per family: (expert attempts on feasible tasks, rejected attempts).
     pub rejections: BTreeMap<String, (usize, usize)>,
 }
 
-/// What one split slot gave: maybe a game, and the (family, rejected) attempts.
-pub type SlotOutcome = (Option<GeneratedGame>, Vec<(String, bool)>);
+/// One (floorplan, seed) drawn for a slot and what became of it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attempt {
+    /// The floorplan drawn.
+    pub floorplan: u32,
+    /// The scene seed drawn.
+    pub seed: u64,
+    /// `Ok` for the game, else why it gave none.
+    pub outcome: Result<(), Rejection>,
+}
 
-/// Generates slot `index` of a split: the floorplan cycles over the split's room
-/// types and floorplans; each attempt draws a fresh seed and takes the next
-/// family (round robin) among those the scene supports and `config` allows.
+impl Attempt {
+    /// Whether the expert was tried (the scene supported the family).
+    pub fn tried(&self) -> bool {
+        !matches!(
+            self.outcome,
+            Err(Rejection::Infeasible) | Err(Rejection::Scene(_))
+        )
+    }
+}
+
+/// What one split slot gave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlotOutcome {
+    /// The slot's index.
+    pub index: usize,
+    /// The slot's family.
+    pub family: String,
+    /// The game, if an attempt succeeded.
+    pub game: Option<GeneratedGame>,
+    /// Every draw, in order (the last one gave the game, if any).
+    pub attempts: Vec<Attempt>,
+}
+
+/// Floorplan draws per slot before the slot is given up.
+pub const DRAWS_PER_SLOT: u64 = 64;
+
+/// Generates slot `index` of a split. The slot's family is fixed: slots cycle
+/// over `config.families()` in order, so families are balanced. Each draw takes
+/// a fresh seed and a floorplan of the split (uniformly, from the seed); a draw
+/// whose scene does not support the family is skipped, one that does is played by
+/// the expert; the slot ends at the first game, after [`ATTEMPTS_PER_SLOT`]
+/// expert attempts, or after [`DRAWS_PER_SLOT`] draws.
 pub fn generate_slot(
     split: Split,
     base_seed: u64,
@@ -336,45 +394,88 @@ pub fn generate_slot(
     config: &SplitConfig,
 ) -> SlotOutcome {
     let fps = split_floorplans(split);
-    let per_room = fps.len() / RoomType::ALL.len();
-    let room = index % RoomType::ALL.len();
-    let j = index / RoomType::ALL.len();
-    // Stride 7 is coprime with 6 and 24: every floorplan of the room comes up.
-    let floorplan = fps[room * per_room + (j * 7) % per_room];
-    let mut tries = Vec::new();
-    for a in 0..ATTEMPTS_PER_SLOT {
-        let seed = mix(mix(base_seed ^ ((split as u64) << 56)) ^ ((index as u64) << 8) ^ a);
-        let Ok(world) = scene::generate(floorplan, seed) else {
-            continue;
-        };
-        let allowed: Vec<&str> = families_for(&world)
-            .into_iter()
-            .filter(|f| {
-                config
-                    .families
-                    .as_ref()
-                    .is_none_or(|fs| fs.iter().any(|x| x == f))
-            })
-            .collect();
-        if allowed.is_empty() {
-            continue;
+    let families = config.families();
+    let family = families
+        .get(index % families.len().max(1))
+        .cloned()
+        .unwrap_or_default();
+    let id = format!("{}-{index:05}", split.name());
+    let mut out = SlotOutcome {
+        index,
+        family: family.clone(),
+        game: None,
+        attempts: Vec::new(),
+    };
+    let mut tried = 0;
+    for a in 0..DRAWS_PER_SLOT {
+        if tried >= ATTEMPTS_PER_SLOT {
+            break;
         }
-        let family = allowed[(j + a as usize) % allowed.len()];
+        let seed = mix(mix(base_seed ^ ((split as u64) << 56)) ^ ((index as u64) << 8) ^ a);
+        let floorplan = fps[(mix(seed ^ 0xf100) % fps.len() as u64) as usize];
         let mode = if config.shortest {
             Mode::Shortest
         } else {
             Mode::HumanLike { seed: mix(seed) }
         };
-        let id = format!("{}-{index:05}", split.name());
-        match generate_game(&id, floorplan, seed, family, mode) {
-            Ok(g) => {
-                tries.push((family.to_string(), false));
-                return (Some(g), tries);
-            }
-            Err(_) => tries.push((family.to_string(), true)),
+        let result = generate_game(&id, floorplan, seed, &family, mode);
+        let attempt = Attempt {
+            floorplan,
+            seed,
+            outcome: result.as_ref().map(|_| ()).map_err(Clone::clone),
+        };
+        tried += attempt.tried() as u64;
+        out.attempts.push(attempt);
+        if let Ok(g) = result {
+            out.game = Some(g);
+            break;
         }
     }
-    (None, tries)
+    out
+}
+
+/// Generates slots `start..start + count` on `workers` threads (0: one per
+/// core); the result is in slot order and does not depend on `workers`.
+pub fn generate_slots(
+    split: Split,
+    base_seed: u64,
+    start: usize,
+    count: usize,
+    config: &SplitConfig,
+) -> Vec<SlotOutcome> {
+    let workers = match config.workers {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        w => w,
+    }
+    .clamp(1, count.max(1));
+    if workers == 1 {
+        return (start..start + count)
+            .map(|i| generate_slot(split, base_seed, i, config))
+            .collect();
+    }
+    let next = AtomicUsize::new(0);
+    let mut done: Vec<(usize, SlotOutcome)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        if k >= count {
+                            break mine;
+                        }
+                        mine.push((k, generate_slot(split, base_seed, start + k, config)));
+                    }
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    });
+    done.sort_by_key(|(k, _)| *k);
+    done.into_iter().map(|(_, s)| s).collect()
 }
 
 /// Generates `n_games` games of `split` with all families and human-like experts.
@@ -388,8 +489,9 @@ pub fn generate_split(
 }
 
 /// Generates up to `n_games` games of `split`: slots 0, 1, ... in order until
-/// `n_games` succeeded or `20 * n_games` slots were tried; `progress(done,
-/// n_games)` is called after each game.
+/// `n_games` succeeded or `4 * n_games` slots were tried; `progress(done,
+/// n_games)` is called as games come in. The output is the first `n_games`
+/// successful slots, whatever `config.workers`.
 pub fn generate_split_with(
     split: Split,
     n_games: usize,
@@ -398,24 +500,38 @@ pub fn generate_split_with(
     mut progress: impl FnMut(usize, usize),
 ) -> SplitOutput {
     let mut out = SplitOutput::default();
-    for index in 0..n_games.saturating_mul(20) {
-        if out.games.len() >= n_games {
-            break;
-        }
-        let (game, tries) = generate_slot(split, base_seed, index, config);
-        for (family, rejected) in tries {
-            let e = out.rejections.entry(family).or_insert((0, 0));
-            e.0 += 1;
-            e.1 += rejected as usize;
-        }
-        if let Some(g) = game {
-            out.games.push(g.game);
-            out.edh.extend(g.edh);
-            out.tfd.push(g.tfd);
+    let limit = n_games.saturating_mul(4);
+    let chunk = 32;
+    let mut start = 0;
+    while out.games.len() < n_games && start < limit {
+        let count = chunk.min(limit - start);
+        for slot in generate_slots(split, base_seed, start, count, config) {
+            if out.games.len() >= n_games {
+                break;
+            }
+            out.absorb(slot);
             progress(out.games.len(), n_games);
         }
+        start += count;
     }
     out
+}
+
+impl SplitOutput {
+    /// Adds one slot's game (if any) and its attempts.
+    pub fn absorb(&mut self, slot: SlotOutcome) {
+        let e = self.rejections.entry(slot.family.clone()).or_insert((0, 0));
+        for a in slot.attempts.iter().filter(|a| a.tried()) {
+            e.0 += 1;
+            e.1 += a.outcome.is_err() as usize;
+        }
+        if let Some(g) = slot.game {
+            self.tatc.push(TatcInstance::from_tfd(&g.tfd));
+            self.games.push(g.game);
+            self.edh.extend(g.edh);
+            self.tfd.push(g.tfd);
+        }
+    }
 }
 
 #[cfg(test)]

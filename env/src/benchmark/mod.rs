@@ -1,9 +1,12 @@
 //! The TEACh benchmark on top of the simulator: game records and their replay
-//! (`game`) and the TATC commander's oracle calls (`oracle`). EDH/TfD/TATC
-//! instances and dataset generation build on these.
+//! (`game`), the TATC commander's oracle calls (`oracle`), the expert's task
+//! solver (`solve`), EDH/TfD instances (`edh`), TATC instances (`tatc`) and
+//! deterministic dataset generation (`generate`).
 
 pub mod edh;
+pub mod episode;
 pub mod game;
 pub mod generate;
 pub mod oracle;
 pub mod solve;
+pub mod tatc;

@@ -5,7 +5,7 @@ use std::collections::BTreeSet;
 fn coffee() -> SplitConfig {
     SplitConfig {
         families: Some(vec!["Coffee".into()]),
-        shortest: false,
+        ..SplitConfig::default()
     }
 }
 
@@ -57,19 +57,66 @@ fn unknown_families_and_floorplans_are_rejected() {
 }
 
 #[test]
-fn infeasible_families_are_skipped_and_counted() {
-    // Coffee needs a coffee machine: only kitchens have one. Slots cycle over the
-    // room types, so slots 1-3 (living room, bedroom, bathroom) yield no game: the
-    // family is not even tried there (not feasible), or every try is rejected.
+fn infeasible_draws_are_skipped_and_not_counted_as_expert_attempts() {
+    // Coffee needs a coffee machine: only kitchens have one. A slot's draws that
+    // land in another room type are skipped before the expert plays.
     let cfg = coffee();
-    for index in 1..4 {
-        let (game, tries) = generate_slot(Split::ValidUnseen, 1, index, &cfg);
-        assert!(game.is_none(), "slot {index}");
-        assert!(tries.iter().all(|(_, rejected)| *rejected), "slot {index}");
+    let mut skipped = 0;
+    for index in 0..4 {
+        let slot = generate_slot(Split::ValidUnseen, 1, index, &cfg);
+        assert_eq!(slot.family, "Coffee");
+        let game = slot.game.as_ref().expect("a kitchen makes coffee");
+        assert_eq!(
+            scene::room_type_of(game.game.floorplan),
+            Some(RoomType::Kitchen)
+        );
+        let last = slot.attempts.last().expect("attempts");
+        assert_eq!(last.outcome, Ok(()));
+        assert_eq!(last.floorplan, game.game.floorplan);
+        for a in &slot.attempts {
+            if scene::room_type_of(a.floorplan) != Some(RoomType::Kitchen) {
+                assert_eq!(a.outcome, Err(Rejection::Infeasible), "slot {index}");
+                assert!(!a.tried());
+                skipped += 1;
+            }
+        }
     }
-    let (game, tries) = generate_slot(Split::ValidUnseen, 1, 0, &cfg);
-    assert!(game.is_some(), "a kitchen makes coffee");
-    assert!(!tries.last().expect("at least one attempt").1);
+    assert!(
+        skipped > 0,
+        "three room types in four have no coffee machine"
+    );
+}
+
+#[test]
+fn slots_cycle_over_the_families_in_order() {
+    let cfg = SplitConfig {
+        families: Some(vec!["Coffee".into(), "Water Plant".into()]),
+        ..SplitConfig::default()
+    };
+    let fams: Vec<String> = (0..4)
+        .map(|i| generate_slot(Split::ValidSeen, 0, i, &cfg).family)
+        .collect();
+    assert_eq!(fams, ["Coffee", "Water Plant", "Coffee", "Water Plant"]);
+    assert_eq!(SplitConfig::default().families().len(), 12);
+}
+
+#[test]
+fn every_family_is_emitted_in_both_modes_and_replays_to_success() {
+    for shortest in [true, false] {
+        let cfg = SplitConfig {
+            shortest,
+            ..SplitConfig::default()
+        };
+        let out = generate_split_with(Split::ValidUnseen, 12, 11, &cfg, |_, _| {});
+        let fams: BTreeSet<&str> = out.games.iter().map(|g| g.task.family.as_str()).collect();
+        assert_eq!(fams.len(), 12, "shortest={shortest}: {fams:?}");
+        assert_eq!(out.tatc.len(), 12);
+        for g in &out.games {
+            let (sim, _) = g.replay().unwrap();
+            let task = Task::new(&g.task.family, &g.task.params).unwrap();
+            assert!(task.is_satisfied(sim.world()), "{}", g.id);
+        }
+    }
 }
 
 #[test]
@@ -83,6 +130,7 @@ fn a_small_split_replays_exactly_and_its_edh_instances_are_sound() {
     assert_eq!(out.tfd.len(), 12);
     let (tried, rejected) = out.rejections["Coffee"];
     assert_eq!(tried - rejected, 12);
+    assert_eq!(out.tatc.len(), 12);
     let unseen: BTreeSet<u32> = split_floorplans(Split::ValidUnseen).into_iter().collect();
     let ids: BTreeSet<&str> = out.games.iter().map(|g| g.id.as_str()).collect();
     assert_eq!(ids.len(), 12);
@@ -106,11 +154,14 @@ fn a_small_split_replays_exactly_and_its_edh_instances_are_sound() {
         // Round trip through JSON.
         assert_eq!(&Game::from_json(&g.to_json()).unwrap(), g);
     }
-    // Coffee needs a coffee machine: only kitchen slots give games, and the
-    // stride visits all six unseen kitchens.
+    // Coffee needs a coffee machine: only kitchens give games, drawn among the
+    // six unseen kitchens.
     assert_eq!(rooms, BTreeSet::from([Some(RoomType::Kitchen)]));
     let fps: BTreeSet<u32> = out.games.iter().map(|g| g.floorplan).collect();
-    assert_eq!(fps, (25..=30).collect());
+    assert!(
+        fps.len() >= 3 && fps.iter().all(|f| (25..=30).contains(f)),
+        "{fps:?}"
+    );
     assert!(!out.edh.is_empty());
     for e in &out.edh {
         let g = out.games.iter().find(|g| g.id == e.game).unwrap();
@@ -133,17 +184,23 @@ fn a_small_split_replays_exactly_and_its_edh_instances_are_sound() {
 }
 
 #[test]
-fn generation_is_deterministic() {
-    let a = generate_split_with(Split::TestUnseen, 2, 3, &coffee(), |_, _| {});
-    let b = generate_split_with(Split::TestUnseen, 2, 3, &coffee(), |_, _| {});
-    assert_eq!(a.games.len(), 2);
+fn generation_is_deterministic_whatever_the_number_of_workers() {
+    let with = |workers| SplitConfig {
+        workers,
+        ..coffee()
+    };
+    let a = generate_split_with(Split::TestUnseen, 3, 3, &with(1), |_, _| {});
+    let b = generate_split_with(Split::TestUnseen, 3, 3, &with(3), |_, _| {});
+    assert_eq!(a.games.len(), 3);
     let json = |o: &SplitOutput| o.games.iter().map(Game::to_json).collect::<Vec<_>>();
     assert_eq!(json(&a), json(&b));
     assert_eq!(a, b);
-    // Slots are independent: slot 0 alone (a kitchen) gives the split's first game.
-    let (slot0, _) = generate_slot(Split::TestUnseen, 3, 0, &coffee());
-    assert_eq!(slot0.unwrap().game, a.games[0]);
-    let c = generate_split_with(Split::TestSeen, 2, 3, &coffee(), |_, _| {});
+    // Slots are independent: slot 0 alone gives the split's first game.
+    let slot0 = generate_slot(Split::TestUnseen, 3, 0, &coffee());
+    assert_eq!(slot0.game.unwrap().game, a.games[0]);
+    let slots = generate_slots(Split::TestUnseen, 3, 1, 2, &with(2));
+    assert_eq!(slots.iter().map(|s| s.index).collect::<Vec<_>>(), [1, 2]);
+    let c = generate_split_with(Split::TestSeen, 3, 3, &coffee(), |_, _| {});
     assert_ne!(json(&a), json(&c));
     let one = generate_game("g", 1, 5, "Coffee", Mode::HumanLike { seed: 2 });
     let two = generate_game("g", 1, 5, "Coffee", Mode::HumanLike { seed: 2 });
