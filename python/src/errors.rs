@@ -13,6 +13,7 @@
 //! ├── UnknownSplitError(HearthError, ValueError)
 //! ├── DatasetError(HearthError, ValueError)
 //! │   └── ReplayError(DatasetError)
+//! ├── OracleError(HearthError, LookupError)
 //! ├── EpisodeFinishedError(HearthError, RuntimeError)
 //! └── InternalError(HearthError, RuntimeError)
 //! ```
@@ -24,7 +25,7 @@
 
 use hearth_env::scene::SceneError;
 use hearth_env::SimError;
-use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyException, PyLookupError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -55,6 +56,8 @@ pub enum Kind {
     Dataset,
     /// A game record that does not replay to its recorded outcome.
     Replay,
+    /// An oracle call about an object that does not exist or is not in the room.
+    Oracle,
     /// Stepping an episode that is over.
     EpisodeFinished,
     /// A bug: a panic caught inside the simulator.
@@ -79,6 +82,9 @@ fn exception(py: Python<'_>) -> Bound<'_, PyType> {
 }
 fn value_error(py: Python<'_>) -> Bound<'_, PyType> {
     py.get_type::<PyValueError>()
+}
+fn lookup_error(py: Python<'_>) -> Bound<'_, PyType> {
+    py.get_type::<PyLookupError>()
 }
 fn runtime_error(py: Python<'_>) -> Bound<'_, PyType> {
     py.get_type::<PyRuntimeError>()
@@ -151,6 +157,12 @@ const SPECS: &[Spec] = &[
         name: "ReplayError",
         bases: &[Base::Tree(Kind::Dataset)],
         doc: "A game record does not replay to its recorded outcomes and final state.",
+    },
+    Spec {
+        kind: Kind::Oracle,
+        name: "OracleError",
+        bases: &[Base::Tree(Kind::Hearth), Base::Std(lookup_error)],
+        doc: "A commander oracle call named an object or type that is not in the room.",
     },
     Spec {
         kind: Kind::EpisodeFinished,

@@ -9,6 +9,7 @@
 mod convert;
 mod data;
 mod errors;
+mod oracle;
 mod sim;
 
 use hearth_env::action::{ActionKind, NUM_ACTIONS};
@@ -92,5 +93,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(failure_codes, m)?)?;
     m.add_function(wrap_pyfunction!(failure_info, m)?)?;
     data::register(m)?;
+    oracle::register(m)?;
     sim::register(m)
 }

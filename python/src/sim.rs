@@ -144,6 +144,12 @@ pub struct PySim {
 }
 
 impl PySim {
+    /// The simulator, unless an internal error made it unusable.
+    pub(crate) fn sim(&self) -> PyResult<&Sim> {
+        self.check_usable()?;
+        Ok(&self.inner)
+    }
+
     fn check_usable(&self) -> PyResult<()> {
         match &self.broken {
             Some(why) => Err(err(
