@@ -7,6 +7,8 @@
 //! seeded [`RandomPolicy`], the "random" sanity baseline of every results table.
 #![warn(missing_docs)]
 
+pub mod eval;
+
 use hearth_env::{Action, ActionKind};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,0 +1,125 @@
+use super::*;
+use hearth_env::benchmark::generate::{generate_slot, GeneratedGame, Split, SplitConfig};
+
+fn games() -> Vec<GeneratedGame> {
+    ["Coffee", "Water Plant", "N Slices Of X In Y"]
+        .iter()
+        .flat_map(|fam| {
+            let cfg = SplitConfig {
+                families: Some(vec![fam.to_string()]),
+                ..SplitConfig::default()
+            };
+            generate_slot(Split::ValidUnseen, 0, 0, &cfg).game
+        })
+        .enumerate()
+        .map(|(i, mut g)| {
+            // Distinct game ids, as in a dataset.
+            let id = format!("g{i}");
+            g.game.id = id.clone();
+            for e in &mut g.edh {
+                e.id = e.id.replacen(&e.game, &id, 1);
+                e.game = id.clone();
+            }
+            g.tfd.game = id.clone();
+            g.tfd.id = format!("{id}.tfd");
+            g
+        })
+        .collect()
+}
+
+fn instances(gs: &[GeneratedGame]) -> Vec<Instance> {
+    let mut out = Vec::new();
+    for g in gs {
+        for e in &g.edh {
+            out.push(Instance::Edh(Box::new(e.clone()), Box::new(g.game.clone())));
+        }
+        out.push(Instance::Tfd(Box::new(g.tfd.clone())));
+        out.push(Instance::Tatc(Box::new(TatcInstance::from_tfd(&g.tfd))));
+    }
+    out
+}
+
+#[test]
+fn the_expert_solves_every_instance_and_stops() {
+    let gs = games();
+    assert_eq!(gs.len(), 3);
+    let inst = instances(&gs);
+    let recs = evaluate_many(&inst, 2, |_| ExpertAgent::new());
+    assert_eq!(recs.len(), inst.len());
+    for (r, i) in recs.iter().zip(&inst) {
+        assert_eq!(r.id, i.id());
+        assert!(r.success, "{}: {r:?}", r.id);
+        assert_eq!(r.end, End::Stop);
+        assert_eq!(r.gc, 1.0);
+        assert!(r.path_len >= 1 && r.weight > 0.0 && r.weight <= 1.0);
+        assert_eq!(
+            r.steps,
+            r.path_len + 1,
+            "every action but the final Stop counts"
+        );
+    }
+    // The shortest-path expert needs fewer actions than the human-like
+    // reference on some TfD instance (its weight is still 1: L < L*).
+    assert!(recs
+        .iter()
+        .any(|r| r.benchmark == "tfd" && r.path_len < r.ref_len && r.weight == 1.0));
+}
+
+#[test]
+fn random_actions_fail_and_end_at_a_limit() {
+    let inst = instances(&games());
+    let recs = evaluate_many(&inst, 1, |k| RandomAgent::new(k as u64));
+    for r in &recs {
+        assert!(matches!(r.end, End::MaxFailures | End::MaxSteps), "{r:?}");
+        assert_eq!(r.failures, r.failures_by_reason.values().sum::<u32>());
+        if r.end == End::MaxFailures {
+            assert_eq!(r.failures, 30);
+        }
+    }
+    let solved = recs.iter().filter(|r| r.success).count();
+    assert!(
+        solved * 10 < recs.len(),
+        "random solved {solved} of {}",
+        recs.len()
+    );
+}
+
+#[test]
+fn records_do_not_depend_on_workers_and_crashes_are_failures() {
+    let inst = instances(&games());
+    let strip = |mut rs: Vec<EvalRecord>| {
+        rs.iter_mut().for_each(|r| r.wall_ms = 0);
+        rs
+    };
+    let a = strip(evaluate_many(&inst, 1, |k| RandomAgent::new(k as u64)));
+    let b = strip(evaluate_many(&inst, 3, |k| RandomAgent::new(k as u64)));
+    assert_eq!(a, b);
+
+    struct Panics;
+    impl EvalAgent for Panics {
+        fn name(&self) -> String {
+            "panics".into()
+        }
+        fn wants_frames(&self) -> bool {
+            true
+        }
+        fn start(&mut self, _: &EpisodeStart<'_>) {}
+        fn act(&mut self, frame: Option<&Frame>, _: Option<&StepResult>) -> Action {
+            assert_eq!(frame.map(|f| f.width), Some(FRAME_SIZE));
+            panic!("agent bug")
+        }
+    }
+    let r = evaluate(&inst[0], &mut Panics);
+    assert_eq!(r.end, End::Crashed);
+    assert!(!r.success && r.error.as_deref() == Some("panic: agent bug"));
+    assert!(r.result().crashed && r.result().gc() == 0.0);
+    // A broken instance crashes too, and says why.
+    let Instance::Tfd(t) = &inst[inst.len() - 2] else {
+        panic!("tfd expected")
+    };
+    let mut bad = (**t).clone();
+    bad.task.family = "Fly".into();
+    let r = evaluate(&Instance::Tfd(Box::new(bad)), &mut ExpertAgent::new());
+    assert_eq!(r.end, End::Crashed);
+    assert!(r.error.unwrap().contains("Fly"));
+}
