@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 import hearth
+from hearth import data
 
 #: One floorplan of each room type.
 FLOORPLANS = (1, 201, 301, 401)
@@ -24,3 +27,15 @@ def render(sim: hearth.Sim, width: int = 300, height: int = 300) -> dict:
 def sim() -> hearth.Sim:
     """A kitchen (floorplan 1, seed 0)."""
     return make_sim(1, 0)
+
+
+#: The small shared dataset: one game per family in each validation split, a few in train.
+DATASET_SIZES = {"train": 4, "valid_seen": 12, "valid_unseen": 12}
+
+
+@pytest.fixture(scope="session")
+def dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A small generated dataset (seed 3), shared by the whole session; do not modify it."""
+    root = tmp_path_factory.mktemp("data") / "ds"
+    data.generate(root, sizes=DATASET_SIZES, seed=3, progress=False)
+    return root

@@ -12,15 +12,7 @@ import pytest
 import hearth
 from hearth import cli, data
 
-#: One game per family in each validation split, a few in train.
-SIZES = {"train": 4, "valid_seen": 12, "valid_unseen": 12}
-
-
-@pytest.fixture(scope="module")
-def dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("data") / "ds"
-    data.generate(root, sizes=SIZES, seed=3, progress=False)
-    return root
+from .conftest import DATASET_SIZES as SIZES
 
 
 def _copy(dataset: Path, tmp_path: Path) -> Path:

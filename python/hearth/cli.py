@@ -1,4 +1,4 @@
-"""The ``hearth`` command line: ``demo``, ``render``, ``bench`` and ``generate``.
+"""The ``hearth`` command line: ``demo``, ``render``, ``bench``, ``generate``, ``eval``, ``report``.
 
 Run ``python -m hearth --help`` (or the ``hearth`` console script) for usage.
 Every subcommand returns a process exit code; hearth errors are printed as one
@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 import hearth
-from hearth import cli_data
+from hearth import cli_data, cli_eval
 from hearth.png import write_png
 
 #: One floorplan of each room type, shown by ``hearth demo``.
@@ -291,6 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.set_defaults(func=cmd_bench)
 
     cli_data.add_parser(sub)
+    cli_eval.add_parsers(sub)
     return p
 
 

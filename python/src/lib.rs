@@ -9,6 +9,7 @@
 mod convert;
 mod data;
 mod errors;
+mod eval;
 mod oracle;
 mod sim;
 
@@ -93,6 +94,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(failure_codes, m)?)?;
     m.add_function(wrap_pyfunction!(failure_info, m)?)?;
     data::register(m)?;
+    eval::register(m)?;
     oracle::register(m)?;
     sim::register(m)
 }

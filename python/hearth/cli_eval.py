@@ -1,0 +1,155 @@
+"""``hearth eval`` and ``hearth report``.
+
+``hearth eval`` runs an agent on a benchmark split (see :mod:`hearth.evaluate`)
+and prints the paper's tables; ``hearth report DIR...`` puts several runs side by
+side (Markdown, and bar charts with ``--plots`` when matplotlib is installed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+from hearth import data, evaluate
+from hearth._core import DatasetError
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    """Runs ``hearth eval``."""
+    t0 = time.monotonic()
+    summary = evaluate.run(
+        args.agent,
+        args.benchmark,
+        args.split,
+        args.out,
+        limit=args.limit,
+        workers=args.workers,
+        seed=args.seed,
+        ablation=args.ablation,
+        dataset=args.data,
+        progress=not args.quiet,
+    )
+    print(evaluate.render_summary(summary))
+    print()
+    print(f"results in {args.out} ({time.monotonic() - t0:.1f} s)")
+    return 0
+
+
+def _load_summary(folder: str) -> dict[str, Any]:
+    path = Path(folder) / "summary.json"
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DatasetError(f"{path}: missing (is {folder} a `hearth eval --out` folder?)") from None
+    except json.JSONDecodeError as e:
+        raise DatasetError(f"{path}: not valid JSON ({e})") from None
+
+
+def _label(s: dict[str, Any]) -> str:
+    c = s["config"]
+    tail = f" ({c['ablation']})" if c["ablation"] else ""
+    return f"{c['agent']}{tail} {c['benchmark']} {c['split']}"
+
+
+def report(folders: list[str]) -> str:
+    """Markdown comparing several evaluation summaries."""
+    runs = [_load_summary(f) for f in folders]
+    pct = evaluate._pct
+    out = ["| run | n | SR [TLW] | GC [TLW] |", "|---|---:|---|---|"]
+    for s in runs:
+        o = s["overall"]
+        out.append(
+            f"| {_label(s)} | {o['n']} | {pct(o['sr'])} [{pct(o['tlw_sr'])}] "
+            f"| {pct(o['gc'])} [{pct(o['tlw_gc'])}] |"
+        )
+    families = sorted({f for s in runs for f in s["by_family"]})
+    out += ["", "SR per task family", ""]
+    out.append("| family | " + " | ".join(_label(s) for s in runs) + " |")
+    out.append("|---|" + "---:|" * len(runs))
+    for fam in families:
+        cells = [pct(s["by_family"][fam]["sr"]) if fam in s["by_family"] else "-" for s in runs]
+        out.append(f"| {fam} | " + " | ".join(cells) + " |")
+    reasons = sorted({r for s in runs for r in s["failure_reasons"]})
+    out += ["", "Failure reasons (share of failed actions, %)", ""]
+    out.append("| reason | " + " | ".join(_label(s) for s in runs) + " |")
+    out.append("|---|" + "---:|" * len(runs))
+    for r in reasons:
+        cells = [
+            pct(s["failure_reasons"][r]["share"]) if r in s["failure_reasons"] else "-"
+            for s in runs
+        ]
+        out.append(f"| {r} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def plots(folders: list[str], out: Path) -> list[Path]:
+    """Bar charts (SR per family, failure reasons) as PNGs; needs matplotlib."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise DatasetError("--plots needs matplotlib: pip install matplotlib") from None
+    runs = [_load_summary(f) for f in folders]
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for key, title, name in (
+        ("by_family", "Success rate per task family (%)", "sr_per_family.png"),
+        ("failure_reasons", "Failure reasons (% of failed actions)", "failure_reasons.png"),
+    ):
+        cats = sorted({c for s in runs for c in s[key]})
+        fig, ax = plt.subplots(figsize=(max(6, 0.7 * len(cats) * len(runs)), 4))
+        width = 0.8 / max(len(runs), 1)
+        for i, s in enumerate(runs):
+            field = "sr" if key == "by_family" else "share"
+            ys = [100 * s[key][c][field] if c in s[key] else 0 for c in cats]
+            ax.bar([j + i * width for j in range(len(cats))], ys, width, label=_label(s))
+        ax.set_xticks([j + 0.4 - width / 2 for j in range(len(cats))])
+        ax.set_xticklabels(cats, rotation=45, ha="right", fontsize=8)
+        ax.set_title(title)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        path = out / name
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    """Runs ``hearth report``."""
+    text = report(args.folders)
+    print(text)
+    if args.out:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        evaluate._atomic_write(Path(args.out) / "report.md", text + "\n")
+    if args.plots:
+        for p in plots(args.folders, Path(args.out or ".")):
+            print(f"wrote {p}")
+    return 0
+
+
+def add_parsers(sub: Any) -> None:
+    """Adds ``eval`` and ``report`` to the subcommands."""
+    e = sub.add_parser("eval", help="evaluate an agent on EDH, TfD or TATC")
+    e.add_argument("--agent", required=True, choices=list(evaluate.AGENTS))
+    e.add_argument("--benchmark", required=True, choices=list(evaluate.BENCHMARKS))
+    e.add_argument("--split", required=True, choices=list(data.SPLITS))
+    e.add_argument("--out", required=True, help="results folder (resumed if it exists)")
+    e.add_argument("--limit", type=int, help="only the first N instances")
+    e.add_argument("--workers", type=int, default=0, help="threads (default: one per core)")
+    e.add_argument("--ablation", help="an ablation of the agent")
+    e.add_argument("--seed", type=int, default=0, help="seed of stochastic agents")
+    e.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
+    e.add_argument("--quiet", action="store_true", help="no progress bar")
+    e.set_defaults(func=cmd_eval)
+
+    r = sub.add_parser("report", help="compare evaluation folders side by side")
+    r.add_argument("folders", nargs="+", help="`hearth eval --out` folders")
+    r.add_argument("--out", help="also write report.md (and plots) here")
+    r.add_argument("--plots", action="store_true", help="bar charts (needs matplotlib)")
+    r.set_defaults(func=cmd_report)
