@@ -15,10 +15,12 @@
 //! becomes a crashed record (a failure that counts), never an abort.
 
 mod baselines;
+mod human;
 #[cfg(test)]
 mod tests;
 
 pub use baselines::{ExpertAgent, RandomAgent};
+pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
 
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::episode::{Benchmark, Episode, EpisodeError};
