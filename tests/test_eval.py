@@ -32,6 +32,13 @@ def test_expert_solves_and_random_fails(dataset: Path, tmp_path: Path) -> None:
         assert s["overall"]["sr"] == 1.0 and s["overall"]["gc"] == 1.0
         assert len(s["by_family"]) == 12
         assert s["ends"] == {"stop": 12}
+    levels = {}
+    for level in ("full", "no_location"):
+        s = evaluate.run("expert", "tatc", "valid_seen", tmp_path / level, dataset=dataset,
+                         limit=3, commander=level, progress=False)  # fmt: skip
+        levels[level] = s
+        assert s["config"]["commander"] == level and s["overall"]["sr"] == 1.0
+    assert "commander: no_location" in (tmp_path / "no_location" / "summary.md").read_text()
     edh = evaluate.run("expert", "edh", "valid_seen", tmp_path / "edh", dataset=dataset,
                        limit=10, progress=False)  # fmt: skip
     assert edh["overall"]["n"] == 10 and edh["overall"]["sr"] >= 0.8
@@ -70,6 +77,8 @@ def test_bad_arguments_name_what_is_allowed(dataset: Path, tmp_path: Path) -> No
         evaluate.run("expert", "alfred", "valid_seen", tmp_path, dataset=dataset)
     with pytest.raises(hearth.UnknownSplitError):
         evaluate.run("expert", "edh", "dev", tmp_path, dataset=dataset)
+    with pytest.raises(ValueError, match="full, no_segmentation, no_location"):
+        evaluate.run("random", "tatc", "valid_seen", tmp_path, dataset=dataset, commander="x")
     with pytest.raises(ValueError, match="no ablation"):
         evaluate.run("random", "edh", "valid_seen", tmp_path, dataset=dataset, ablation="x")
 

@@ -7,6 +7,7 @@
 //! seeded [`RandomPolicy`], the "random" sanity baseline of every results table.
 #![warn(missing_docs)]
 
+pub mod commander;
 pub mod eval;
 
 use hearth_env::{Action, ActionKind};

@@ -14,6 +14,7 @@ GAME_FORMAT_VERSION: int
 GENERATOR_VERSION: int
 SPLITS: list[str]
 EVAL_AGENTS: list[str]
+COMMANDER_LEVELS: list[str]
 
 class HearthError(Exception): ...
 class UnknownFloorplanError(HearthError, ValueError): ...
@@ -114,5 +115,6 @@ def evaluate(
     games: dict[str, str] | None = None,
     seed: int = 0,
     workers: int = 0,
+    commander: str = "full",
 ) -> list[str]: ...
 def split_metrics(records: list[str]) -> dict[str, Any]: ...

@@ -29,6 +29,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         workers=args.workers,
         seed=args.seed,
         ablation=args.ablation,
+        commander=args.commander_info,
         dataset=args.data,
         progress=not args.quiet,
     )
@@ -51,6 +52,8 @@ def _load_summary(folder: str) -> dict[str, Any]:
 def _label(s: dict[str, Any]) -> str:
     c = s["config"]
     tail = f" ({c['ablation']})" if c["ablation"] else ""
+    if c.get("commander"):
+        tail += f" [{c['commander']}]"
     return f"{c['agent']}{tail} {c['benchmark']} {c['split']}"
 
 
@@ -144,6 +147,12 @@ def add_parsers(sub: Any) -> None:
     e.add_argument("--workers", type=int, default=0, help="threads (default: one per core)")
     e.add_argument("--ablation", help="an ablation of the agent")
     e.add_argument("--seed", type=int, default=0, help="seed of stochastic agents")
+    e.add_argument(
+        "--commander-info",
+        choices=list(evaluate.COMMANDER_LEVELS),
+        default="full",
+        help="TATC commander information level (default: full)",
+    )
     e.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=cmd_eval)

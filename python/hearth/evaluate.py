@@ -33,6 +33,8 @@ from hearth._progress import Progress
 AGENTS: tuple[str, ...] = tuple(_core.EVAL_AGENTS)
 #: Benchmark names and the dataset kind of their instances.
 BENCHMARKS: dict[str, str] = {"edh": "edh", "tfd": "tfd", "tatc": "tatc"}
+#: The TATC commander's information levels (Table 2).
+COMMANDER_LEVELS: tuple[str, ...] = tuple(_core.COMMANDER_LEVELS)
 #: Failure-count buckets of Table 5.
 OUTCOMES = ("no failures", "fewer than 30", "reached 30")
 
@@ -72,10 +74,15 @@ def run(
     workers: int = 0,
     seed: int = 0,
     ablation: str | None = None,
+    commander: str = "full",
     dataset: str | os.PathLike[str] | None = None,
     progress: bool = True,
 ) -> dict[str, Any]:
-    """Evaluates `agent` on `benchmark` instances of `split`; returns the summary."""
+    """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
+
+    TATC episodes get a commander at information level `commander` (one of
+    :data:`COMMANDER_LEVELS`); the other benchmarks ignore it.
+    """
     if agent not in AGENTS:
         raise ValueError(f"unknown agent {agent!r}: expected one of {', '.join(AGENTS)}")
     if benchmark not in BENCHMARKS:
@@ -84,6 +91,10 @@ def run(
         raise ValueError("limit must be a positive number of instances")
     if ablation is not None:
         raise ValueError(f"agent {agent!r} has no ablation {ablation!r}")
+    if commander not in COMMANDER_LEVELS:
+        raise ValueError(
+            f"unknown commander level {commander!r}: expected one of {', '.join(COMMANDER_LEVELS)}"
+        )
     part = data.load(split, dataset)
     instances = part.instances(BENCHMARKS[benchmark])
     if limit is not None:
@@ -96,6 +107,7 @@ def run(
         "benchmark": benchmark,
         "split": split,
         "ablation": ablation,
+        "commander": commander if benchmark == "tatc" else None,
         "limit": limit,
         "seed": seed,
         "dataset": data.DATASET_VERSION,
@@ -193,6 +205,8 @@ def render_summary(s: dict[str, Any]) -> str:
     """The Markdown tables of one summary (the paper's layouts)."""
     c, o = s["config"], s["overall"]
     title = f"{c['agent']}" + (f" ({c['ablation']})" if c["ablation"] else "")
+    if c.get("commander"):
+        title += f", commander: {c['commander']}"
     out = [
         f"# {title} on {c['benchmark'].upper()} {c['split']}",
         "",

@@ -3,7 +3,9 @@
 //! aggregates records into TEACh's split metrics.
 
 use crate::errors::{self, Kind};
-use hearth_agents::eval::{evaluate_many, EvalRecord, ExpertAgent, Instance, RandomAgent};
+use hearth_agents::eval::{
+    evaluate_many_with, EvalRecord, ExpertAgent, InfoLevel, Instance, RandomAgent,
+};
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::game::Game;
 use hearth_env::benchmark::tatc::TatcInstance;
@@ -60,7 +62,8 @@ fn id_seed(id: &str) -> u64 {
 /// Evaluates `agent` on instance records (JSON lines of `benchmark`); EDH
 /// instances need their games (`games`: id -> JSON). Returns JSON records in order.
 #[pyfunction]
-#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0))]
+#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full"))]
+#[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
     benchmark: &str,
@@ -69,7 +72,14 @@ fn evaluate(
     games: Option<BTreeMap<String, String>>,
     seed: u64,
     workers: usize,
+    commander: &str,
 ) -> PyResult<Vec<String>> {
+    let level = InfoLevel::from_name(commander).ok_or_else(|| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "unknown commander information level {commander:?}: expected one of {:?}",
+            InfoLevel::ALL.map(|l| l.name())
+        ))
+    })?;
     if !AGENTS.contains(&agent) {
         return Err(pyo3::exceptions::PyValueError::new_err(format!(
             "unknown agent {agent:?}: expected one of {AGENTS:?}"
@@ -80,8 +90,8 @@ fn evaluate(
     let seeds: Vec<u64> = inst.iter().map(|i| id_seed(i.id()) ^ seed).collect();
     let out = py.detach(|| {
         errors::guard("evaluate", || match agent {
-            "expert" => evaluate_many(&inst, workers, |_| ExpertAgent::new()),
-            _ => evaluate_many(&inst, workers, |k| RandomAgent::new(seeds[k])),
+            "expert" => evaluate_many_with(&inst, workers, level, |_| ExpertAgent::new()),
+            _ => evaluate_many_with(&inst, workers, level, |k| RandomAgent::new(seeds[k])),
         })
     })?;
     out.iter()
@@ -109,6 +119,10 @@ fn split_metrics<'py>(py: Python<'py>, records: Vec<String>) -> PyResult<Bound<'
 /// Adds the evaluator to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("EVAL_AGENTS", AGENTS.to_vec())?;
+    m.add(
+        "COMMANDER_LEVELS",
+        InfoLevel::ALL.map(|l| l.name()).to_vec(),
+    )?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(split_metrics, m)?)?;
     Ok(())

@@ -19,9 +19,11 @@ mod human;
 #[cfg(test)]
 mod tests;
 
+pub use crate::commander::{InfoLevel, Message};
 pub use baselines::{ExpertAgent, RandomAgent};
 pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
 
+use crate::commander::Commander;
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::episode::{Benchmark, Episode, EpisodeError};
 use hearth_env::benchmark::game::{Game, Utterance};
@@ -101,6 +103,8 @@ pub trait EvalAgent {
     fn start(&mut self, start: &EpisodeStart<'_>);
     /// The next action, given the current frame (if wanted) and the previous result.
     fn act(&mut self, frame: Option<&Frame>, last: Option<&StepResult>) -> Action;
+    /// TATC: the commander said something (before the follower's next action).
+    fn hear(&mut self, _message: &Message) {}
 }
 
 /// How an episode ended.
@@ -156,6 +160,12 @@ pub struct EvalRecord {
     pub end: End,
     /// Why it crashed, if it did.
     pub error: Option<String>,
+    /// TATC: the commander's information level (none for EDH/TfD).
+    #[serde(default)]
+    pub commander: Option<String>,
+    /// TATC: commander utterances.
+    #[serde(default)]
+    pub utterances: u32,
     /// Wall time in milliseconds (the only field that varies between runs).
     pub wall_ms: u64,
 }
@@ -204,6 +214,8 @@ fn crashed(inst: &Instance, agent: String, ref_len: u32, why: String, t0: Instan
         failures_by_reason: BTreeMap::new(),
         end: End::Crashed,
         error: Some(why),
+        commander: None,
+        utterances: 0,
         wall_ms: t0.elapsed().as_millis() as u64,
     }
 }
@@ -224,8 +236,13 @@ fn ref_len(inst: &Instance) -> u32 {
     }
 }
 
-/// Runs `agent` on one instance.
+/// Runs `agent` on one instance (TATC with a full-information commander).
 pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
+    evaluate_with(inst, agent, InfoLevel::Full)
+}
+
+/// Runs `agent` on one instance; a TATC instance gets a commander at `level`.
+pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLevel) -> EvalRecord {
     let t0 = Instant::now();
     let name = agent.name();
     let (mut ep, history) = match start_episode(inst) {
@@ -248,7 +265,18 @@ pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
         let mut by_reason: BTreeMap<String, u32> = BTreeMap::new();
         let mut last: Option<StepResult> = None;
         let mut stopped = false;
+        let mut commander = match inst {
+            Instance::Tatc(_) => Some(Commander::new(ep.task().clone(), level)),
+            _ => None,
+        };
+        let mut said = 0u32;
         while !ep.done() {
+            if let Some(c) = commander.as_mut() {
+                if let Some(m) = c.act(ep.sim()) {
+                    agent.hear(&m);
+                    said += 1;
+                }
+            }
             let frame = if agent.wants_frames() {
                 ep.sim().render(FRAME_SIZE, FRAME_SIZE).ok()
             } else {
@@ -262,9 +290,14 @@ pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
             stopped |= action.kind == ActionKind::Stop;
             last = Some(r);
         }
-        (by_reason, stopped)
+        (
+            by_reason,
+            stopped,
+            commander.map(|c| c.level().name().to_string()),
+            said,
+        )
     }));
-    let (by_reason, stopped) = match run {
+    let (by_reason, stopped, commander, utterances) = match run {
         Ok(x) => x,
         Err(p) => {
             let why = p
@@ -304,6 +337,8 @@ pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
         failures_by_reason: by_reason,
         end,
         error: None,
+        commander,
+        utterances,
         wall_ms: t0.elapsed().as_millis() as u64,
     }
 }
@@ -315,14 +350,31 @@ pub fn evaluate_many<A: EvalAgent>(
     workers: usize,
     make: impl Fn(usize) -> A + Sync,
 ) -> Vec<EvalRecord> {
-    let n = instances.len();
+    evaluate_many_with(instances, workers, InfoLevel::Full, make)
+}
+
+/// [`evaluate_many`] with TATC commanders at `level`.
+pub fn evaluate_many_with<A: EvalAgent>(
+    instances: &[Instance],
+    workers: usize,
+    level: InfoLevel,
+    make: impl Fn(usize) -> A + Sync,
+) -> Vec<EvalRecord> {
+    par_map(instances.len(), workers, |k| {
+        let mut agent = make(k);
+        evaluate_with(&instances[k], &mut agent, level)
+    })
+}
+
+/// `f(0..n)` on `workers` threads (0: one per core), results in index order.
+pub fn par_map<T: Send>(n: usize, workers: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
     let workers = match workers {
         0 => std::thread::available_parallelism().map_or(1, |w| w.get()),
         w => w,
     }
     .clamp(1, n.max(1));
     let next = AtomicUsize::new(0);
-    let mut out: Vec<(usize, EvalRecord)> = std::thread::scope(|scope| {
+    let mut out: Vec<(usize, T)> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..workers)
             .map(|_| {
                 scope.spawn(|| {
@@ -332,8 +384,7 @@ pub fn evaluate_many<A: EvalAgent>(
                         if k >= n {
                             break mine;
                         }
-                        let mut agent = make(k);
-                        mine.push((k, evaluate(&instances[k], &mut agent)));
+                        mine.push((k, f(k)));
                     }
                 })
             })

@@ -49,6 +49,12 @@ fn the_expert_solves_every_instance_and_stops() {
     for (r, i) in recs.iter().zip(&inst) {
         assert_eq!(r.id, i.id());
         assert!(r.success, "{}: {r:?}", r.id);
+        if r.benchmark == "tatc" {
+            assert_eq!(r.commander.as_deref(), Some("full"));
+            assert!(r.utterances >= 1);
+        } else {
+            assert_eq!((r.commander.as_deref(), r.utterances), (None, 0));
+        }
         assert_eq!(r.end, End::Stop);
         assert_eq!(r.gc, 1.0);
         assert!(r.path_len >= 1 && r.weight > 0.0 && r.weight <= 1.0);
