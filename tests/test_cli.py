@@ -66,7 +66,7 @@ def test_cli_render(tmp_path: Path) -> None:
 def test_cli_demo_writes_eight_pngs(tmp_path: Path) -> None:
     out = tmp_path / "demo"
     proc = subprocess.run(
-        [sys.executable, "-m", "hearth", "demo", "--out", str(out)],
+        [sys.executable, "-m", "hearth", "demo", "--out", str(out), "--limit", "0"],
         capture_output=True,
         text=True,
         cwd=tmp_path,
@@ -80,6 +80,17 @@ def test_cli_demo_writes_eight_pngs(tmp_path: Path) -> None:
         assert read_png(out / f"{r}_ego.png").shape == (300, 300, 3)
         assert r in proc.stdout
     assert "summary" in proc.stdout and "Pickup" in proc.stdout
+
+
+def test_cli_demo_evaluates_the_agents_on_edh(
+    dataset: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--limit", "3", "--data", str(dataset)]) == 0
+    text = capsys.readouterr().out
+    assert "| expert edh valid_unseen | 3 |" in text
+    assert "| random edh valid_unseen | 3 | 0.0 [0.0] |" in text
+    assert (out / "eval_expert_edh_valid_unseen_3" / "summary.md").exists()
 
 
 @pytest.mark.slow

@@ -140,7 +140,8 @@ def _approach(sim: hearth.Sim, target: int) -> None:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    """Plays a few actions in one home of each room type and writes pictures."""
+    """Plays a few actions in one home of each room type and writes pictures, then
+    evaluates the baseline agents on a sample of valid_unseen EDH."""
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     summary = []
@@ -167,7 +168,27 @@ def cmd_demo(args: argparse.Namespace) -> int:
             objects = hearth.Sim(floorplan, args.seed).state()["objects"]
             holding = f"{objects[held]['type']} #{held}"
         print(f"  {room:<12} {floorplan:>9} {steps:>5} {failures:>8}  {holding}")
+    if args.limit > 0:
+        _demo_benchmark(args, out)
     return 0
+
+
+#: The agents ``hearth demo`` evaluates on a sample of valid_unseen EDH.
+DEMO_AGENTS: tuple[str, ...] = ("expert", "random")
+
+
+def _demo_benchmark(args: argparse.Namespace, out: Path) -> None:
+    """Evaluates the demo agents on the first instances of valid_unseen EDH."""
+    from hearth import cli_eval, evaluate
+
+    print(f"\n== EDH valid_unseen, first {args.limit} instances (default dataset)")
+    folders = []
+    for agent in DEMO_AGENTS:
+        folder = out / f"eval_{agent}_edh_valid_unseen_{args.limit}"
+        evaluate.run(agent, "edh", "valid_unseen", folder, limit=args.limit, dataset=args.data)
+        folders.append(str(folder))
+    print()
+    print(cli_eval.report(folders))
 
 
 def cmd_render(args: argparse.Namespace) -> int:
@@ -267,9 +288,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"hearth {hearth.__version__}")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    demo = sub.add_parser("demo", help="play a few actions in each room type and write PNGs")
+    demo = sub.add_parser(
+        "demo", help="act in each room type (PNGs), then evaluate agents on a sample of EDH"
+    )
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     demo.add_argument("--seed", type=int, default=0, help="episode seed (default: 0)")
+    demo.add_argument(
+        "--limit",
+        type=int,
+        default=40,
+        help="EDH valid_unseen instances to evaluate the agents on (0: none; default 40)",
+    )
+    demo.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
     demo.set_defaults(func=cmd_demo)
 
     render = sub.add_parser("render", help="write one picture of a home")
