@@ -16,6 +16,7 @@
 
 mod baselines;
 mod human;
+pub mod planning;
 #[cfg(test)]
 mod tests;
 
