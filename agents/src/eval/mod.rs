@@ -16,13 +16,15 @@
 
 mod baselines;
 mod human;
+mod ideal;
 pub mod planning;
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 pub use crate::commander::{InfoLevel, Message};
 pub use baselines::{ExpertAgent, RandomAgent};
 pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
+pub use ideal::{IdealExecutor, PlanFn};
 
 use crate::commander::Commander;
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};

@@ -2,7 +2,16 @@ use super::*;
 use hearth_env::benchmark::generate::{generate_slot, GeneratedGame, Split, SplitConfig};
 
 fn games() -> Vec<GeneratedGame> {
-    ["Coffee", "Water Plant", "N Slices Of X In Y"]
+    games_for(&["Coffee", "Water Plant", "N Slices Of X In Y"])
+}
+
+/// The EDH, TfD and TATC instances of one valid_unseen game per family.
+pub(crate) fn instances_for(families: &[&str]) -> Vec<Instance> {
+    instances(&games_for(families))
+}
+
+fn games_for(families: &[&str]) -> Vec<GeneratedGame> {
+    families
         .iter()
         .flat_map(|fam| {
             let cfg = SplitConfig {
