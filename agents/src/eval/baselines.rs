@@ -1,12 +1,10 @@
 //! The two sanity rows of every results table: the full-state expert (near
 //! 100 %) and uniformly random actions (near 0 %).
 
-use super::{EpisodeStart, EvalAgent};
+use super::{EpisodeStart, EvalAgent, View};
 use crate::{Observation, Policy, RandomPolicy};
 use hearth_env::benchmark::solve;
 use hearth_env::expert::{Expert, Mode};
-use hearth_env::render::Frame;
-use hearth_env::sim::StepResult;
 use hearth_env::{Action, ActionKind};
 use std::collections::VecDeque;
 
@@ -35,12 +33,12 @@ impl EvalAgent for RandomAgent {
     fn start(&mut self, _start: &EpisodeStart<'_>) {
         self.policy.reset();
     }
-    fn act(&mut self, _frame: Option<&Frame>, last: Option<&StepResult>) -> Action {
+    fn act(&mut self, view: &View<'_>) -> Action {
         let obs = Observation {
             rgb: &[],
             width: 0,
             height: 0,
-            last_success: last.is_none_or(|r| r.success),
+            last_success: view.last.is_none_or(|r| r.success),
         };
         self.policy.act(&obs)
     }
@@ -88,7 +86,7 @@ impl EvalAgent for ExpertAgent {
             }
         }
     }
-    fn act(&mut self, _frame: Option<&Frame>, _last: Option<&StepResult>) -> Action {
+    fn act(&mut self, _view: &View<'_>) -> Action {
         match self.plan.pop_front() {
             Some(a) => a,
             None => Action::motion(ActionKind::Stop),

@@ -7,12 +7,11 @@
 //! containers a target is in); a subgoal the expert cannot carry out is skipped. The whole run is computed at the start
 //! in a copy of the episode and then played action by action, ending with Stop.
 
-use super::{EpisodeStart, EvalAgent};
+use super::{EpisodeStart, EvalAgent, View};
 use hearth_env::benchmark::game::Utterance;
 use hearth_env::catalog::Affordances;
 use hearth_env::expert::{Expert, Mode, Step};
-use hearth_env::render::Frame;
-use hearth_env::sim::{Sim, StepResult};
+use hearth_env::sim::Sim;
 use hearth_env::subgoal::{Subgoal, Verb};
 use hearth_env::world::ObjectId;
 use hearth_env::{Action, ActionKind};
@@ -159,7 +158,7 @@ impl EvalAgent for IdealExecutor<'_> {
             }
         }
     }
-    fn act(&mut self, _frame: Option<&Frame>, _last: Option<&StepResult>) -> Action {
+    fn act(&mut self, _view: &View<'_>) -> Action {
         self.actions
             .pop_front()
             .unwrap_or(Action::motion(ActionKind::Stop))

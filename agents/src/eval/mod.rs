@@ -33,7 +33,7 @@ use hearth_env::benchmark::game::{Game, Utterance};
 use hearth_env::benchmark::tatc::TatcInstance;
 use hearth_env::render::Frame;
 use hearth_env::sim::{StepResult, MAX_FAILURES, MAX_STEPS};
-use hearth_env::subgoal::Subgoal;
+use hearth_env::subgoal::{ActionRecord, Subgoal};
 use hearth_env::task::InstanceResult;
 use hearth_env::{Action, ActionKind};
 use serde::{Deserialize, Serialize};
@@ -90,10 +90,37 @@ pub struct EpisodeStart<'a> {
     pub dialog: &'a [Utterance],
     /// EDH: the history's step results (actions with their outcomes).
     pub history: &'a [StepResult],
+    /// EDH: the history as the follower saw it (action, success, target class).
+    pub history_records: &'a [ActionRecord],
     /// EDH: the history's subgoals.
     pub history_subgoals: &'a [Subgoal],
     /// The running episode. Privileged: only full-state agents (the expert) read it.
     pub episode: &'a Episode,
+}
+
+/// What an agent sees at one step.
+pub struct View<'a> {
+    /// The egocentric frame at [`FRAME_SIZE`], when the agent wants frames.
+    pub frame: Option<&'a Frame>,
+    /// The ground-truth semantic image (`ObjectType::id() + 1` per pixel, 0 where
+    /// nothing), when the agent wants it.
+    pub semantic: Option<&'a [u16]>,
+    /// The previous step's result (the success flag is only for ablations that
+    /// allow it; TEACh's agents do not get it).
+    pub last: Option<&'a StepResult>,
+}
+
+/// The ground-truth semantic image of a frame: `ObjectType::id() + 1` per pixel.
+pub fn semantic_image(world: &hearth_env::World, frame: &Frame) -> Vec<u16> {
+    frame
+        .instance
+        .iter()
+        .map(|&v| {
+            hearth_env::ObjectId::from_instance(v)
+                .and_then(|id| world.objects.get(id.index()))
+                .map_or(0, |o| o.kind.id() + 1)
+        })
+        .collect()
 }
 
 /// An agent under evaluation.
@@ -102,10 +129,14 @@ pub trait EvalAgent {
     fn name(&self) -> String;
     /// Whether it needs the egocentric frame at every step.
     fn wants_frames(&self) -> bool;
+    /// Whether it needs the ground-truth semantic image too (oracle perception).
+    fn wants_semantic(&self) -> bool {
+        false
+    }
     /// Starts an episode.
     fn start(&mut self, start: &EpisodeStart<'_>);
-    /// The next action, given the current frame (if wanted) and the previous result.
-    fn act(&mut self, frame: Option<&Frame>, last: Option<&StepResult>) -> Action;
+    /// The next action, given what it may see now.
+    fn act(&mut self, view: &View<'_>) -> Action;
     /// TATC: the commander said something (before the follower's next action).
     fn hear(&mut self, _message: &Message) {}
 }
@@ -258,10 +289,23 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
             Instance::Tfd(i) => (&i.dialog, &[]),
             Instance::Tatc(_) => (&[], &[]),
         };
+        let world = ep.sim().world();
+        let records: Vec<ActionRecord> = history
+            .iter()
+            .map(|r| ActionRecord {
+                kind: r.action.kind,
+                success: r.success,
+                target: r
+                    .target
+                    .and_then(|t| world.objects.get(t.index()))
+                    .map(|o| o.kind),
+            })
+            .collect();
         agent.start(&EpisodeStart {
             benchmark: ep.benchmark,
             dialog,
             history: &history,
+            history_records: &records,
             history_subgoals: subgoals,
             episode: &ep,
         });
@@ -280,12 +324,20 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
                     said += 1;
                 }
             }
-            let frame = if agent.wants_frames() {
+            let frame = if agent.wants_frames() || agent.wants_semantic() {
                 ep.sim().render(FRAME_SIZE, FRAME_SIZE).ok()
             } else {
                 None
             };
-            let action = agent.act(frame.as_ref(), last.as_ref());
+            let semantic = match (&frame, agent.wants_semantic()) {
+                (Some(f), true) => Some(semantic_image(ep.sim().world(), f)),
+                _ => None,
+            };
+            let action = agent.act(&View {
+                frame: frame.as_ref(),
+                semantic: semantic.as_deref(),
+                last: last.as_ref(),
+            });
             let r = ep.step(action);
             if let Some(f) = r.failure {
                 *by_reason.entry(f.code().to_string()).or_default() += 1;

@@ -119,8 +119,16 @@ fn records_do_not_depend_on_workers_and_crashes_are_failures() {
             true
         }
         fn start(&mut self, _: &EpisodeStart<'_>) {}
-        fn act(&mut self, frame: Option<&Frame>, _: Option<&StepResult>) -> Action {
-            assert_eq!(frame.map(|f| f.width), Some(FRAME_SIZE));
+        fn wants_semantic(&self) -> bool {
+            true
+        }
+        fn act(&mut self, view: &View<'_>) -> Action {
+            let f = view.frame.expect("a frame");
+            assert_eq!(f.width, FRAME_SIZE);
+            assert_eq!(
+                view.semantic.map(|s| s.len()),
+                Some(FRAME_SIZE * FRAME_SIZE)
+            );
             panic!("agent bug")
         }
     }
