@@ -4,7 +4,7 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.hearth-setup-v1
+STAMP := $(VENV)/.hearth-setup-v2
 # Release build of the extension by default (benchmarks and the slow tests need it);
 # `make build PROFILE=` gives a quicker debug build while developing.
 PROFILE ?= --release
@@ -18,6 +18,8 @@ $(STAMP):
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet "maturin==1.16.*" numpy pytest ruff
+	$(BIN)/python -m pip install --quiet "gymnasium==1.4.*" "pettingzoo==1.27.*" \
+		"stable-baselines3==2.9.*" "sb3-contrib==2.9.*" "torch==2.15.*"
 	touch $(STAMP)
 
 build: setup
@@ -47,6 +49,7 @@ demo: build
 	$(BIN)/python -m hearth demo --out $(DEMO_OUT)
 
 bench: build
+	$(BIN)/python -m pip install --quiet "minigrid==3.2.*"
 	cargo bench -p hearth-env
 	$(BIN)/python -m hearth bench
 

@@ -170,6 +170,15 @@ impl Sim {
         self.done
     }
 
+    /// Zeroes the step and failure counters and reopens the episode, keeping the
+    /// world as it is: a curriculum start (e.g. an expert walked the agent up to an
+    /// object) then counts its limits from there.
+    pub fn restart_counters(&mut self) {
+        self.steps = 0;
+        self.failures = 0;
+        self.done = false;
+    }
+
     /// Mutates the world directly (tests and scenario setup). Physics is re-synced.
     pub fn edit(&mut self, f: impl FnOnce(&mut World)) {
         f(&mut self.world);
@@ -751,6 +760,20 @@ pub(crate) mod tests {
             let r = sim.step(Action::motion(ActionKind::TurnLeft));
             assert_eq!(r.done, i == MAX_STEPS - 1);
         }
+    }
+
+    #[test]
+    fn restart_counters_reopens_the_episode_and_keeps_the_world() {
+        let mut sim = Sim::from_world(empty_room());
+        sim.step(Action::motion(ActionKind::LookUp));
+        sim.step(Action::motion(ActionKind::LookUp));
+        sim.step(Action::motion(ActionKind::Stop));
+        assert!(sim.done());
+        let before = sim.world().to_bytes();
+        sim.restart_counters();
+        assert_eq!((sim.steps(), sim.failures(), sim.done()), (0, 0, false));
+        assert_eq!(sim.world().to_bytes(), before);
+        assert!(sim.step(Action::motion(ActionKind::TurnLeft)).success);
     }
 
     #[test]

@@ -1,7 +1,10 @@
 """Hearth: a fast, deterministic household simulator (TEACh in Rust), used from Python.
 
 The compiled core lives in :mod:`hearth._core`; this package re-exports it and adds
-the command line (``python -m hearth``) and, later, the Gymnasium environments.
+the command line (``python -m hearth``) and the Gymnasium environments
+(``hearth/Household-v0``, ``hearth/Pickup-v0``; registered on import, see
+:mod:`hearth.envs`), learner wrappers (:mod:`hearth.wrappers`) and an SB3 vector env
+(:mod:`hearth.sb3`).
 
 Example:
     >>> import hearth
@@ -15,19 +18,24 @@ from hearth._core import (
     MAX_STEPS,
     NUM_ACTIONS,
     TARGET_RES,
+    EnvCore,
     EpisodeFinishedError,
     HearthError,
     InternalError,
     InvalidActionError,
+    InvalidOptionError,
     InvalidPointError,
     InvalidResolutionError,
     InvalidSeedError,
     InvalidSnapshotError,
+    InvalidTaskError,
     Sim,
     Snapshot,
     UnknownFloorplanError,
+    VecCore,
     __version__,
     action_names,
+    dialog_vocabulary,
     failure_codes,
     failure_info,
     floorplan_ids,
@@ -40,22 +48,34 @@ __all__ = [
     "MAX_STEPS",
     "NUM_ACTIONS",
     "TARGET_RES",
+    "EnvCore",
     "EpisodeFinishedError",
     "HearthError",
     "InternalError",
     "InvalidActionError",
+    "InvalidOptionError",
     "InvalidPointError",
     "InvalidResolutionError",
     "InvalidSeedError",
     "InvalidSnapshotError",
+    "InvalidTaskError",
     "Sim",
     "Snapshot",
     "UnknownFloorplanError",
+    "VecCore",
     "__version__",
     "action_names",
+    "dialog_vocabulary",
     "failure_codes",
     "failure_info",
     "floorplan_ids",
     "object_types",
     "room_type",
 ]
+
+try:  # The environments need gymnasium (a dependency of the package; absent only in odd installs).
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:  # pragma: no cover
+    pass
+else:
+    from hearth import envs as envs  # registers hearth/Household-v0 and hearth/Pickup-v0

@@ -9,6 +9,8 @@
 //! ├── InvalidResolutionError(HearthError, ValueError)
 //! ├── InvalidSnapshotError(HearthError, ValueError)
 //! ├── InvalidSeedError(HearthError, ValueError)
+//! ├── InvalidOptionError(HearthError, ValueError)
+//! │   └── InvalidTaskError(InvalidOptionError)
 //! ├── EpisodeFinishedError(HearthError, RuntimeError)
 //! └── InternalError(HearthError, RuntimeError)
 //! ```
@@ -43,6 +45,10 @@ pub enum Kind {
     InvalidSnapshot,
     /// An episode seed that is not an integer in 0..2**64.
     InvalidSeed,
+    /// A bad environment option (reset options, constructor arguments).
+    InvalidOption,
+    /// A task that cannot be built, or is infeasible or already done where asked.
+    InvalidTask,
     /// Stepping an episode that is over.
     EpisodeFinished,
     /// A bug: a panic caught inside the simulator.
@@ -115,6 +121,18 @@ const SPECS: &[Spec] = &[
         name: "InvalidSeedError",
         bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
         doc: "The episode seed is not an integer in 0..2**64.",
+    },
+    Spec {
+        kind: Kind::InvalidOption,
+        name: "InvalidOptionError",
+        bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
+        doc: "An environment option (reset option or constructor argument) is not allowed.",
+    },
+    Spec {
+        kind: Kind::InvalidTask,
+        name: "InvalidTaskError",
+        bases: &[Base::Tree(Kind::InvalidOption)],
+        doc: "The task cannot be built (unknown family, wrong parameters) or played where asked.",
     },
     Spec {
         kind: Kind::EpisodeFinished,

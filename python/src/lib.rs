@@ -7,8 +7,13 @@
 //! (in `python/hearth/`) re-exports these and adds the CLI and environments.
 
 mod convert;
+mod env;
+mod episode;
 mod errors;
+mod obs;
 mod sim;
+mod text;
+mod vec;
 
 use hearth_env::action::{ActionKind, NUM_ACTIONS};
 use hearth_env::scene;
@@ -90,5 +95,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(action_names, m)?)?;
     m.add_function(wrap_pyfunction!(failure_codes, m)?)?;
     m.add_function(wrap_pyfunction!(failure_info, m)?)?;
+    m.add_class::<env::EnvCore>()?;
+    m.add_class::<vec::VecCore>()?;
+    m.add_function(wrap_pyfunction!(text::dialog_vocabulary, m)?)?;
     sim::register(m)
 }

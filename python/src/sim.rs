@@ -21,7 +21,12 @@ use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat};
 const MAX_RES: i64 = 4096;
 
 /// An integer argument (Python int or anything with `__index__`, not bool or float).
-fn int_arg(obj: &Bound<'_, PyAny>, kind: Kind, what: &str, allowed: &str) -> PyResult<i64> {
+pub(crate) fn int_arg(
+    obj: &Bound<'_, PyAny>,
+    kind: Kind,
+    what: &str,
+    allowed: &str,
+) -> PyResult<i64> {
     let type_name = || {
         obj.get_type()
             .name()
@@ -43,7 +48,7 @@ fn int_arg(obj: &Bound<'_, PyAny>, kind: Kind, what: &str, allowed: &str) -> PyR
 }
 
 /// A point coordinate (int or float); its range is checked by the core.
-fn coord_arg(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<f32> {
+pub(crate) fn coord_arg(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<f32> {
     if obj.is_instance_of::<PyBool>() {
         return Err(err(
             Kind::InvalidPoint,

@@ -1,0 +1,167 @@
+"""``HearthEnv``: the Gymnasium machinery shared by every hearth environment.
+
+A subclass sets ``_kind`` (the Rust episode kind) and its defaults; the class holds
+a Rust ``EnvCore`` (``self._core``) that does the work. Invariants: spaces are
+cached objects built from the core's layout; observations are fresh arrays;
+rewards are Python floats and flags Python bools; an env pickles mid-episode
+(its core state travels as bytes) and the copy continues identically.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from hearth._core import EnvCore, EpisodeFinishedError, InvalidOptionError
+from hearth.envs import _common
+
+
+class HearthEnv(gym.Env):
+    """Base class of the hearth Gymnasium environments (see :class:`HouseholdEnv`)."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 4}
+    _kind: ClassVar[str] = "household"
+    _default_max_steps: ClassVar[int] = 1000
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        width: int = 300,
+        height: int = 300,
+        observations: Sequence[str] = ("rgb",),
+        max_steps: int | None = None,
+        floorplans: Sequence[int] | None = None,
+        generate_dialog: bool = True,
+        render_top_down: bool = False,
+        target_slots: int = 0,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise InvalidOptionError(
+                f"unknown render_mode {render_mode!r}: allowed are "
+                f"{self.metadata['render_modes']} or None"
+            )
+        self.render_mode = render_mode
+        self._kwargs: dict[str, Any] = {
+            "width": width,
+            "height": height,
+            "observations": _common.check_observations(observations),
+            "max_steps": self._default_max_steps if max_steps is None else max_steps,
+            "floorplans": None if floorplans is None else [int(f) for f in floorplans],
+            "generate_dialog": bool(generate_dialog),
+            "flat_k": int(target_slots),
+        }
+        self.render_top_down = bool(render_top_down)
+        self._core = self._make_core()
+        self.observation_space = _common.observation_space(self._core.layout())
+        self.action_space = _common.action_space()
+        self._started = False
+        self._ended = False
+
+    def _make_core(self) -> EnvCore:
+        return EnvCore(self._kind, **self._kwargs)
+
+    @property
+    def target_slots(self) -> int:
+        """Number of visible-object slots of the flat action view (0 = off)."""
+        return int(self._kwargs["flat_k"])
+
+    def set_target_slots(self, k: int) -> None:
+        """Turns the flat action view on with ``k`` slots (call reset afterwards)."""
+        if k != self.target_slots:
+            self._kwargs["flat_k"] = int(k)
+            self._core = self._make_core()
+            self._started = False
+
+    @property
+    def core(self) -> EnvCore:
+        """The Rust core (for wrappers and the later benchmark envs)."""
+        return self._core
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Starts an episode; see the class docstring for the options."""
+        super().reset(seed=seed)
+        opts = _common.parse_options(options)
+        episode_seed = int(self.np_random.integers(0, 2**63))
+        obs, info = self._core.reset(episode_seed, **opts)
+        self._started, self._ended = True, False
+        return obs, info
+
+    def reset_to(
+        self,
+        floorplan: int,
+        seed: int,
+        task: dict[str, Any] | None = None,
+        dialog: list[list[str]] | None = None,
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Starts the episode of an explicit scene seed (e.g. a recorded game's)."""
+        opts = _common.parse_options({"floorplan": floorplan, "task": task, "dialog": dialog})
+        obs, info = self._core.reset(int(seed), **opts)
+        self._started, self._ended = True, False
+        return obs, info
+
+    def replay(self, actions: Sequence[tuple[int, float, float]]) -> list[dict[str, Any]]:
+        """Steps recorded ``(action, x, y)`` triples without observations."""
+        self._check_running()
+        out = self._core.replay([(int(a), float(x), float(y)) for a, x, y in actions])
+        self._ended = self._core.ended
+        return out
+
+    def _check_running(self) -> None:
+        if not self._started:
+            raise EpisodeFinishedError("call reset() before step()")
+        if self._ended:
+            raise EpisodeFinishedError(
+                "the episode is over (terminated or truncated); call reset() before step()"
+            )
+
+    def step(
+        self, action: dict[str, Any]
+    ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
+        """Takes one action ``{"action": id, "point": (x, y)}``."""
+        a, x, y = _common.parse_action(action)
+        self._check_running()
+        obs, reward, terminated, truncated, info = self._core.step(a, x, y)
+        self._ended = terminated or truncated
+        return obs, reward, terminated, truncated, info
+
+    def step_flat(
+        self, action: int
+    ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
+        """Takes one flat action (see :class:`hearth.wrappers.FlatActions`)."""
+        self._check_running()
+        obs, reward, terminated, truncated, info = self._core.step_flat(action)
+        self._ended = terminated or truncated
+        return obs, reward, terminated, truncated, info
+
+    def render(self) -> np.ndarray | str | None:
+        """The egocentric view (optionally beside the top-down map), or a text description."""
+        if self.render_mode is None or not self._started:
+            return None
+        if self.render_mode == "ansi":
+            return self._core.describe()
+        ego = self._core.render_rgb(self._kwargs["width"], self._kwargs["height"])
+        if not self.render_top_down:
+            return ego
+        top = _common.upscale_to(self._core.top_down(40.0), ego.shape[0])
+        return np.concatenate([ego, top], axis=1)
+
+    def close(self) -> None:
+        """Nothing to release (the core is freed with the env)."""
+
+    def __getstate__(self) -> dict[str, Any]:
+        d = self.__dict__.copy()
+        core = d.pop("_core")
+        d["_core_state"] = core.get_state() if self._started else None
+        return d
+
+    def __setstate__(self, d: dict[str, Any]) -> None:
+        state = d.pop("_core_state")
+        self.__dict__.update(d)
+        self._core = self._make_core()
+        if state is not None:
+            self._core.set_state(state)

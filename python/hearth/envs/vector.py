@@ -1,0 +1,261 @@
+"""The native vector envs: N hearth worlds stepped in Rust across threads with the
+GIL released (``gymnasium.make_vec("hearth/Household-v0", num_envs=N)``).
+
+Invariants: env ``i`` seeded with ``s`` gives exactly what a single env seeded
+with ``s`` gives for the same actions (each env keeps its own NumPy generator and
+draws episode seeds from it the way ``HearthEnv.reset`` does); autoreset follows
+``metadata["autoreset_mode"]`` (``NEXT_STEP`` by default, ``SAME_STEP`` and
+``DISABLED`` on request); batched arrays are fresh each call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from hearth._core import InvalidActionError, InvalidOptionError, InvalidPointError, VecCore
+from hearth.envs import _common
+
+#: Keys of the numeric info arrays.
+INFO_KEYS = (
+    "floorplan",
+    "seed",
+    "steps",
+    "failures",
+    "goal_satisfied",
+    "goal_total",
+    "progress",
+    "success",
+    "action",
+    "action_success",
+)
+
+
+class HearthVectorEnv(VectorEnv):
+    """N hearth envs of one kind, stepped together in Rust.
+
+    Arguments are those of the single env (``width``, ``height``, ``observations``,
+    ``max_steps``, ``floorplans``, ``generate_dialog``, ``target_slots``) plus ``threads``
+    (worker threads; 0 = one per core) and ``autoreset_mode``. With ``target_slots > 0``
+    the action space is the flat ``Discrete`` view (``FlatActions``) and
+    :meth:`action_masks` gives the masks. ``info`` holds numeric arrays (each with its
+    ``_key`` mask); :meth:`env_info` gives one env's full info (task, dialog, ...).
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+        "render_modes": [],
+        "render_fps": 4,
+    }
+    _kind: ClassVar[str] = "household"
+    _defaults: ClassVar[dict[str, Any]] = {"width": 300, "height": 300, "max_steps": 1000}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        width: int | None = None,
+        height: int | None = None,
+        observations: Sequence[str] = ("rgb",),
+        max_steps: int | None = None,
+        floorplans: Sequence[int] | None = None,
+        generate_dialog: bool = True,
+        target_slots: int = 0,
+        threads: int = 0,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        render_mode: str | None = None,
+        max_episode_steps: int | None = None,
+    ) -> None:
+        if render_mode is not None:
+            raise InvalidOptionError("the hearth vector envs do not render; use render_mode=None")
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            raise InvalidOptionError(f"num_envs must be an int >= 1, got {num_envs!r}")
+        try:
+            self._autoreset = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise InvalidOptionError(
+                f"unknown autoreset_mode {autoreset_mode!r}: allowed are "
+                f"{[m.value for m in AutoresetMode]}"
+            ) from None
+        self.metadata = {**self.metadata, "autoreset_mode": self._autoreset}
+        if max_steps is None:
+            max_steps = max_episode_steps or self._defaults["max_steps"]
+        self._kwargs = {
+            "width": self._defaults["width"] if width is None else width,
+            "height": self._defaults["height"] if height is None else height,
+            "observations": _common.check_observations(observations),
+            "max_steps": max_steps,
+            "floorplans": None if floorplans is None else [int(f) for f in floorplans],
+            "generate_dialog": bool(generate_dialog),
+            "flat_k": int(target_slots),
+        }
+        self.num_envs = int(num_envs)
+        self._core = VecCore([0] * self.num_envs, self._kind, threads=threads, **self._kwargs)
+        self.render_mode = None
+        self.single_observation_space = _common.observation_space(self._core.layout())
+        if self.target_slots > 0:
+            self.single_action_space: spaces.Space = spaces.Discrete(17 + 8 * self.target_slots)
+        else:
+            self.single_action_space = _common.action_space()
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
+        self._needs_reset = np.zeros(self.num_envs, dtype=bool)
+        self._started = False
+
+    @property
+    def target_slots(self) -> int:
+        """Visible-object slots of the flat action view (0 = Dict actions)."""
+        return int(self._kwargs["flat_k"])
+
+    @property
+    def threads(self) -> int:
+        """Worker threads stepping the envs."""
+        return int(self._core.threads)
+
+    def _episode_seed(self, i: int) -> int:
+        rng = self._rngs[i]
+        if rng is None:
+            rng, _ = seeding.np_random(None)
+            self._rngs[i] = rng
+        return int(rng.integers(0, 2**63))
+
+    def _seed_list(self, seed: int | Sequence[int | None] | None) -> list[int | None]:
+        if seed is None:
+            return [None] * self.num_envs
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            return [int(seed) + i for i in range(self.num_envs)]
+        seeds = list(seed)
+        if len(seeds) != self.num_envs:
+            raise InvalidOptionError(
+                f"seed has {len(seeds)} entries; this vector env has {self.num_envs} envs"
+            )
+        return seeds
+
+    def reset(
+        self, *, seed: int | Sequence[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Resets every env (or those of ``options["reset_mask"]``); seeds ``seed + i``."""
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        mask = np.ones(self.num_envs, bool) if mask is None else np.asarray(mask, dtype=bool)
+        if mask.shape != (self.num_envs,):
+            raise InvalidOptionError(f"reset_mask must have shape ({self.num_envs},)")
+        opts = _common.parse_options(options)
+        for i, s in enumerate(self._seed_list(seed)):
+            if mask[i] and (s is not None or self._rngs[i] is None):
+                self._rngs[i], _ = seeding.np_random(s)
+        seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
+        out = self._core.reset(seeds, mask.tolist(), **opts)
+        self._needs_reset[mask] = False
+        self._started = True
+        return out["obs"], self._info(out["info"])
+
+    def _info(self, raw: dict[str, np.ndarray]) -> dict[str, Any]:
+        info: dict[str, Any] = {}
+        for k in INFO_KEYS:
+            info[k] = raw[k]
+            info["_" + k] = np.ones(self.num_envs, dtype=bool)
+        return info
+
+    def _actions(self, actions: Any) -> tuple[np.ndarray, np.ndarray | None]:
+        n = self.num_envs
+        if self.target_slots > 0:
+            a = np.asarray(actions)
+            if a.shape != (n,) or not np.issubdtype(a.dtype, np.integer):
+                raise InvalidActionError(
+                    f"flat actions must be an int array of shape ({n},), got "
+                    f"{getattr(a, 'dtype', type(actions))} {a.shape}"
+                )
+            return a.astype(np.int64), None
+        if not isinstance(actions, dict) or set(actions) != {"action", "point"}:
+            raise InvalidActionError(
+                f"actions must be a dict {{'action': ({n},) ints, 'point': ({n}, 2) floats}}"
+            )
+        a = np.asarray(actions["action"])
+        if a.shape != (n,) or not np.issubdtype(a.dtype, np.integer):
+            raise InvalidActionError(f"actions['action'] must be an int array of shape ({n},)")
+        try:
+            p = np.asarray(actions["point"], dtype=np.float32)
+        except (TypeError, ValueError):
+            raise InvalidPointError(f"actions['point'] must be floats of shape ({n}, 2)") from None
+        if p.shape != (n, 2):
+            raise InvalidPointError(f"actions['point'] must have shape ({n}, 2), got {p.shape}")
+        return a.astype(np.int64), np.ascontiguousarray(p)
+
+    def step(
+        self, actions: Any
+    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Steps every env (autoresetting as ``metadata["autoreset_mode"]`` says)."""
+        if not self._started:
+            raise InvalidOptionError("call reset() before step()")
+        acts, pts = self._actions(actions)
+        mask = self._needs_reset.copy()
+        if self._autoreset is AutoresetMode.DISABLED and mask.any():
+            from hearth._core import EpisodeFinishedError
+
+            raise EpisodeFinishedError(
+                f"envs {np.flatnonzero(mask).tolist()} have ended; reset them with "
+                "reset(options={'reset_mask': ...}) (autoreset_mode DISABLED)"
+            )
+        seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
+        if pts is None:
+            out = self._core.step_flat(acts, seeds, mask.tolist())
+        else:
+            out = self._core.step(acts, pts, seeds, mask.tolist())
+        obs, reward = out["obs"], out["reward"]
+        terminated, truncated = out["terminated"], out["truncated"]
+        info = self._info(out["info"])
+        done = terminated | truncated
+        if self._autoreset is AutoresetMode.SAME_STEP and done.any():
+            final_obs = np.empty(self.num_envs, dtype=object)
+            final_info = np.empty(self.num_envs, dtype=object)
+            for i in np.flatnonzero(done):
+                final_obs[i] = {k: v[i].copy() for k, v in obs.items()}
+                final_info[i] = {k: info[k][i] for k in INFO_KEYS}
+            seeds = [self._episode_seed(i) if done[i] else 0 for i in range(self.num_envs)]
+            again = self._core.reset(seeds, done.tolist())
+            obs = again["obs"]
+            info = self._info(again["info"])
+            info["final_obs"], info["_final_obs"] = final_obs, done.copy()
+            info["final_info"], info["_final_info"] = final_info, done.copy()
+            self._needs_reset[:] = False
+        else:
+            self._needs_reset = done.copy()
+        return obs, reward, terminated, truncated, info
+
+    def action_masks(self) -> np.ndarray:
+        """Flat action masks, (num_envs, 17 + 8 * target_slots) bool."""
+        if self.target_slots == 0:
+            raise InvalidOptionError("action masks need target_slots > 0 (the flat action view)")
+        return self._core.action_masks()
+
+    def env_info(self, i: int) -> dict[str, Any]:
+        """The full info dict of env ``i`` (task, dialog, last action, ...)."""
+        return self._core.env_info(int(i))
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Nothing to release."""
+
+
+class HouseholdVectorEnv(HearthVectorEnv):
+    """Vector form of ``hearth/Household-v0``."""
+
+    _kind: ClassVar[str] = "household"
+
+
+class PickupVectorEnv(HearthVectorEnv):
+    """Vector form of ``hearth/Pickup-v0``."""
+
+    _kind: ClassVar[str] = "pickup"
+    _defaults: ClassVar[dict[str, Any]] = {"width": 64, "height": 64, "max_steps": 20}
+
+    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
+        kwargs.setdefault("generate_dialog", False)
+        super().__init__(num_envs, **kwargs)
