@@ -12,7 +12,9 @@
 //!   step limit (`max_steps`, at most 1000) without termination. Stepping an
 //!   ended episode is refused and changes nothing.
 //! - The flat target slots are recomputed after every reset and step when
-//!   `flat_k > 0`, from one render at the targeting resolution.
+//!   `flat_k > 0`, from one render at the targeting resolution: the visible
+//!   objects that afford some interaction, ranked: a plausible interaction now
+//!   first, then pickupable before fixed, then most pixels (ties: lower id).
 
 use hearth_env::action::NUM_ACTIONS;
 use hearth_env::benchmark::game::Speaker;
@@ -584,8 +586,35 @@ impl Episode {
                 }
             }
         }
-        let mut order: Vec<usize> = (0..n).filter(|i| acc[*i].0 > 0).collect();
-        order.sort_by(|a, b| acc[*b].0.cmp(&acc[*a].0).then(a.cmp(b)));
+        // Only objects some interaction can act on (no walls or floors).
+        let objs = &self.sim.world().objects;
+        let useful = Affordances::PICKUPABLE
+            .or(Affordances::RECEPTACLE)
+            .or(Affordances::OPENABLE)
+            .or(Affordances::TOGGLEABLE)
+            .or(Affordances::SLICEABLE)
+            .or(Affordances::FILLABLE);
+        let mut order: Vec<usize> = (0..n)
+            .filter(|i| {
+                acc[*i].0 > 0
+                    && (objs[*i].kind.info().affordances.0 & useful.0 != 0
+                        || objs[*i].kind.is_basin())
+            })
+            .collect();
+        let masks: Vec<u8> = order
+            .iter()
+            .map(|i| self.plausible(ObjectId(*i as u32)))
+            .collect();
+        let mut ranked: Vec<(usize, u8)> = order.into_iter().zip(masks).collect();
+        let movable = |i: usize| objs[i].kind.has(Affordances::PICKUPABLE);
+        ranked.sort_by(|(a, ma), (b, mb)| {
+            (*mb != 0)
+                .cmp(&(*ma != 0))
+                .then(movable(*b).cmp(&movable(*a)))
+                .then(acc[*b].0.cmp(&acc[*a].0))
+                .then(a.cmp(b))
+        });
+        let mut order: Vec<usize> = ranked.into_iter().map(|(i, _)| i).collect();
         order.truncate(self.cfg.flat_k);
         let mut best = vec![(f64::MAX, 0usize); order.len()];
         for (i, v) in f.instance.iter().enumerate() {
