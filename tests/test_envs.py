@@ -62,7 +62,11 @@ def _random_actions(n: int, seed: int) -> list[dict]:
 
 
 def test_two_envs_with_one_seed_agree_for_200_steps() -> None:
-    kw = {"width": 48, "height": 48, "observations": ["rgb", "depth", "instance", "semantic", "pose"]}
+    kw = {
+        "width": 48,
+        "height": 48,
+        "observations": ["rgb", "depth", "instance", "semantic", "pose"],
+    }
     actions = _random_actions(200, 7)
     a = _play(gym.make("hearth/Household-v0", **kw), 11, actions)
     b = _play(gym.make("hearth/Household-v0", **kw), 11, actions)
@@ -96,7 +100,7 @@ def test_observation_arrays_match_the_layout_and_are_fresh() -> None:
 
 def test_rewards_sum_to_one_at_success_and_types_are_native() -> None:
     env = PickupEnv(width=36, height=36, target_slots=8)
-    obs, info = env.reset(seed=3)
+    _obs, info = env.reset(seed=3)
     slot = next(i for i, v in enumerate(env.core.action_mask()[17:]) if v and i % 8 == 0)
     _, reward, terminated, truncated, info = env.step_flat(17 + slot)
     assert type(reward) is float and type(terminated) is bool and type(truncated) is bool
@@ -111,7 +115,10 @@ def test_household_task_option_and_progress() -> None:
     env = HouseholdEnv(width=32, height=32)
     _, info = env.reset(seed=0, options={"floorplan": 1, "task": KITCHEN_TASK})
     assert info["floorplan"] == 1
-    assert (info["task_family"], info["task_params"]) == (KITCHEN_TASK["family"], KITCHEN_TASK["params"])
+    assert (info["task_family"], info["task_params"]) == (
+        KITCHEN_TASK["family"],
+        KITCHEN_TASK["params"],
+    )
     assert info["goal_satisfied"] < info["goal_total"] and info["progress"] == 0.0
     assert info["dialog_generated"] and info["dialog"][0][0] in ("Commander", "Follower")
     # Without a floorplan, one where the task is feasible (a kitchen) is drawn from the seed.

@@ -18,6 +18,8 @@ ERRORS = [
     "InvalidResolutionError",
     "InvalidSnapshotError",
     "InvalidSeedError",
+    "InvalidOptionError",
+    "InvalidTaskError",
     "EpisodeFinishedError",
     "InternalError",
 ]

@@ -31,9 +31,7 @@ from hearth.text import tokenize, vocabulary
 def _hearth(env: gym.Env) -> HearthEnv:
     base = env.unwrapped
     if not isinstance(base, HearthEnv):
-        raise InvalidOptionError(
-            f"this wrapper needs a hearth env, got {type(base).__name__}"
-        )
+        raise InvalidOptionError(f"this wrapper needs a hearth env, got {type(base).__name__}")
     return base
 
 
@@ -43,14 +41,17 @@ class FlatActions(gym.Wrapper):
     def __init__(self, env: gym.Env, k: int = 8) -> None:
         super().__init__(env)
         if isinstance(k, bool) or not isinstance(k, int) or not 1 <= k <= 64:
-            raise InvalidOptionError(f"k (visible-object slots) must be an int in 1..=64, got {k!r}")
+            raise InvalidOptionError(
+                f"k (visible-object slots) must be an int in 1..=64, got {k!r}"
+            )
         _hearth(env).set_target_slots(k)
         self.k = k
         self.action_space = spaces.Discrete(17 + 8 * k)
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         """Decodes a flat action and steps the wrapped env with its Dict form."""
-        if isinstance(action, np.ndarray) and action.shape == () or isinstance(action, np.integer):
+        scalar = isinstance(action, np.ndarray) and action.shape == ()
+        if scalar or isinstance(action, np.integer):
             action = action.item()
         if isinstance(action, bool) or not isinstance(action, int):
             raise InvalidActionError(

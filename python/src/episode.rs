@@ -361,10 +361,18 @@ impl Episode {
                         }
                         continue;
                     }
-                    // Without a floorplan, skip scenes where the family is infeasible.
-                    let feasible = spec.floorplan.is_some()
-                        || sample_task(sim.world(), t.family(), &mut rng.clone()).is_some();
-                    if !feasible {
+                    // Skip (or, with a floorplan given, refuse) scenes where the family is
+                    // infeasible: what it needs is missing.
+                    if sample_task(sim.world(), t.family(), &mut rng.clone()).is_none() {
+                        if spec.floorplan.is_some() {
+                            return Err(EnvError::Task(format!(
+                                "family {:?} is not feasible in floorplan {fp} ({}) with seed \
+                                 {seed}: the scene lacks what it needs; omit the floorplan to \
+                                 draw one where it is feasible",
+                                t.family(),
+                                scene::room_type_of(fp).map_or("?", |r| r.name())
+                            )));
+                        }
                         continue;
                     }
                     vec![t.clone()]

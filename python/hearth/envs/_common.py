@@ -102,8 +102,7 @@ def _floorplan(v: Any) -> int:
 def _task(v: Any) -> tuple[str, list[str]]:
     if not isinstance(v, Mapping) or "family" not in v:
         raise InvalidTaskError(
-            'option \'task\' must be a dict {"family": str, "params": [str, ...]}, '
-            f"got {v!r:.80}"
+            f'option \'task\' must be a dict {{"family": str, "params": [str, ...]}}, got {v!r:.80}'
         )
     unknown = sorted(set(v) - {"family", "params"})
     if unknown:
@@ -132,9 +131,7 @@ def _dialog(v: Any) -> list[tuple[str, str]]:
     out = []
     for i, u in enumerate(v):
         if isinstance(u, (str, bytes)) or not isinstance(u, Sequence) or len(u) != 2:
-            raise InvalidOptionError(
-                f"dialog[{i}] must be a [speaker, text] pair, got {u!r:.80}"
-            )
+            raise InvalidOptionError(f"dialog[{i}] must be a [speaker, text] pair, got {u!r:.80}")
         speaker, text = u
         if speaker not in SPEAKERS:
             raise InvalidOptionError(
@@ -175,9 +172,7 @@ def check_observations(observations: Any) -> list[str]:
     """The ``observations`` kwarg as a list of names (a single name is allowed)."""
     if isinstance(observations, str):
         return [observations]
-    if not isinstance(observations, Sequence) or not all(
-        isinstance(o, str) for o in observations
-    ):
+    if not isinstance(observations, Sequence) or not all(isinstance(o, str) for o in observations):
         raise InvalidOptionError(
             "observations must be a list of names from 'rgb', 'depth', 'instance', 'semantic', "
             f"'pose'; got {observations!r:.80}"
@@ -188,7 +183,7 @@ def check_observations(observations: Any) -> list[str]:
 def upscale_to(img: np.ndarray, height: int) -> np.ndarray:
     """Nearest-neighbour resize of an HxWx3 image to ``height`` rows (aspect kept)."""
     h, w = img.shape[:2]
-    width = max(1, int(math.floor(w * height / h + 0.5)))
+    width = max(1, math.floor(w * height / h + 0.5))
     rows = np.minimum((np.arange(height) * h) // height, h - 1)
     cols = np.minimum((np.arange(width) * w) // width, w - 1)
     return img[rows][:, cols]

@@ -139,7 +139,10 @@ class HearthVectorEnv(VectorEnv):
         return seeds
 
     def reset(
-        self, *, seed: int | Sequence[int | None] | None = None, options: dict[str, Any] | None = None
+        self,
+        *,
+        seed: int | Sequence[int | None] | None = None,
+        options: dict[str, Any] | None = None,
     ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Resets every env (or those of ``options["reset_mask"]``); seeds ``seed + i``."""
         options = dict(options or {})
