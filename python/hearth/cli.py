@@ -241,7 +241,18 @@ def cmd_bench(args: argparse.Namespace) -> int:
             "runs": runs,
             "resolution": res,
         }
-        print(f"  {label:<24} {statistics.median(runs):>12,.0f} steps/s")
+        print(f"  {label:<44} {statistics.median(runs):>12,.0f} steps/s")
+    if not args.no_envs:
+        from hearth.bench_envs import bench_envs, long_run
+
+        results.update(bench_envs(args.seconds, args.runs, args.seed, args.num_envs))
+        if args.long_run:
+            results["long run"] = long_run(args.long_run, args.num_envs or 8, args.seed)
+            lr = results["long run"]
+            print(
+                f"  long run: {lr['env_steps']:,} vector env steps in {lr['seconds']:.1f} s, "
+                f"RSS {lr['rss_mib_before']:.1f} -> {lr['rss_mib_after']:.1f} MiB"
+            )
     report = {
         "version": hearth.__version__,
         "python": platform.python_version(),
@@ -287,6 +298,17 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--runs", type=int, default=5, help="runs per case (median reported)")
     bench.add_argument("--seed", type=int, default=0, help="seed of scenes and actions")
     bench.add_argument("--json", help="also write the JSON report to this file")
+    bench.add_argument("--no-envs", action="store_true", help="skip the Gymnasium env cases")
+    bench.add_argument(
+        "--num-envs", type=int, default=0, help="N of the vector env case (default 2 x cores)"
+    )
+    bench.add_argument(
+        "--long-run",
+        type=int,
+        default=0,
+        metavar="STEPS",
+        help="also step the vector env this many env steps and report RSS before/after",
+    )
     bench.set_defaults(func=cmd_bench)
     return p
 

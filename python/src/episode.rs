@@ -25,7 +25,8 @@ use hearth_env::expert::{Expert, Mode, Step};
 use hearth_env::render::{self, Frame};
 use hearth_env::scene;
 use hearth_env::sim::{Snapshot, MAX_FAILURES, MAX_STEPS, TARGET_RES};
-use hearth_env::task::{families_for, sample_task, Task};
+use hearth_env::task::families::FAMILIES;
+use hearth_env::task::{sample_task, Task};
 use hearth_env::{Action, ActionKind, ObjectId, Sim, SimError, StepResult};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -378,7 +379,9 @@ impl Episode {
                     vec![t.clone()]
                 }
                 None => {
-                    let mut fams = families_for(sim.world());
+                    // Families in a seeded random order; the first feasible ones are
+                    // uniform over the feasible families (cheaper than `families_for`).
+                    let mut fams = FAMILIES.to_vec();
                     let mut picked = Vec::new();
                     while !fams.is_empty() && picked.len() < TASKS_PER_SCENE {
                         let f = fams.swap_remove(rng.random_range(0..fams.len()));
