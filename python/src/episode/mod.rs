@@ -24,7 +24,7 @@ use hearth_env::catalog::Affordances;
 use hearth_env::expert::{Expert, Mode, Step};
 use hearth_env::render::{self, Frame};
 use hearth_env::scene;
-use hearth_env::sim::{Snapshot, MAX_FAILURES, MAX_STEPS, TARGET_RES};
+use hearth_env::sim::{Snapshot, MAX_FAILURES, MAX_STEPS};
 use hearth_env::task::families::FAMILIES;
 use hearth_env::task::{sample_task, Task};
 use hearth_env::{Action, ActionKind, ObjectId, Sim, SimError, StepResult};
@@ -55,6 +55,9 @@ const TASKS_PER_SCENE: usize = 3;
 const MAX_SCENES: usize = 4;
 /// Flat actions before the per-slot ones: Stop + 8 motions, then 8 interactions at the centre.
 pub const FLAT_FIXED: usize = 17;
+
+mod flat;
+pub use flat::Slot;
 
 /// Which kind of episode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,19 +135,6 @@ pub enum EnvError {
     Action(SimError),
     /// The episode is over.
     Finished(String),
-}
-
-/// One interaction target slot of the flat action view.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Slot {
-    /// The object.
-    pub id: ObjectId,
-    /// Its pixel nearest its centroid, as a relative image point.
-    pub point: [f32; 2],
-    /// Visible pixels at the targeting resolution.
-    pub pixels: u32,
-    /// Bit `j` set: interaction `INTERACTIONS[j]` is plausible on it now.
-    pub mask: u8,
 }
 
 /// The serialisable state of an episode (pickling).
@@ -576,151 +566,6 @@ impl Episode {
                 None => 0,
             })
             .collect()
-    }
-
-    fn refresh_slots(&mut self) {
-        self.slots.clear();
-        if self.cfg.flat_k == 0 {
-            return;
-        }
-        let cam = self.sim.camera(TARGET_RES, TARGET_RES);
-        let f = render::render(self.sim.world(), &cam);
-        let n = self.sim.world().objects.len();
-        // Per object: pixel count and coordinate sums, then the pixel nearest the centroid.
-        let mut acc = vec![(0u32, 0f64, 0f64); n];
-        for (i, v) in f.instance.iter().enumerate() {
-            if let Some(id) = ObjectId::from_instance(*v) {
-                if let Some(a) = acc.get_mut(id.index()) {
-                    a.0 += 1;
-                    a.1 += (i % TARGET_RES) as f64;
-                    a.2 += (i / TARGET_RES) as f64;
-                }
-            }
-        }
-        // Only objects some interaction can act on (no walls or floors).
-        let objs = &self.sim.world().objects;
-        let useful = Affordances::PICKUPABLE
-            .or(Affordances::RECEPTACLE)
-            .or(Affordances::OPENABLE)
-            .or(Affordances::TOGGLEABLE)
-            .or(Affordances::SLICEABLE)
-            .or(Affordances::FILLABLE);
-        let mut order: Vec<usize> = (0..n)
-            .filter(|i| {
-                acc[*i].0 > 0
-                    && (objs[*i].kind.info().affordances.0 & useful.0 != 0
-                        || objs[*i].kind.is_basin())
-            })
-            .collect();
-        let masks: Vec<u8> = order
-            .iter()
-            .map(|i| self.plausible(ObjectId(*i as u32)))
-            .collect();
-        let mut ranked: Vec<(usize, u8)> = order.into_iter().zip(masks).collect();
-        let movable = |i: usize| objs[i].kind.has(Affordances::PICKUPABLE);
-        ranked.sort_by(|(a, ma), (b, mb)| {
-            (*mb != 0)
-                .cmp(&(*ma != 0))
-                .then(movable(*b).cmp(&movable(*a)))
-                .then(acc[*b].0.cmp(&acc[*a].0))
-                .then(a.cmp(b))
-        });
-        let mut order: Vec<usize> = ranked.into_iter().map(|(i, _)| i).collect();
-        order.truncate(self.cfg.flat_k);
-        let mut best = vec![(f64::MAX, 0usize); order.len()];
-        for (i, v) in f.instance.iter().enumerate() {
-            if let Some(id) = ObjectId::from_instance(*v) {
-                if let Some(k) = order.iter().position(|o| *o == id.index()) {
-                    let (c, s) = (acc[id.index()].0 as f64, &acc[id.index()]);
-                    let dx = (i % TARGET_RES) as f64 - s.1 / c;
-                    let dy = (i / TARGET_RES) as f64 - s.2 / c;
-                    let d = dx * dx + dy * dy;
-                    if d < best[k].0 {
-                        best[k] = (d, i);
-                    }
-                }
-            }
-        }
-        let res = TARGET_RES as f32;
-        for (k, idx) in order.iter().enumerate() {
-            let id = ObjectId(*idx as u32);
-            let px = best[k].1;
-            self.slots.push(Slot {
-                id,
-                point: [
-                    ((px % TARGET_RES) as f32 + 0.5) / res,
-                    ((px / TARGET_RES) as f32 + 0.5) / res,
-                ],
-                pixels: acc[*idx].0,
-                mask: self.plausible(id),
-            });
-        }
-    }
-
-    /// Interactions (bits over `INTERACTIONS`) whose affordance and hand condition hold.
-    fn plausible(&self, id: ObjectId) -> u8 {
-        let w = self.sim.world();
-        let held = w.agent.held.map(|h| w.obj(h));
-        let mut m = 0u8;
-        for (j, kind) in INTERACTIONS.iter().enumerate() {
-            let hand = match kind {
-                ActionKind::Pickup => held.is_none(),
-                ActionKind::Place => held.is_some(),
-                ActionKind::Slice => held.is_some_and(|h| h.kind.is_knife()),
-                ActionKind::Pour => held.is_some_and(|h| h.state.liquid.is_some()),
-                _ => true,
-            };
-            if hand && self.sim.affords(*kind, id) {
-                m |= 1 << j;
-            }
-        }
-        m
-    }
-
-    /// Number of flat actions.
-    pub fn flat_n(&self) -> usize {
-        FLAT_FIXED + INTERACTIONS.len() * self.cfg.flat_k
-    }
-
-    /// The action mask of the flat view.
-    pub fn flat_mask(&self) -> Vec<bool> {
-        let mut m = vec![true; FLAT_FIXED];
-        for k in 0..self.cfg.flat_k {
-            let bits = self.slots.get(k).map_or(0, |s| s.mask);
-            m.extend((0..INTERACTIONS.len()).map(|j| bits & (1 << j) != 0));
-        }
-        m
-    }
-
-    /// Decodes a flat action into an action with its point (`None`: out of range).
-    pub fn decode_flat(&self, a: i64) -> Option<Action> {
-        let a = usize::try_from(a).ok()?;
-        if a < 9 {
-            let kind = ActionKind::from_id(a as u8)?;
-            return Some(Action {
-                kind,
-                point: [0.5, 0.5],
-            });
-        }
-        if a < FLAT_FIXED {
-            return Some(Action {
-                kind: INTERACTIONS[a - 9],
-                point: [0.5, 0.5],
-            });
-        }
-        if a >= self.flat_n() {
-            return None;
-        }
-        let (k, j) = (
-            (a - FLAT_FIXED) / INTERACTIONS.len(),
-            (a - FLAT_FIXED) % INTERACTIONS.len(),
-        );
-        // An empty slot acts at the centre (the mask marks it invalid).
-        let point = self.slots.get(k).map_or([0.5, 0.5], |s| s.point);
-        Some(Action {
-            kind: INTERACTIONS[j],
-            point,
-        })
     }
 
     /// The flat target slots.
