@@ -182,3 +182,27 @@ def test_replay_and_reset_to_reproduce_a_trajectory() -> None:
     assert len(results) == 4
     assert other.core.state() == want
     assert other.core.info()["dialog"] == info["dialog"]
+
+
+def test_replay_stops_at_the_end_of_the_episode() -> None:
+    env = PickupEnv(width=36, height=36)
+    env.reset(seed=0)
+    results = env.replay([(3, 0.5, 0.5), (0, 0.5, 0.5), (1, 0.5, 0.5)])
+    assert [r["action"] for r in results] == [3, 0]
+    assert env.core.ended
+    with pytest.raises(hearth.EpisodeFinishedError):
+        env.step({"action": 1, "point": [0.5, 0.5]})
+
+
+def test_rewards_sum_to_the_goal_progress() -> None:
+    env = HouseholdEnv(width=32, height=32, generate_dialog=False)
+    _, info = env.reset(seed=21, options={"floorplan": 3, "task": KITCHEN_TASK})
+    total = 0.0
+    for a in _random_actions(150, 2):
+        _, reward, terminated, truncated, info = env.step(a)
+        total += reward
+        if terminated or truncated:
+            break
+    base = info["goal_total"] - info["goal_satisfied"]
+    assert total == pytest.approx(info["progress"], abs=1e-12)
+    assert info["progress"] <= 1.0 and (base == 0) == info["success"]

@@ -119,3 +119,13 @@ def test_async_vector_env_with_spawn() -> None:
     assert np.array_equal(obs["rgb"][1], o["rgb"])
     o2, r, *_ = single.step({"action": 9, "point": np.array([0.5, 0.5], np.float32)})
     assert np.array_equal(obs2["rgb"][1], o2["rgb"]) and float(rew[1]) == r
+
+
+def test_gymnasium_sync_vector_env_batches_the_infos() -> None:
+    venv = gym.make_vec("hearth/Pickup-v0", num_envs=2, vectorization_mode="sync", **KW)
+    venv.reset(seed=0)
+    acts = {"action": np.array([9, 3]), "point": np.full((2, 2), 0.5, np.float32)}
+    for _ in range(3):
+        _, _, _, _, info = venv.step(acts)
+    assert info["target"].dtype.kind == "i" and info["steps"].dtype.kind == "i"
+    venv.close()

@@ -180,18 +180,19 @@ pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("success", sat == tot)?;
     match ep.last() {
         Some(r) => {
-            d.set_item("action", r.action.kind.id())?;
+            d.set_item("action", i64::from(r.action.kind.id()))?;
             d.set_item("action_success", r.success)?;
             d.set_item("failure", r.failure.map(|f| f.code()))?;
             d.set_item("failure_message", r.failure.map(|f| f.message()))?;
-            d.set_item("target", r.target.map(|t| t.0))?;
+            d.set_item("target", r.target.map_or(-1, |t| i64::from(t.0)))?;
         }
         None => {
-            d.set_item("action", py.None())?;
+            // -1, not None: Gymnasium's vector envs batch ints into int arrays.
+            d.set_item("action", -1)?;
             d.set_item("action_success", true)?;
             d.set_item("failure", py.None())?;
             d.set_item("failure_message", py.None())?;
-            d.set_item("target", py.None())?;
+            d.set_item("target", -1)?;
         }
     }
     if ep.config().flat_k > 0 {

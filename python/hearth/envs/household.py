@@ -71,8 +71,9 @@ class HouseholdEnv(HearthEnv):
 
     ``info`` carries: floorplan, seed, task_family, task_params, task_description, dialog,
     dialog_generated, steps, failures, goal_satisfied, goal_total, progress, success,
-    action, action_success, failure, failure_message, target (and ``visible`` with target
-    slots on).
+    action (-1 after a reset), action_success, failure (a code of ``hearth.failure_codes()``
+    or None), failure_message, target (the object id acted on, -1 = none) and, with target
+    slots on, ``visible`` (the slots: id, type, pixels, point).
 
     ## Version History
 

@@ -524,6 +524,9 @@ impl Episode {
     pub fn replay(&mut self, actions: &[Action]) -> Result<Vec<StepResult>, EnvError> {
         let mut out = Vec::with_capacity(actions.len());
         for a in actions {
+            if self.is_over() {
+                break;
+            }
             self.step(*a)?;
             if let Some(r) = &self.last {
                 out.push(r.clone());
