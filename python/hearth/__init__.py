@@ -1,8 +1,10 @@
 """Hearth: a fast, deterministic household simulator (TEACh in Rust), used from Python.
 
 The compiled core lives in :mod:`hearth._core`; this package re-exports it and adds
-the command line (``python -m hearth``), the datasets (:mod:`hearth.data`) and,
-later, the Gymnasium environments.
+the command line (``python -m hearth``), the datasets (:mod:`hearth.data`), the
+Gymnasium environments (``hearth/Household-v0``, ``hearth/Pickup-v0``, ...; registered
+on import, see :mod:`hearth.envs`), learner wrappers (:mod:`hearth.wrappers`) and an
+SB3 vector env (:mod:`hearth.sb3`).
 
 Example:
     >>> import hearth
@@ -20,10 +22,12 @@ from hearth._core import (
     NUM_ACTIONS,
     TARGET_RES,
     DatasetError,
+    EnvCore,
     EpisodeFinishedError,
     HearthError,
     InternalError,
     InvalidActionError,
+    InvalidOptionError,
     InvalidPointError,
     InvalidResolutionError,
     InvalidSeedError,
@@ -35,8 +39,10 @@ from hearth._core import (
     Snapshot,
     UnknownFloorplanError,
     UnknownSplitError,
+    VecCore,
     __version__,
     action_names,
+    dialog_vocabulary,
     failure_codes,
     failure_info,
     floorplan_ids,
@@ -59,10 +65,12 @@ __all__ = [
     "NUM_ACTIONS",
     "TARGET_RES",
     "DatasetError",
+    "EnvCore",
     "EpisodeFinishedError",
     "HearthError",
     "InternalError",
     "InvalidActionError",
+    "InvalidOptionError",
     "InvalidPointError",
     "InvalidResolutionError",
     "InvalidSeedError",
@@ -74,9 +82,11 @@ __all__ = [
     "Snapshot",
     "UnknownFloorplanError",
     "UnknownSplitError",
+    "VecCore",
     "__version__",
     "action_names",
     "data",
+    "dialog_vocabulary",
     "failure_codes",
     "failure_info",
     "floorplan_ids",
@@ -90,3 +100,10 @@ __all__ = [
     "task_families",
     "task_params",
 ]
+
+try:  # The environments need gymnasium (a dependency of the package; absent only in odd installs).
+    import gymnasium as _gymnasium  # noqa: F401
+except ImportError:  # pragma: no cover
+    pass
+else:
+    from hearth import envs as envs  # registers the hearth/... environments

@@ -9,7 +9,8 @@
 //! ├── InvalidResolutionError(HearthError, ValueError)
 //! ├── InvalidSnapshotError(HearthError, ValueError)
 //! ├── InvalidSeedError(HearthError, ValueError)
-//! ├── InvalidTaskError(HearthError, ValueError)
+//! ├── InvalidOptionError(HearthError, ValueError)
+//! │   └── InvalidTaskError(InvalidOptionError)
 //! ├── UnknownSplitError(HearthError, ValueError)
 //! ├── DatasetError(HearthError, ValueError)
 //! │   └── ReplayError(DatasetError)
@@ -48,7 +49,9 @@ pub enum Kind {
     InvalidSnapshot,
     /// An episode seed that is not an integer in 0..2**64.
     InvalidSeed,
-    /// An unknown task family or parameters it does not accept.
+    /// A bad environment option (reset options, constructor arguments).
+    InvalidOption,
+    /// A task that cannot be built, or is infeasible or already done where asked.
     InvalidTask,
     /// A split name that does not exist.
     UnknownSplit,
@@ -135,10 +138,16 @@ const SPECS: &[Spec] = &[
         doc: "The episode seed is not an integer in 0..2**64.",
     },
     Spec {
+        kind: Kind::InvalidOption,
+        name: "InvalidOptionError",
+        bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
+        doc: "An environment option (reset option or constructor argument) is not allowed.",
+    },
+    Spec {
         kind: Kind::InvalidTask,
         name: "InvalidTaskError",
-        bases: &[Base::Tree(Kind::Hearth), Base::Std(value_error)],
-        doc: "An unknown task family, or parameters the family does not accept.",
+        bases: &[Base::Tree(Kind::InvalidOption)],
+        doc: "The task cannot be built (unknown family, wrong parameters) or played where asked.",
     },
     Spec {
         kind: Kind::UnknownSplit,

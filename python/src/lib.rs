@@ -8,10 +8,15 @@
 
 mod convert;
 mod data;
+mod env;
+mod episode;
 mod errors;
 mod eval;
+mod obs;
 mod oracle;
 mod sim;
+mod text;
+mod vec;
 
 use hearth_env::action::{ActionKind, NUM_ACTIONS};
 use hearth_env::scene;
@@ -96,5 +101,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     data::register(m)?;
     eval::register(m)?;
     oracle::register(m)?;
+    m.add_class::<env::EnvCore>()?;
+    m.add_class::<vec::VecCore>()?;
+    m.add_function(wrap_pyfunction!(text::dialog_vocabulary, m)?)?;
     sim::register(m)
 }
