@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -39,3 +41,16 @@ def dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("data") / "ds"
     data.generate(root, sizes=DATASET_SIZES, seed=3, progress=False)
     return root
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _default_dataset(dataset: Path) -> Iterator[None]:
+    """Points ``HEARTH_DATA`` (the default dataset of the benchmark envs and
+    ``hearth.data.load``) at the small dataset, so no test writes to the user's cache."""
+    old = os.environ.get("HEARTH_DATA")
+    os.environ["HEARTH_DATA"] = str(dataset)
+    yield
+    if old is None:
+        os.environ.pop("HEARTH_DATA", None)
+    else:
+        os.environ["HEARTH_DATA"] = old

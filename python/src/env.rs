@@ -260,6 +260,11 @@ pub struct EnvCore {
 }
 
 impl EnvCore {
+    /// The running episode's simulator (for the commander's oracle calls).
+    pub(crate) fn sim(&self) -> PyResult<&hearth_env::Sim> {
+        Ok(self.ep()?.sim())
+    }
+
     fn ep(&self) -> PyResult<&Episode> {
         self.ep
             .as_ref()
@@ -479,6 +484,54 @@ impl EnvCore {
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let s = self.ep()?.sim();
         convert::state(py, s.world(), s.steps(), s.failures(), s.done())
+    }
+
+    /// Turns the episode just reset into an EDH episode: replays the history of
+    /// `instance` (EDH JSON) from `game` (game JSON), then restarts the counters
+    /// with the segment's expected state changes as the goal. Returns
+    /// `{"actions": [[id, x, y, success, failure], ...], "frames": [rgb, ...]}`.
+    #[pyo3(signature = (instance, game, frames = false))]
+    fn start_edh<'py>(
+        &mut self,
+        py: Python<'py>,
+        instance: &str,
+        game: &str,
+        frames: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let bad = |what: &str, e: serde_json::Error| {
+            err(Kind::Dataset, format!("not an {what} record: {e}"))
+        };
+        let inst: hearth_env::benchmark::edh::EdhInstance =
+            serde_json::from_str(instance).map_err(|e| bad("EDH", e))?;
+        let game: hearth_env::benchmark::game::Game =
+            serde_json::from_str(game).map_err(|e| bad("game", e))?;
+        let ep = self
+            .ep
+            .as_mut()
+            .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before start_edh()"))?;
+        let (results, seen) = py
+            .detach(|| guard("start_edh", || ep.start_edh(&inst, &game, frames)))?
+            .map_err(env_error)?;
+        let actions = PyList::empty(py);
+        for r in &results {
+            actions.append((
+                r.action.kind.id(),
+                r.action.point[0],
+                r.action.point[1],
+                r.success,
+                r.failure.map(|f| f.code()),
+            ))?;
+        }
+        let d = PyDict::new(py);
+        d.set_item("actions", actions)?;
+        let imgs = PyList::empty(py);
+        for f in seen {
+            let a = numpy::ndarray::Array3::from_shape_vec((f.height, f.width, 3), f.rgb)
+                .map_err(|_| err(Kind::Internal, "renderer returned a bad rgb buffer"))?;
+            imgs.append(numpy::PyArray3::from_owned_array(py, a))?;
+        }
+        d.set_item("frames", imgs)?;
+        Ok(d)
     }
 
     /// Steps recorded actions `[(id, x, y)]` without observations (e.g. an EDH

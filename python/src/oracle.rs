@@ -1,14 +1,30 @@
-//! The TATC commander's oracle calls on any running `Sim`: ProgressCheck,
-//! SelectOid and SearchObject (TEACH_FACTS section 6), returned as plain dicts.
-//! Every call is read-only on the episode.
+//! The TATC commander's oracle calls on any running episode (a `Sim` or an
+//! environment's `EnvCore`): ProgressCheck, SelectOid and SearchObject
+//! (TEACH_FACTS section 6), returned as plain dicts. Every call is read-only on
+//! the episode.
 
+use crate::env::EnvCore;
 use crate::errors::{self, Kind};
 use crate::sim::PySim;
 use hearth_env::benchmark::oracle::{self, Located, OracleError, MAP_PX_PER_METRE};
 use hearth_env::task::Task;
-use hearth_env::ObjectId;
+use hearth_env::{ObjectId, Sim};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+
+/// Runs `f` on the simulator of a `Sim` or an `EnvCore`.
+fn with_sim<T>(obj: &Bound<'_, PyAny>, f: impl FnOnce(&Sim) -> PyResult<T>) -> PyResult<T> {
+    if let Ok(s) = obj.cast::<PySim>() {
+        return f(s.borrow().sim()?);
+    }
+    if let Ok(c) = obj.cast::<EnvCore>() {
+        return f(c.borrow().sim()?);
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err(format!(
+        "expected a hearth.Sim or an environment core (env.unwrapped.core), got {}",
+        obj.get_type().name()?
+    )))
+}
 
 fn oracle_error(e: OracleError) -> PyErr {
     errors::err(Kind::Oracle, e.to_string())
@@ -41,14 +57,15 @@ fn located<'py>(py: Python<'py>, l: &Located) -> PyResult<Bound<'py, PyDict>> {
 #[pyfunction]
 fn progress_check<'py>(
     py: Python<'py>,
-    sim: PyRef<'_, PySim>,
+    sim: &Bound<'py, PyAny>,
     family: &str,
     params: Vec<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let task =
         Task::new(family, &params).map_err(|e| errors::err(Kind::InvalidTask, e.to_string()))?;
-    let inner = sim.sim()?;
-    let p = errors::guard("progress_check", || oracle::progress_check(inner, &task))?;
+    let p = with_sim(sim, |inner| {
+        errors::guard("progress_check", || oracle::progress_check(inner, &task))
+    })?;
     let d = PyDict::new(py);
     d.set_item("description", &p.description)?;
     d.set_item("success", p.success)?;
@@ -79,15 +96,16 @@ fn progress_check<'py>(
 #[pyo3(signature = (sim, object_id, px_per_metre = MAP_PX_PER_METRE))]
 fn select_oid<'py>(
     py: Python<'py>,
-    sim: PyRef<'_, PySim>,
+    sim: &Bound<'py, PyAny>,
     object_id: i64,
     px_per_metre: f32,
 ) -> PyResult<Bound<'py, PyDict>> {
     let id = u32::try_from(object_id)
         .map_err(|_| errors::err(Kind::Oracle, format!("unknown object id {object_id}")))?;
-    let inner = sim.sim()?;
-    let r = errors::guard("select_oid", || {
-        oracle::select_oid_at(inner, ObjectId(id), px_per_metre)
+    let r = with_sim(sim, |inner| {
+        errors::guard("select_oid", || {
+            oracle::select_oid_at(inner, ObjectId(id), px_per_metre)
+        })
     })?
     .map_err(oracle_error)?;
     located(py, &r)
@@ -97,12 +115,13 @@ fn select_oid<'py>(
 #[pyfunction]
 fn search_object<'py>(
     py: Python<'py>,
-    sim: PyRef<'_, PySim>,
+    sim: &Bound<'py, PyAny>,
     name: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let inner = sim.sim()?;
-    let r = errors::guard("search_object", || oracle::search_object(inner, name))?
-        .map_err(oracle_error)?;
+    let r = with_sim(sim, |inner| {
+        errors::guard("search_object", || oracle::search_object(inner, name))
+    })?
+    .map_err(oracle_error)?;
     located(py, &r)
 }
 

@@ -17,6 +17,7 @@
 //!   first, then pickupable before fixed, then most pixels (ties: lower id).
 
 use hearth_env::action::NUM_ACTIONS;
+use hearth_env::benchmark::edh::Expectation;
 use hearth_env::benchmark::game::Speaker;
 use hearth_env::benchmark::generate::play_task;
 use hearth_env::benchmark::solve::plan_task;
@@ -56,6 +57,7 @@ const MAX_SCENES: usize = 4;
 /// Flat actions before the per-slot ones: Stop + 8 motions, then 8 interactions at the centre.
 pub const FLAT_FIXED: usize = 17;
 
+mod edh;
 mod flat;
 pub use flat::Slot;
 
@@ -151,11 +153,17 @@ pub struct State {
     truncated: bool,
     seed: u64,
     last: Option<StepResult>,
+    /// EDH: the expected state changes (empty otherwise).
+    #[serde(default)]
+    expected: Vec<Expectation>,
 }
 
 enum Goal {
     Task(Task),
     Pickup,
+    /// An EDH segment: the game's task, judged by the reference segment's
+    /// expected state changes (see `edh.rs`).
+    Edh(Task, Vec<Expectation>),
 }
 
 /// What one step returned.
@@ -265,7 +273,7 @@ impl Episode {
 
     fn start(&mut self) {
         let (family, params) = match &self.goal {
-            Goal::Task(t) => (t.family().to_string(), t.params().to_vec()),
+            Goal::Task(t) | Goal::Edh(t, _) => (t.family().to_string(), t.params().to_vec()),
             Goal::Pickup => (
                 PICKUP_FAMILY.to_string(),
                 vec![self
@@ -474,6 +482,7 @@ impl Episode {
         match &self.goal {
             Goal::Task(t) => t.goal_conditions(self.sim.world()),
             Goal::Pickup => (u32::from(self.sim.world().agent.held.is_some()), 1),
+            Goal::Edh(_, ex) => edh::conditions(self.sim.world(), ex),
         }
     }
 
@@ -635,6 +644,10 @@ impl Episode {
             truncated: self.truncated,
             seed: self.seed,
             last: self.last.clone(),
+            expected: match &self.goal {
+                Goal::Edh(_, ex) => ex.clone(),
+                _ => Vec::new(),
+            },
         }
     }
 
@@ -643,10 +656,15 @@ impl Episode {
         self.goal = if s.family == PICKUP_FAMILY {
             Goal::Pickup
         } else {
-            Goal::Task(Task::new(&s.family, &s.params).map_err(|e| EnvError::Task(e.to_string()))?)
+            let t = Task::new(&s.family, &s.params).map_err(|e| EnvError::Task(e.to_string()))?;
+            if s.expected.is_empty() {
+                Goal::Task(t)
+            } else {
+                Goal::Edh(t, s.expected.clone())
+            }
         };
         self.description = match &self.goal {
-            Goal::Task(t) => t.description().to_string(),
+            Goal::Task(t) | Goal::Edh(t, _) => t.description().to_string(),
             Goal::Pickup => format!(
                 "Pick up the {}.",
                 s.params.first().cloned().unwrap_or_default()
