@@ -2,26 +2,70 @@
 //!
 //! Agents see what a TEACh follower sees (egocentric frames, the dialog, their own
 //! past actions) and answer with an [`Action`]. [`Policy`] is the role every agent
-//! plays; JARVIS (language planner, semantic map, Fast Marching navigation and the
-//! commonsense rules of the paper) will implement it. For now the crate ships the
-//! seeded [`RandomPolicy`], the "random" sanity baseline of every results table.
+//! plays. The crate ships the seeded [`RandomPolicy`] (the "random" sanity baseline)
+//! and JARVIS ([`jarvis::Jarvis`]), built from one module per part so that every
+//! ablation is a switch:
+//!
+//! ```text
+//! dialog -> planner -> commonsense (task level) -> subgoals
+//! frame -> perception -> semantic_map -> fmm / explore -> executor (action level) -> action
+//! ```
+//!
+//! `eval` runs JARVIS on TfD and EDH instances in a [`hearth_env::Sim`] (the
+//! environment side: it renders frames and judges; the agent never reads the world).
 #![warn(missing_docs)]
+
+pub mod commonsense;
+pub mod eval;
+pub mod executor;
+pub mod explore;
+pub mod fmm;
+pub mod jarvis;
+pub mod perception;
+pub mod planner;
+pub mod semantic_map;
+pub mod success;
 
 use hearth_env::{Action, ActionKind};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// What an agent observes at one step (the parts every agent may use).
+/// What an agent observes at one step (what a TEACh follower sees). Every image is
+/// row-major, `width * height` pixels (RGB: 3 bytes each); empty slices mean "not
+/// provided" (an RGB-only agent gets empty `depth` / `semantic` / `instance`).
 #[derive(Clone, Copy, Debug)]
 pub struct Observation<'a> {
-    /// Egocentric RGB, row-major, 3 bytes per pixel.
+    /// Egocentric RGB, 3 bytes per pixel.
     pub rgb: &'a [u8],
+    /// Planar depth in metres (`f32::INFINITY` where nothing), or empty.
+    pub depth: &'a [f32],
+    /// Ground-truth semantic image: `ObjectType::id() + 1` per pixel, 0 where
+    /// nothing, or empty (the environment's segmentation oracle).
+    pub semantic: &'a [u16],
+    /// Ground-truth instance image (an opaque id per object, 0 where nothing), or empty.
+    pub instance: &'a [u32],
     /// Image width.
     pub width: usize,
     /// Image height.
     pub height: usize,
-    /// Whether the previous action succeeded (TEACh reports it to the follower).
-    pub last_success: bool,
+    /// Whether the previous action succeeded, when the environment tells (TEACh's
+    /// inference loop does not; JARVIS uses it only in the "sim flag" ablation).
+    pub last_success: Option<bool>,
+}
+
+impl Observation<'_> {
+    /// An observation with only an RGB image.
+    pub fn rgb_only(rgb: &[u8], width: usize, height: usize) -> Observation<'_> {
+        Observation {
+            rgb,
+            depth: &[],
+            semantic: &[],
+            instance: &[],
+            width,
+            height,
+            last_success: None,
+        }
+    }
 }
 
 /// An agent: observation in, action out.
@@ -71,12 +115,7 @@ mod tests {
 
     #[test]
     fn random_policy_is_seeded_and_never_stops() {
-        let obs = Observation {
-            rgb: &[],
-            width: 0,
-            height: 0,
-            last_success: true,
-        };
+        let obs = Observation::rgb_only(&[], 0, 0);
         let mut a = RandomPolicy::new(3);
         let first: Vec<Action> = (0..200).map(|_| a.act(&obs)).collect();
         assert!(first

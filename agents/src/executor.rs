@@ -1,0 +1,681 @@
+//! Action-level common sense (JARVIS Algorithm 3): turns the current subgoal and
+//! the latest percept into one follower action.
+//!
+//! Each step: (1) [`Executor::observe`] decides whether the previous action
+//! succeeded (pixel change or the simulator's flag), integrates the pose, the held
+//! object and the map, and records collisions; (2) [`Executor::step`] acts: if the
+//! target is visible and within reach it interacts, clicking on the target's own
+//! pixels; if it is in the map it takes the next Fast Marching step towards the
+//! nearest free lattice cell near it, and once there faces it, tries the camera
+//! pitches and makes small moves around the destination, marking the detection
+//! false after repeated failed look-arounds; if it is not in the map the
+//! [`Explorer`] picks where to go, and when nothing is left to explore, closed
+//! containers are opened one by one. A move that failed is never repeated: a random
+//! non-colliding move is taken instead.
+//!
+//! Invariant: the executor only reads the observation and its own map; it never
+//! sees object positions.
+
+use crate::explore::Explorer;
+use crate::fmm::{dilate, DistanceField};
+use crate::perception::Percept;
+use crate::semantic_map::{heading_dir, Pose, SemanticMap, STEP_CELLS};
+use crate::success;
+use crate::Observation;
+use hearth_env::catalog::ObjectType as T;
+use hearth_env::subgoal::{Subgoal, Verb};
+use hearth_env::ActionKind;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeSet;
+
+mod target;
+pub use target::{target_classes, Candidate};
+
+/// How the executor decides whether its previous action succeeded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SuccessMode {
+    /// From the pixel change between frames (TEACh agents get no success flag).
+    /// Toggles rarely change the image, so a toggle of a visible, reachable target
+    /// counts as done once tried; Open/Close count as done after two unchanged tries.
+    Pixel,
+    /// The simulator's last-action flag (`Observation::last_success`).
+    SimFlag,
+}
+
+/// Executor settings.
+#[derive(Clone, Copy, Debug)]
+pub struct ExecutorConfig {
+    /// Success detection.
+    pub success: SuccessMode,
+    /// Map side in cells.
+    pub map_size: usize,
+    /// Pixel stride when projecting frames into the map.
+    pub stride: usize,
+    /// Steps after which a subgoal is given up.
+    pub subgoal_budget: u32,
+    /// Seed of the random moves.
+    pub seed: u64,
+}
+
+impl Default for ExecutorConfig {
+    fn default() -> Self {
+        ExecutorConfig {
+            success: SuccessMode::Pixel,
+            map_size: crate::semantic_map::MAP_SIZE,
+            stride: 3,
+            subgoal_budget: 250,
+            seed: 0,
+        }
+    }
+}
+
+/// What the executor decided for the current subgoal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    /// Take this action at this image point.
+    Act(ActionKind, [f32; 2]),
+    /// The subgoal is done; go on with the next.
+    Done,
+    /// The subgoal could not be done; go on with the next.
+    GiveUp,
+}
+
+/// Openable containers searched when a target is nowhere in sight.
+const CONTAINERS: [T; 5] = [T::Fridge, T::Cabinet, T::Drawer, T::Microwave, T::Safe];
+/// Receptacles whose contents are picked up again after processing.
+const PROCESSING: [T; 9] = [
+    T::Sink,
+    T::SinkBasin,
+    T::Microwave,
+    T::Toaster,
+    T::CoffeeMachine,
+    T::StoveBurner,
+    T::Pot,
+    T::Pan,
+    T::CounterTop,
+];
+/// Interaction reach used for planning (the simulator allows 1.5 m).
+pub const REACH: f32 = 1.45;
+
+#[derive(Clone, Debug, Default)]
+struct SubState {
+    steps: u32,
+    radius: i32,
+    tries: u32,
+    failed: BTreeSet<u32>,
+    looks: BTreeSet<i16>,
+    small_moves: u32,
+    false_marks: u32,
+    explore_legs: u32,
+    searching: Option<T>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    kind: ActionKind,
+    #[allow(dead_code)]
+    point: [f32; 2],
+    instance: u32,
+    class: Option<T>,
+    hit_cell: Option<(i32, i32)>,
+}
+
+/// The action-level executor (map, pose, hand and per-subgoal state).
+pub struct Executor {
+    cfg: ExecutorConfig,
+    map: SemanticMap,
+    pose: Pose,
+    held: Option<T>,
+    held_inst: u32,
+    explorer: Box<dyn Explorer>,
+    rng: ChaCha8Rng,
+    prev_rgb: Vec<u8>,
+    pending: Option<Pending>,
+    last_failed: Option<ActionKind>,
+    completed: bool,
+    sub: SubState,
+    field: Option<((u64, usize, i32, u8), DistanceField)>,
+    done_instances: BTreeSet<u32>,
+    opened: BTreeSet<u32>,
+    last_place: Option<(u32, T, u32)>,
+    scan_left: u32,
+    /// Counters for diagnostics: (interactions tried, interactions succeeded, moves failed).
+    pub stats: (u32, u32, u32),
+}
+
+impl Executor {
+    /// A fresh executor: start pose at `pitch`, holding `held`.
+    pub fn new(cfg: ExecutorConfig, explorer: Box<dyn Explorer>, pitch: i16, held: Option<T>) -> Executor {
+        let mut map = SemanticMap::new(cfg.map_size);
+        let pose = Pose::start(pitch);
+        map.mark_visited(&pose);
+        Executor {
+            cfg,
+            map,
+            pose,
+            held,
+            held_inst: 0,
+            explorer,
+            rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+            prev_rgb: Vec::new(),
+            pending: None,
+            last_failed: None,
+            completed: false,
+            sub: SubState::default(),
+            field: None,
+            done_instances: BTreeSet::new(),
+            opened: BTreeSet::new(),
+            last_place: None,
+            scan_left: 4,
+            stats: (0, 0, 0),
+        }
+    }
+
+    /// The map.
+    pub fn map(&self) -> &SemanticMap {
+        &self.map
+    }
+    /// The integrated pose.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+    /// The class believed held.
+    pub fn held(&self) -> Option<T> {
+        self.held
+    }
+
+    /// Starts a new subgoal (forgets the per-subgoal state).
+    pub fn begin(&mut self) {
+        self.sub = SubState::default();
+        self.completed = false;
+        self.field = None;
+    }
+
+    /// Processes the outcome of the previous action and projects the new frame.
+    /// Returns whether the previous action succeeded (None before the first action).
+    pub fn observe(&mut self, obs: &Observation<'_>, p: &Percept<'_>) -> Option<bool> {
+        let mut outcome = None;
+        if let Some(pd) = self.pending.take() {
+            let (w, h) = (obs.width, obs.height);
+            let ok = match self.cfg.success {
+                SuccessMode::SimFlag => obs.last_success.unwrap_or(true),
+                SuccessMode::Pixel => match pd.kind {
+                    ActionKind::ToggleOn | ActionKind::ToggleOff => true,
+                    k => success::succeeded(k, &self.prev_rgb, obs.rgb, w, h),
+                },
+            };
+            outcome = Some(ok);
+            self.apply_outcome(pd, ok);
+        }
+        self.prev_rgb.clear();
+        self.prev_rgb.extend_from_slice(obs.rgb);
+        let held_inst = self.held_inst;
+        let inst = &p.instance;
+        let depth = &p.depth;
+        let skip = |i: usize| {
+            (held_inst != 0 && inst[i] == held_inst)
+                || (self.held.is_some() && depth[i] < 0.6)
+        };
+        let mut map = std::mem::replace(&mut self.map, SemanticMap::new(0));
+        map.project(
+            &self.pose,
+            &p.depth,
+            &p.semantic,
+            (obs.width, obs.height),
+            self.cfg.stride,
+            &skip,
+        );
+        map.mark_visited(&self.pose);
+        self.map = map;
+        outcome
+    }
+
+    fn apply_outcome(&mut self, pd: Pending, ok: bool) {
+        let k = pd.kind;
+        if k.is_motion() {
+            if ok {
+                self.pose = self.pose.after(k);
+                self.last_failed = None;
+            } else {
+                self.stats.2 += 1;
+                self.last_failed = Some(k);
+                if let Some(dir) = self.move_dir(k) {
+                    self.map.mark_collision(&self.pose, dir);
+                }
+            }
+            return;
+        }
+        if !k.is_interaction() {
+            return;
+        }
+        self.stats.0 += 1;
+        if !ok {
+            self.last_failed = Some(k);
+            self.sub.tries += 1;
+            let give_up_instance = self.sub.tries >= 2;
+            let assume_done = matches!(k, ActionKind::Open | ActionKind::Close)
+                && self.sub.tries >= 2
+                && self.sub.searching.is_none();
+            if matches!(k, ActionKind::Open) && self.sub.searching.is_some() && give_up_instance {
+                self.opened.insert(pd.instance);
+                self.sub.searching = None;
+                self.sub.tries = 0;
+            } else if assume_done {
+                self.completed = true;
+            } else if give_up_instance && pd.instance != 0 {
+                self.sub.failed.insert(pd.instance);
+                self.sub.tries = 0;
+            }
+            return;
+        }
+        self.stats.1 += 1;
+        self.last_failed = None;
+        self.sub.tries = 0;
+        match k {
+            ActionKind::Pickup => {
+                self.held = pd.class;
+                self.held_inst = pd.instance;
+                if let (Some((x, z)), Some(c)) = (pd.hit_cell, pd.class) {
+                    self.map.clear_class(&[c], x, z, 4);
+                }
+            }
+            ActionKind::Place => {
+                if self.held_inst != 0 {
+                    self.done_instances.insert(self.held_inst);
+                }
+                if let Some(c) = pd.class {
+                    self.last_place = Some((self.held_inst, c, pd.instance));
+                }
+                self.held = None;
+                self.held_inst = 0;
+            }
+            ActionKind::Open => {
+                self.opened.insert(pd.instance);
+            }
+            _ => {}
+        }
+        if self.sub.searching.is_some() {
+            // A container was opened while searching: look for the target again.
+            self.sub.searching = None;
+            self.sub.explore_legs = 0;
+        } else {
+            self.completed = true;
+        }
+    }
+
+    fn move_dir(&self, k: ActionKind) -> Option<(i32, i32)> {
+        let (fx, fz) = heading_dir(self.pose.heading);
+        Some(match k {
+            ActionKind::Forward => (fx, fz),
+            ActionKind::Backward => (-fx, -fz),
+            ActionKind::PanLeft => (-fz, fx),
+            ActionKind::PanRight => (fz, -fx),
+            _ => return None,
+        })
+    }
+
+    fn act(&mut self, kind: ActionKind, point: [f32; 2], c: Option<&Candidate>) -> Decision {
+        self.pending = Some(Pending {
+            kind,
+            point,
+            instance: c.map_or(0, |c| c.instance),
+            class: c.map(|c| c.class),
+            hit_cell: c.map(|c| c.cell),
+        });
+        Decision::Act(kind, point)
+    }
+
+    fn motion(&mut self, kind: ActionKind) -> Decision {
+        // Algorithm 3, step 4: never repeat a failed move.
+        if self.last_failed == Some(kind) && kind.is_motion() {
+            let k = self.random_move();
+            return self.act(k, [0.5, 0.5], None);
+        }
+        self.act(kind, [0.5, 0.5], None)
+    }
+
+    fn random_move(&mut self) -> ActionKind {
+        let (x, z) = self.map.pose_cell(&self.pose);
+        let mut options = vec![];
+        for k in [ActionKind::Forward, ActionKind::Backward, ActionKind::PanLeft, ActionKind::PanRight] {
+            if Some(k) == self.last_failed {
+                continue;
+            }
+            let Some((dx, dz)) = self.move_dir(k) else { continue };
+            let clear = (1..=STEP_CELLS)
+                .all(|s| self.map.traversable_at(x + dx * s, z + dz * s));
+            if clear {
+                options.push(k);
+            }
+        }
+        if options.is_empty() {
+            return if self.rng.random_bool(0.5) {
+                ActionKind::TurnLeft
+            } else {
+                ActionKind::TurnRight
+            };
+        }
+        options[self.rng.random_range(0..options.len())]
+    }
+
+    /// Decides the next action for subgoal `g`, given the percept of the current frame.
+    pub fn step(&mut self, g: &Subgoal, obs: &Observation<'_>, p: &Percept<'_>) -> Decision {
+        if self.completed {
+            return Decision::Done;
+        }
+        if self.scan_left > 0 {
+            self.scan_left -= 1;
+            return self.motion(ActionKind::TurnLeft);
+        }
+        self.sub.steps += 1;
+        if self.sub.steps > self.cfg.subgoal_budget {
+            return Decision::GiveUp;
+        }
+        if self.sub.radius == 0 {
+            self.sub.radius = 12;
+        }
+        let (verb, classes) = match self.sub.searching {
+            Some(c) => (Verb::Open, vec![c]),
+            None => (g.verb, target_classes(g.verb, g.class)),
+        };
+        let kind = match verb {
+            Verb::Navigate => None,
+            Verb::Pickup => Some(ActionKind::Pickup),
+            Verb::Place => Some(ActionKind::Place),
+            Verb::Open => Some(ActionKind::Open),
+            Verb::Close => Some(ActionKind::Close),
+            Verb::ToggleOn => Some(ActionKind::ToggleOn),
+            Verb::ToggleOff => Some(ActionKind::ToggleOff),
+            Verb::Slice => Some(ActionKind::Slice),
+            Verb::Pour => Some(ActionKind::Pour),
+        };
+        // 1. Visible and within reach: interact.
+        let (exclude, prefer) = self.instance_rules(verb, &classes);
+        let cand = target::pick(obs, p, &self.pose, &self.map, &classes, &exclude, prefer);
+        if let (Some(kind), Some(c)) = (kind, cand.as_ref()) {
+            if c.distance <= REACH {
+                let point = c.point;
+                return self.act(kind, point, Some(c));
+            }
+        }
+        if kind.is_none() && cand.as_ref().is_some_and(|c| c.distance <= REACH) {
+            return Decision::Done;
+        }
+        // 2. In the map: go there.
+        let cells = self.map.class_cells(&classes);
+        if !cells.is_empty() {
+            if let Some(d) = self.approach(verb, &classes, &cells, cand.is_some()) {
+                return d;
+            }
+        }
+        // 3. Not in the map (or given up there): explore, then search containers.
+        self.explore(verb)
+    }
+
+    /// Instances to avoid and the one to prefer for an interaction.
+    fn instance_rules(&self, verb: Verb, classes: &[T]) -> (BTreeSet<u32>, Option<u32>) {
+        let mut ex = self.sub.failed.clone();
+        if self.held_inst != 0 {
+            ex.insert(self.held_inst);
+        }
+        let mut prefer = None;
+        match verb {
+            Verb::Pickup => {
+                let again = self.last_place.filter(|(i, rc, _)| {
+                    PROCESSING.contains(rc) && self.done_instances.contains(i)
+                });
+                for i in &self.done_instances {
+                    ex.insert(*i);
+                }
+                if let Some((i, _, _)) = again {
+                    ex.remove(&i);
+                    prefer = Some(i);
+                }
+            }
+            Verb::Place => {
+                prefer = self
+                    .last_place
+                    .filter(|(_, c, _)| classes.contains(c))
+                    .map(|(_, _, r)| r);
+            }
+            Verb::Open if self.sub.searching.is_some() => {
+                ex.extend(self.opened.iter().copied());
+            }
+            _ => {}
+        }
+        (ex, prefer)
+    }
+
+    fn goal_field(&mut self, cells: &[usize], radius: i32, mode: u8) -> &DistanceField {
+        let key = (self.map.version(), cells.len(), radius, mode);
+        if self.field.as_ref().is_none_or(|(k, _)| *k != key) {
+            let s = self.map.size();
+            let free: Vec<bool> = (0..s * s).map(|i| self.map.traversable(i)).collect();
+            let o = self.map.origin();
+            let on_lattice = |i: usize| {
+                let (x, z) = ((i % s) as i32 - o, (i / s) as i32 - o);
+                x.rem_euclid(STEP_CELLS) == 0 && z.rem_euclid(STEP_CELLS) == 0
+            };
+            let goals: Vec<usize> = if radius > 0 {
+                dilate(s, &free, cells, radius)
+                    .into_iter()
+                    .filter(|&i| on_lattice(i))
+                    .collect()
+            } else {
+                cells.iter().copied().filter(|&i| free[i]).collect()
+            };
+            let f = DistanceField::compute(s, &free, &goals);
+            self.field = Some((key, f));
+        }
+        &self.field.as_ref().expect("set just above").1
+    }
+
+    fn free_grid(&self) -> Vec<bool> {
+        let s = self.map.size();
+        (0..s * s).map(|i| self.map.traversable(i)).collect()
+    }
+
+    /// Moves along the field towards its goals; None when at a goal or unreachable.
+    fn follow(&mut self, dist_here: f32) -> Option<Decision> {
+        let (x, z) = self.map.pose_cell(&self.pose);
+        if dist_here == 0.0 || !dist_here.is_finite() {
+            return None;
+        }
+        let free = self.free_grid();
+        let dir = self.field.as_ref()?.1.next_step(&free, x, z, STEP_CELLS)?;
+        if self.pose.pitch != 30 {
+            let k = if self.pose.pitch > 30 {
+                ActionKind::LookUp
+            } else {
+                ActionKind::LookDown
+            };
+            return Some(self.motion(k));
+        }
+        let (fx, fz) = heading_dir(self.pose.heading);
+        let dest = self.map.idx(x + dir.0 * STEP_CELLS, z + dir.1 * STEP_CELLS);
+        let seen = dest.is_some_and(|i| self.map.is_floor(i));
+        let k = if dir == (fx, fz) {
+            ActionKind::Forward
+        } else if seen && dir == (-fx, -fz) {
+            ActionKind::Backward
+        } else if seen && dir == (-fz, fx) {
+            ActionKind::PanLeft
+        } else if seen && dir == (fz, -fx) {
+            ActionKind::PanRight
+        } else if dir == (-fz, fx) {
+            ActionKind::TurnLeft
+        } else {
+            ActionKind::TurnRight
+        };
+        Some(self.motion(k))
+    }
+
+    fn approach(
+        &mut self,
+        verb: Verb,
+        classes: &[T],
+        cells: &[usize],
+        visible: bool,
+    ) -> Option<Decision> {
+        let (x, z) = self.map.pose_cell(&self.pose);
+        loop {
+            let r = self.sub.radius;
+            let here = self.goal_field(cells, r, 0).at_xz(x, z);
+            if here.is_finite() {
+                if let Some(d) = self.follow(here) {
+                    return Some(d);
+                }
+                break;
+            }
+            if r >= 30 {
+                // Unreachable even dilated: these detections are useless.
+                self.map.mark_false_cells(classes, cells);
+                return None;
+            }
+            self.sub.radius += 4;
+        }
+        // At the destination.
+        if verb == Verb::Navigate {
+            return Some(Decision::Done);
+        }
+        if visible && self.sub.radius > 6 {
+            // Seen but out of reach: get closer.
+            self.sub.radius -= 3;
+            self.field = None;
+            return self
+                .approach(verb, classes, cells, false)
+                .or(Some(self.motion(ActionKind::TurnLeft)));
+        }
+        let s = self.map.size();
+        let nearest = cells
+            .iter()
+            .map(|&i| ((i % s) as i32, (i / s) as i32))
+            .min_by_key(|(cx, cz)| (cx - x).pow(2) + (cz - z).pow(2))?;
+        let want = bearing_heading(nearest.0 - x, nearest.1 - z);
+        if want != self.pose.heading {
+            let k = if (want + 360 - self.pose.heading) % 360 == 90 {
+                ActionKind::TurnRight
+            } else {
+                ActionKind::TurnLeft
+            };
+            return Some(self.motion(k));
+        }
+        self.sub.looks.insert(self.pose.pitch);
+        for pitch in [30i16, 60, 0] {
+            if !self.sub.looks.contains(&pitch) {
+                let k = if pitch > self.pose.pitch {
+                    ActionKind::LookDown
+                } else {
+                    ActionKind::LookUp
+                };
+                return Some(self.motion(k));
+            }
+        }
+        if self.sub.small_moves < 2 {
+            self.sub.small_moves += 1;
+            self.sub.looks.clear();
+            let k = self.random_move();
+            return Some(self.motion(k));
+        }
+        // Algorithm 3, step 5: mark the detection false around here.
+        self.sub.small_moves = 0;
+        self.sub.looks.clear();
+        self.sub.false_marks += 1;
+        let near: Vec<usize> = cells
+            .iter()
+            .copied()
+            .filter(|&i| {
+                let (cx, cz) = ((i % s) as i32, (i / s) as i32);
+                (cx - x).pow(2) + (cz - z).pow(2) <= (self.sub.radius + 12).pow(2)
+            })
+            .collect();
+        self.map.mark_false_cells(classes, &near);
+        self.field = None;
+        None
+    }
+
+    fn explore(&mut self, verb: Verb) -> Decision {
+        if verb == Verb::Navigate && self.sub.explore_legs > 40 {
+            return Decision::GiveUp;
+        }
+        let goals = self.explorer.goals(&self.map, &self.pose);
+        if !goals.is_empty() && self.sub.explore_legs < 60 {
+            let (x, z) = self.map.pose_cell(&self.pose);
+            let s = self.map.size();
+            let free = self.free_grid();
+            let f = DistanceField::compute(s, &free, &goals);
+            let here = f.at_xz(x, z);
+            if here.is_finite() && here > 0.0 {
+                if let Some(dir) = f.next_step(&free, x, z, STEP_CELLS) {
+                    self.sub.explore_legs += 1;
+                    self.field = Some(((u64::MAX, 0, 0, 1), f));
+                    let _ = dir;
+                    if let Some(d) = self.follow(here) {
+                        return d;
+                    }
+                }
+            }
+            self.explorer.reached();
+        }
+        // Nothing left to explore: open the nearest container not opened yet.
+        if self.sub.searching.is_none() && verb != Verb::Open {
+            let unopened: Vec<usize> = self.map.class_cells(&CONTAINERS);
+            if !unopened.is_empty() {
+                let (x, z) = self.map.pose_cell(&self.pose);
+                let s = self.map.size();
+                let best = unopened
+                    .iter()
+                    .min_by_key(|&&i| ((i % s) as i32 - x).pow(2) + ((i / s) as i32 - z).pow(2))
+                    .copied();
+                if let Some(i) = best {
+                    let c = CONTAINERS
+                        .iter()
+                        .copied()
+                        .find(|&c| self.map.has_class(c, i))
+                        .unwrap_or(T::Cabinet);
+                    self.sub.searching = Some(c);
+                    self.sub.radius = 12;
+                    self.field = None;
+                    return self.motion(ActionKind::TurnLeft);
+                }
+            }
+        } else if self.sub.searching.is_some() {
+            // The searched container class is exhausted.
+            if let Some(c) = self.sub.searching.take() {
+                let cells = self.map.class_cells(&[c]);
+                self.map.mark_false_cells(&[c], &cells);
+            }
+            return self.motion(ActionKind::TurnLeft);
+        }
+        Decision::GiveUp
+    }
+}
+
+/// The heading (0, 90, 180, 270) closest to the direction (dx, dz).
+pub fn bearing_heading(dx: i32, dz: i32) -> u16 {
+    if dz.abs() >= dx.abs() {
+        if dz >= 0 {
+            0
+        } else {
+            180
+        }
+    } else if dx > 0 {
+        90
+    } else {
+        270
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bearings_pick_the_closest_heading() {
+        assert_eq!(bearing_heading(0, 5), 0);
+        assert_eq!(bearing_heading(5, 1), 90);
+        assert_eq!(bearing_heading(-1, -5), 180);
+        assert_eq!(bearing_heading(-5, 2), 270);
+    }
+}

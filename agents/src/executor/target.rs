@@ -1,0 +1,247 @@
+//! Choosing the object to act on in the current frame and the image point to click:
+//! pixels of the subgoal's classes are grouped by instance; the click is an interior
+//! pixel of the instance near its pixel centroid, preferring points within reach.
+//! The distance of a click is the eye-to-point distance from the pixel's planar depth
+//! (what the simulator's reach check measures).
+
+use super::REACH;
+use crate::perception::Percept;
+use crate::semantic_map::{Pose, SemanticMap, CELL, EYE_HEIGHT, FOV_DEG, STEP_CELLS};
+use crate::Observation;
+use hearth_env::catalog::ObjectType as T;
+use hearth_env::subgoal::Verb;
+use std::collections::BTreeSet;
+
+/// Pixels nearer than this belong to the held object.
+const HELD_DEPTH: f32 = 0.45;
+/// Pixel sampling stride when looking for targets.
+const STRIDE: usize = 2;
+
+/// The object classes that satisfy a subgoal class for a verb: SinkBasin before Sink
+/// (objects must go into the basin), any knife for a knife.
+pub fn target_classes(verb: Verb, class: T) -> Vec<T> {
+    match class {
+        T::Sink | T::SinkBasin => vec![T::SinkBasin, T::Sink],
+        T::Bathtub | T::BathtubBasin => vec![T::BathtubBasin, T::Bathtub],
+        T::Knife | T::ButterKnife if verb == Verb::Pickup => vec![class, other_knife(class)],
+        c => vec![c],
+    }
+}
+
+fn other_knife(c: T) -> T {
+    if c == T::Knife {
+        T::ButterKnife
+    } else {
+        T::Knife
+    }
+}
+
+/// A visible object to act on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    /// Its instance id (0 if unknown).
+    pub instance: u32,
+    /// Its class.
+    pub class: T,
+    /// The relative image point to click.
+    pub point: [f32; 2],
+    /// Eye-to-point distance of the click (metres).
+    pub distance: f32,
+    /// Map cell (x, z) of the clicked point.
+    pub cell: (i32, i32),
+    /// Sampled pixels of the instance.
+    pub pixels: u32,
+}
+
+struct Acc {
+    inst: u32,
+    class: T,
+    rank: usize,
+    n: u32,
+    su: f32,
+    sv: f32,
+}
+
+/// The best visible candidate among `classes`, skipping `exclude`d instances; the
+/// `prefer`red instance wins when it is reachable.
+pub fn pick(
+    obs: &Observation<'_>,
+    p: &Percept<'_>,
+    pose: &Pose,
+    map: &SemanticMap,
+    classes: &[T],
+    exclude: &BTreeSet<u32>,
+    prefer: Option<u32>,
+) -> Option<Candidate> {
+    let (w, h) = (obs.width, obs.height);
+    if w == 0 || h == 0 || p.semantic.len() != w * h {
+        return None;
+    }
+    let mut accs: Vec<Acc> = Vec::new();
+    for v in (0..h).step_by(STRIDE) {
+        for u in (0..w).step_by(STRIDE) {
+            let i = v * w + u;
+            let Some(c) = p.semantic[i].checked_sub(1).and_then(T::from_id) else { continue };
+            let Some(rank) = classes.iter().position(|&k| k == c) else { continue };
+            if p.depth[i] < HELD_DEPTH {
+                continue;
+            }
+            let inst = if p.instance[i] != 0 {
+                p.instance[i]
+            } else {
+                0x8000_0000 | c.id() as u32
+            };
+            if exclude.contains(&inst) {
+                continue;
+            }
+            match accs.iter_mut().find(|a| a.inst == inst) {
+                Some(a) => {
+                    a.n += 1;
+                    a.su += u as f32;
+                    a.sv += v as f32;
+                }
+                None => accs.push(Acc {
+                    inst,
+                    class: c,
+                    rank,
+                    n: 1,
+                    su: u as f32,
+                    sv: v as f32,
+                }),
+            }
+        }
+    }
+    let inst_at = |u: usize, v: usize| -> u32 {
+        let i = v * w + u;
+        if p.instance[i] != 0 {
+            p.instance[i]
+        } else {
+            p.semantic[i]
+                .checked_sub(1)
+                .map_or(0, |c| 0x8000_0000 | c as u32)
+        }
+    };
+    let t = (FOV_DEG.to_radians() * 0.5).tan();
+    let dist_at = |u: usize, v: usize| -> f32 {
+        let sx = (2.0 * (u as f32 + 0.5) / w as f32 - 1.0) * t;
+        let sy = (1.0 - 2.0 * (v as f32 + 0.5) / h as f32) * t;
+        p.depth[v * w + u] * (1.0 + sx * sx + sy * sy).sqrt()
+    };
+    let mut best: Option<(f32, Candidate)> = None;
+    for a in accs.iter().filter(|a| a.n >= 3) {
+        let (cu, cv) = (a.su / a.n as f32, a.sv / a.n as f32);
+        let mut click: Option<(f32, usize, usize, f32)> = None;
+        for v in (0..h).step_by(STRIDE) {
+            for u in (0..w).step_by(STRIDE) {
+                if inst_at(u, v) != a.inst || p.depth[v * w + u] < HELD_DEPTH {
+                    continue;
+                }
+                let interior = u >= STRIDE
+                    && v >= STRIDE
+                    && u + STRIDE < w
+                    && v + STRIDE < h
+                    && inst_at(u - STRIDE, v) == a.inst
+                    && inst_at(u + STRIDE, v) == a.inst
+                    && inst_at(u, v - STRIDE) == a.inst
+                    && inst_at(u, v + STRIDE) == a.inst;
+                let d = dist_at(u, v);
+                let off = ((u as f32 - cu).powi(2) + (v as f32 - cv).powi(2)).sqrt() / w as f32;
+                let score = off
+                    + if interior { 0.0 } else { 0.3 }
+                    + if d > REACH { 1.0 + (d - REACH) } else { 0.0 };
+                if click.is_none_or(|c| score < c.0) {
+                    click = Some((score, u, v, d));
+                }
+            }
+        }
+        let Some((_, u, v, d)) = click else { continue };
+        let cell = hit_cell(pose, map, u, v, w, h, p.depth[v * w + u]);
+        let c = Candidate {
+            instance: if a.inst & 0x8000_0000 != 0 { 0 } else { a.inst },
+            class: a.class,
+            point: [(u as f32 + 0.5) / w as f32, (v as f32 + 0.5) / h as f32],
+            distance: d,
+            cell,
+            pixels: a.n,
+        };
+        let reach = d <= REACH;
+        let score = if !reach { 100.0 + d } else { 0.0 }
+            + if prefer == Some(a.inst) && reach { -50.0 } else { 0.0 }
+            + a.rank as f32 * 10.0
+            + d;
+        if best.as_ref().is_none_or(|b| score < b.0) {
+            best = Some((score, c));
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// The map cell of the point seen at pixel (u, v) with planar depth `d`.
+fn hit_cell(pose: &Pose, map: &SemanticMap, u: usize, v: usize, w: usize, h: usize, d: f32) -> (i32, i32) {
+    let (f, r, up) = pose.basis();
+    let t = (FOV_DEG.to_radians() * 0.5).tan();
+    let sx = (2.0 * (u as f32 + 0.5) / w as f32 - 1.0) * t;
+    let sy = (1.0 - 2.0 * (v as f32 + 0.5) / h as f32) * t;
+    let ex = pose.gx as f32 * STEP_CELLS as f32 * CELL;
+    let ez = pose.gz as f32 * STEP_CELLS as f32 * CELL;
+    let _ = EYE_HEIGHT;
+    let px = ex + (f[0] + r[0] * sx + up[0] * sy) * d;
+    let pz = ez + (f[2] + r[2] * sx + up[2] * sy) * d;
+    map.cell_of(px, pz)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::perception::{Oracle, Perception};
+
+    #[test]
+    fn clicks_land_inside_the_nearest_reachable_instance() {
+        let (w, h) = (30usize, 30usize);
+        let mut sem = vec![0u16; w * h];
+        let mut inst = vec![0u32; w * h];
+        let mut depth = vec![3.0f32; w * h];
+        // Mug A: far (2.5 m); mug B: near (1.0 m); a plate that is not a mug.
+        for v in 10..20 {
+            for u in 2..8 {
+                sem[v * w + u] = T::Mug.id() + 1;
+                inst[v * w + u] = 7;
+                depth[v * w + u] = 2.5;
+            }
+            for u in 18..26 {
+                sem[v * w + u] = T::Mug.id() + 1;
+                inst[v * w + u] = 9;
+                depth[v * w + u] = 1.0;
+            }
+            sem[v * w + 12] = T::Plate.id() + 1;
+            inst[v * w + 12] = 11;
+        }
+        let rgb = vec![0u8; w * h * 3];
+        let obs = Observation {
+            rgb: &rgb,
+            depth: &depth,
+            semantic: &sem,
+            instance: &inst,
+            width: w,
+            height: h,
+            last_success: None,
+        };
+        let p = Oracle.perceive(&obs);
+        let map = SemanticMap::new(60);
+        let pose = Pose::start(0);
+        let none = BTreeSet::new();
+        let c = pick(&obs, &p, &pose, &map, &[T::Mug], &none, None).unwrap();
+        assert_eq!(c.instance, 9);
+        let (u, v) = ((c.point[0] * w as f32) as usize, (c.point[1] * h as f32) as usize);
+        assert_eq!(inst[v * w + u], 9, "the click is on the mug");
+        assert!(c.distance <= REACH);
+        // Excluding the near mug leaves the far one, out of reach.
+        let ex: BTreeSet<u32> = [9].into_iter().collect();
+        let far = pick(&obs, &p, &pose, &map, &[T::Mug], &ex, None).unwrap();
+        assert_eq!(far.instance, 7);
+        assert!(far.distance > REACH);
+        assert!(pick(&obs, &p, &pose, &map, &[T::Apple], &none, None).is_none());
+        assert_eq!(target_classes(Verb::Place, T::Sink), vec![T::SinkBasin, T::Sink]);
+        assert_eq!(target_classes(Verb::Pickup, T::Knife), vec![T::Knife, T::ButterKnife]);
+    }
+}

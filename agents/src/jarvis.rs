@@ -1,0 +1,220 @@
+//! The JARVIS loop (Algorithm 1): plan subgoals from the dialog once per episode
+//! (language planner, then task-level common sense), then each step perceive, update
+//! the map and let the action-level executor pick the action for the current subgoal,
+//! advancing when it reports the subgoal done or given up. Stop when the plan is done.
+//!
+//! Ablations are [`JarvisConfig`] switches: the planner (lexicon or ground-truth
+//! subgoals), success detection (pixel change or the simulator's flag), the explorer
+//! (frontier or random), task-level common sense on or off.
+
+use crate::commonsense;
+use crate::executor::{Decision, Executor, ExecutorConfig, SuccessMode};
+use crate::explore::{Explorer, Frontier, RandomGoal};
+use crate::perception::{Oracle, Perception};
+use crate::planner::{GroundTruth, Lexicon, Planner};
+use crate::{Observation, Policy};
+use hearth_env::benchmark::game::Utterance;
+use hearth_env::catalog::ObjectType;
+use hearth_env::subgoal::{extract, ActionRecord, Subgoal, Verb};
+use hearth_env::{Action, ActionKind};
+
+/// Which planner JARVIS uses.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlannerKind {
+    /// The lexicon-and-recipe planner.
+    Lexicon,
+    /// These subgoals (the ground-truth ablation).
+    GroundTruth(Vec<Subgoal>),
+}
+
+/// Which explorer JARVIS uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExplorerKind {
+    /// Frontier-based (default).
+    Frontier,
+    /// Random goals (the "no Goal Transformer" ablation).
+    Random,
+}
+
+/// JARVIS settings.
+#[derive(Clone, Debug)]
+pub struct JarvisConfig {
+    /// The planner.
+    pub planner: PlannerKind,
+    /// Success detection.
+    pub success: SuccessMode,
+    /// The explorer.
+    pub explorer: ExplorerKind,
+    /// Task-level common sense (Algorithm 2) on the plan.
+    pub commonsense: bool,
+    /// Seed of the random choices.
+    pub seed: u64,
+}
+
+impl Default for JarvisConfig {
+    fn default() -> Self {
+        JarvisConfig {
+            planner: PlannerKind::Lexicon,
+            success: SuccessMode::Pixel,
+            explorer: ExplorerKind::Frontier,
+            commonsense: true,
+            seed: 0,
+        }
+    }
+}
+
+/// The JARVIS agent.
+pub struct Jarvis {
+    cfg: JarvisConfig,
+    perception: Box<dyn Perception>,
+    plan: Vec<Subgoal>,
+    at: usize,
+    exec: Executor,
+    given_up: Vec<Subgoal>,
+    started: bool,
+}
+
+impl Jarvis {
+    /// A JARVIS agent with oracle perception; call [`Jarvis::reset`] before acting.
+    pub fn new(cfg: JarvisConfig) -> Jarvis {
+        let exec = Jarvis::executor(&cfg, 30, None);
+        Jarvis {
+            cfg,
+            perception: Box::new(Oracle),
+            plan: vec![],
+            at: 0,
+            exec,
+            given_up: vec![],
+            started: false,
+        }
+    }
+
+    /// Replaces the perception model.
+    pub fn with_perception(mut self, p: Box<dyn Perception>) -> Jarvis {
+        self.perception = p;
+        self
+    }
+
+    fn executor(cfg: &JarvisConfig, pitch: i16, held: Option<ObjectType>) -> Executor {
+        let explorer: Box<dyn Explorer> = match cfg.explorer {
+            ExplorerKind::Frontier => Box::new(Frontier::default()),
+            ExplorerKind::Random => Box::new(RandomGoal::new(cfg.seed ^ 0x5eed)),
+        };
+        let ecfg = ExecutorConfig {
+            success: cfg.success,
+            seed: cfg.seed,
+            ..ExecutorConfig::default()
+        };
+        Executor::new(ecfg, explorer, pitch, held)
+    }
+
+    /// Starts an episode: the dialog so far and the follower's past actions (empty
+    /// for TfD). Pitch and hand are integrated from the history (sessions start
+    /// pitched 30 degrees down with an empty hand).
+    pub fn reset(&mut self, dialog: &[Utterance], history: &[ActionRecord]) {
+        let mut pitch = 30i16;
+        let mut held = None;
+        for a in history.iter().filter(|a| a.success) {
+            match a.kind {
+                ActionKind::LookUp => pitch -= 30,
+                ActionKind::LookDown => pitch += 30,
+                ActionKind::Pickup => held = a.target,
+                ActionKind::Place => held = None,
+                _ => {}
+            }
+        }
+        let hist = extract(history);
+        let raw = match &self.cfg.planner {
+            PlannerKind::Lexicon => Lexicon.plan(dialog, &hist),
+            PlannerKind::GroundTruth(g) => GroundTruth(g.clone()).plan(dialog, &hist),
+        };
+        self.plan = if self.cfg.commonsense {
+            commonsense::repair(&raw, held)
+        } else {
+            raw
+        };
+        self.at = 0;
+        self.exec = Jarvis::executor(&self.cfg, pitch, held);
+        self.given_up.clear();
+        self.started = false;
+    }
+
+    /// The current plan.
+    pub fn plan(&self) -> &[Subgoal] {
+        &self.plan
+    }
+    /// Index of the current subgoal.
+    pub fn progress(&self) -> usize {
+        self.at
+    }
+    /// Subgoals given up so far.
+    pub fn given_up(&self) -> &[Subgoal] {
+        &self.given_up
+    }
+    /// The executor (map, pose, statistics).
+    pub fn executor_state(&self) -> &Executor {
+        &self.exec
+    }
+
+    fn skip_navigation(&mut self) {
+        while self.at + 1 < self.plan.len()
+            && self.plan[self.at].verb == Verb::Navigate
+            && self.plan[self.at + 1].verb != Verb::Navigate
+        {
+            self.at += 1;
+        }
+    }
+
+    /// One step: the action and its image point.
+    pub fn act(&mut self, obs: &Observation<'_>) -> (ActionKind, f32, f32) {
+        let p = self.perception.perceive(obs);
+        self.exec.observe(obs, &p);
+        if !self.started {
+            self.started = true;
+            self.exec.begin();
+        }
+        for _ in 0..self.plan.len() + 2 {
+            self.skip_navigation();
+            let Some(g) = self.plan.get(self.at).copied() else {
+                return (ActionKind::Stop, 0.5, 0.5);
+            };
+            match self.exec.step(&g, obs, &p) {
+                Decision::Act(k, [x, y]) => return (k, x, y),
+                Decision::Done => {
+                    self.at += 1;
+                    self.exec.begin();
+                }
+                Decision::GiveUp => {
+                    self.given_up.push(g);
+                    self.at += 1;
+                    // A pickup given up makes the place that follows it pointless.
+                    if g.verb == Verb::Pickup {
+                        while self.plan.get(self.at).is_some_and(|n| n.verb == Verb::Navigate) {
+                            self.at += 1;
+                        }
+                        if self.plan.get(self.at).is_some_and(|n| n.verb == Verb::Place)
+                            && self.exec.held().is_none()
+                        {
+                            self.at += 1;
+                        }
+                    }
+                    self.exec.begin();
+                }
+            }
+        }
+        (ActionKind::Stop, 0.5, 0.5)
+    }
+}
+
+impl Policy for Jarvis {
+    fn act(&mut self, obs: &Observation<'_>) -> Action {
+        let (k, x, y) = Jarvis::act(self, obs);
+        Action::at(k, x, y)
+    }
+    fn reset(&mut self) {
+        self.plan.clear();
+        self.at = 0;
+        self.exec = Jarvis::executor(&self.cfg, 30, None);
+        self.started = false;
+    }
+}

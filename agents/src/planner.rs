@@ -1,0 +1,132 @@
+//! Language planners: dialog (and, for EDH, the subgoals already done) in, future
+//! subgoals out.
+//!
+//! [`Lexicon`] is the rule-based planner: it finds the TEACh task family and its
+//! arguments in the commander's words with a fuzzy lexicon (typos, synonyms, case
+//! and indirect phrasing tolerated, see [`lexicon`]), expands them with a
+//! per-family recipe ([`recipes`]), and drops the prefix the history shows done.
+//! With a history (EDH) it stops after the step the latest instruction asks for.
+//! [`GroundTruth`] returns given subgoals (the "ground-truth subgoals" ablation).
+
+pub mod lexicon;
+pub mod recipes;
+
+use hearth_env::benchmark::game::{Speaker, Utterance};
+use hearth_env::subgoal::{Subgoal, Verb};
+use lexicon::{instruction, Task};
+
+/// A language planner.
+pub trait Planner {
+    /// Future subgoals from the dialog so far and the subgoals already done.
+    fn plan(&self, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal>;
+}
+
+/// Returns the subgoals it was given, whatever the dialog.
+#[derive(Clone, Debug, Default)]
+pub struct GroundTruth(pub Vec<Subgoal>);
+
+impl Planner for GroundTruth {
+    fn plan(&self, _dialog: &[Utterance], _history: &[Subgoal]) -> Vec<Subgoal> {
+        self.0.clone()
+    }
+}
+
+/// The lexicon-and-recipe planner.
+#[derive(Clone, Debug, Default)]
+pub struct Lexicon;
+
+impl Lexicon {
+    /// The task the dialog describes, if any.
+    pub fn task(&self, dialog: &[Utterance]) -> Option<Task> {
+        lexicon::detect(dialog)
+    }
+}
+
+/// Drops from `plan` the prefix that `history` shows done: each history interaction
+/// is matched with the next equal interaction of the plan (within a short window).
+pub fn drop_done(plan: &[Subgoal], history: &[Subgoal]) -> Vec<Subgoal> {
+    let mut at = 0;
+    for h in history.iter().filter(|h| h.verb != Verb::Navigate) {
+        let window = plan.len().min(at + 6);
+        if let Some(k) = (at..window).find(|&k| plan[k] == *h) {
+            at = k + 1;
+        }
+    }
+    plan[at.min(plan.len())..].to_vec()
+}
+
+impl Planner for Lexicon {
+    fn plan(&self, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal> {
+        let Some(task) = self.task(dialog) else {
+            return vec![];
+        };
+        let full = recipes::expand(&task, dialog);
+        let rest = drop_done(&full, history);
+        if history.is_empty() {
+            return rest;
+        }
+        // EDH: stop after the step the latest commander instruction asks for.
+        let last = dialog
+            .iter()
+            .rev()
+            .filter(|u| u.speaker == Speaker::Commander)
+            .find_map(|u| instruction(&u.text));
+        match last {
+            Some((verb, class)) => {
+                let hit = rest
+                    .iter()
+                    .position(|g| g.verb == verb && class.is_none_or(|c| g.class == c))
+                    .or_else(|| rest.iter().position(|g| g.verb == verb));
+                match hit {
+                    Some(k) => rest[..=k].to_vec(),
+                    None => rest,
+                }
+            }
+            None => rest,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hearth_env::catalog::ObjectType as T;
+
+    fn sg(verb: Verb, class: T) -> Subgoal {
+        Subgoal { verb, class }
+    }
+    fn say(text: &str) -> Utterance {
+        Utterance {
+            speaker: Speaker::Commander,
+            text: text.to_string(),
+            at: 0,
+        }
+    }
+
+    #[test]
+    fn history_prefix_is_dropped() {
+        let plan = [
+            sg(Verb::Pickup, T::Mug),
+            sg(Verb::Place, T::CoffeeMachine),
+            sg(Verb::ToggleOn, T::CoffeeMachine),
+        ];
+        let hist = [sg(Verb::Navigate, T::Mug), sg(Verb::Pickup, T::Mug)];
+        assert_eq!(drop_done(&plan, &hist), plan[1..].to_vec());
+        assert_eq!(drop_done(&plan, &[]), plan.to_vec());
+    }
+
+    #[test]
+    fn coffee_dialog_plans_coffee_and_edh_stops_at_the_instruction() {
+        let d = [say("hi! so, can you make me a coffe?"), say("grab the mug")];
+        let p = Lexicon.plan(&d, &[]);
+        assert_eq!(p.first(), Some(&sg(Verb::Pickup, T::Mug)));
+        assert!(p.contains(&sg(Verb::ToggleOn, T::CoffeeMachine)));
+        let d2 = [
+            say("make coffee in a clean mug."),
+            say("now put that on the coffee machine."),
+        ];
+        let p = Lexicon.plan(&d2, &[sg(Verb::Pickup, T::Mug)]);
+        assert_eq!(p, vec![sg(Verb::Place, T::CoffeeMachine)]);
+        assert!(GroundTruth(vec![]).plan(&d2, &[]).is_empty());
+    }
+}

@@ -1,0 +1,353 @@
+//! The fuzzy lexicon: object names and synonyms matched word by word with a small
+//! edit distance (typos), singular/plural folded, lower case; task-family cues;
+//! counts; and the (verb, object) of a step instruction.
+
+use hearth_env::benchmark::game::{Speaker, Utterance};
+use hearth_env::catalog::ObjectType as T;
+use hearth_env::subgoal::Verb;
+
+/// A detected task: TEACh family name and parameters (as strings, TEACh's order).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Task {
+    /// Family name.
+    pub family: &'static str,
+    /// Parameters.
+    pub params: Vec<String>,
+}
+
+/// Extra names beyond the split type name.
+const SYNONYMS: &[(&str, T)] = &[
+    ("refrigerator", T::Fridge),
+    ("fridge", T::Fridge),
+    ("counter", T::CounterTop),
+    ("countertop", T::CounterTop),
+    ("cupboard", T::Cabinet),
+    ("stove", T::StoveBurner),
+    ("burner", T::StoveBurner),
+    ("stove top", T::StoveBurner),
+    ("stovetop", T::StoveBurner),
+    ("coffee maker", T::CoffeeMachine),
+    ("coffeemaker", T::CoffeeMachine),
+    ("tap", T::Faucet),
+    ("table", T::DiningTable),
+    ("kitchen table", T::DiningTable),
+    ("low table", T::CoffeeTable),
+    ("end table", T::SideTable),
+    ("little table", T::SideTable),
+    ("trash", T::GarbageCan),
+    ("trash can", T::GarbageCan),
+    ("bin", T::GarbageCan),
+    ("garbage", T::GarbageCan),
+    ("plant", T::HousePlant),
+    ("houseplant", T::HousePlant),
+    ("couch", T::Sofa),
+    ("armchair", T::ArmChair),
+    ("tv", T::Television),
+    ("remote", T::RemoteControl),
+    ("phone", T::CellPhone),
+    ("cellphone", T::CellPhone),
+    ("card", T::CreditCard),
+    ("keys", T::KeyChain),
+    ("keychain", T::KeyChain),
+    ("pepper", T::PepperShaker),
+    ("salt", T::SaltShaker),
+    ("soap", T::SoapBottle),
+    ("sponge", T::DishSponge),
+    ("paper towels", T::PaperTowelRoll),
+    ("toilet roll", T::ToiletPaper),
+    ("spray", T::SprayBottle),
+    ("tissues", T::TissueBox),
+    ("loaf", T::Bread),
+    ("toast", T::BreadSliced),
+    ("tub", T::Bathtub),
+    ("bath", T::Bathtub),
+    ("rag", T::Cloth),
+    ("basin", T::SinkBasin),
+    ("chest of drawers", T::Dresser),
+    ("drinking glass", T::Cup),
+    ("glass", T::Cup),
+];
+
+/// Lower-case words of a text (letters and digits).
+pub fn words(text: &str) -> Vec<String> {
+    text.to_lowercase()
+        .split(|c: char| !c.is_alphanumeric() && c != '\'')
+        .filter(|w| !w.is_empty())
+        .map(|w| w.trim_matches('\'').to_string())
+        .collect()
+}
+
+fn singular(w: &str) -> String {
+    match w {
+        "knives" => "knife".into(),
+        "shelves" => "shelf".into(),
+        "potatoes" => "potato".into(),
+        "tomatoes" => "tomato".into(),
+        "dishes" => "dish".into(),
+        "glasses" => "glass".into(),
+        "boxes" => "box".into(),
+        _ if w.len() > 3 && w.ends_with('s') && !w.ends_with("ss") => w[..w.len() - 1].into(),
+        _ => w.into(),
+    }
+}
+
+/// Damerau-Levenshtein distance (optimal string alignment), bounded use only.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let (n, m) = (a.len(), b.len());
+    let mut d = vec![vec![0usize; m + 1]; n + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=m {
+        d[0][j] = j;
+    }
+    for i in 1..=n {
+        for j in 1..=m {
+            let c = usize::from(a[i - 1] != b[j - 1]);
+            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + c);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
+            }
+        }
+    }
+    d[n][m]
+}
+
+/// Whether word `w` (from a dialog) matches lexicon word `k`, tolerating typos.
+pub fn word_matches(w: &str, k: &str) -> bool {
+    let w = singular(w);
+    if w == k {
+        return true;
+    }
+    let tol = match k.len() {
+        0..=3 => 0,
+        4..=7 => 1,
+        _ => 2,
+    };
+    tol > 0 && w.len() + 2 > k.len() && edit_distance(&w, k) <= tol
+}
+
+fn split_camel(name: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_uppercase() && i > 0 && !name[..i].ends_with("TV") {
+            out.push(' ');
+        }
+        out.extend(c.to_lowercase());
+    }
+    out.replace("t v", "tv")
+}
+
+fn lexicon() -> Vec<(Vec<String>, T)> {
+    let mut out: Vec<(Vec<String>, T)> = T::ALL
+        .iter()
+        .filter(|t| !matches!(t, T::Floor | T::Wall))
+        .map(|&t| (words(&split_camel(t.name())), t))
+        .collect();
+    out.extend(SYNONYMS.iter().map(|(s, t)| (words(s), *t)));
+    // Longest phrases first, so "coffee table" wins over "table".
+    out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
+    out
+}
+
+/// Object mentions in a text, in order: (word index, type).
+pub fn mentions(text: &str) -> Vec<(usize, T)> {
+    let ws = words(text);
+    let lex = lexicon();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < ws.len() {
+        let hit = lex.iter().find(|(p, _)| {
+            i + p.len() <= ws.len() && p.iter().enumerate().all(|(k, pw)| word_matches(&ws[i + k], pw))
+        });
+        match hit {
+            Some((p, t)) => {
+                // "coffee" alone is the drink, not a machine or table.
+                out.push((i, *t));
+                i += p.len();
+            }
+            None => i += 1,
+        }
+    }
+    out
+}
+
+/// A count word or digit ("a", "one", "2").
+pub fn count_word(w: &str) -> Option<u32> {
+    const N: [&str; 11] = [
+        "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+    ];
+    if let Ok(n) = w.parse::<u32>() {
+        return Some(n);
+    }
+    if w == "a" || w == "an" {
+        return Some(1);
+    }
+    N.iter().position(|n| word_matches(w, n) && w.len() >= 3).map(|p| p as u32)
+}
+
+fn has(ws: &[String], k: &str) -> bool {
+    ws.iter().any(|w| word_matches(w, k))
+}
+
+/// The family a statement names, by cue words.
+pub fn family_cue(text: &str) -> Option<&'static str> {
+    let ws = words(text);
+    let m = mentions(text);
+    let slice = has(&ws, "slice") || has(&ws, "slices");
+    let all = has(&ws, "all") || has(&ws, "every") || has(&ws, "them");
+    Some(if has(&ws, "breakfast") {
+        "Breakfast"
+    } else if has(&ws, "sandwich") {
+        "Sandwich"
+    } else if has(&ws, "salad") {
+        "Salad"
+    } else if has(&ws, "boil") || has(&ws, "boiled") || has(&ws, "boiling") {
+        "Boil X"
+    } else if has(&ws, "toast") && !slice || has(&ws, "toast") && has(&ws, "plate") {
+        "Plate Of Toast"
+    } else if slice && m.iter().any(|(_, t)| t.info().slices_into.is_some()) {
+        if has(&ws, "cooked") {
+            "N Cooked Slices Of X In Y"
+        } else {
+            "N Slices Of X In Y"
+        }
+    } else if has(&ws, "coffee") && !m.iter().any(|(_, t)| *t == T::CoffeeTable) {
+        "Coffee"
+    } else if has(&ws, "plant") && (has(&ws, "water") || has(&ws, "dry")) {
+        "Water Plant"
+    } else if (has(&ws, "clean") || has(&ws, "rinse") || has(&ws, "wash")) && all {
+        "Clean All X"
+    } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
+        "Put All X In One Y"
+    } else if all && m.len() >= 2 {
+        "Put All X On Y"
+    } else {
+        return None;
+    })
+}
+
+/// The first commander utterance that names a family (the task statement).
+pub fn statement(dialog: &[Utterance]) -> Option<(&'static str, &str)> {
+    dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .find_map(|u| family_cue(&u.text).map(|f| (f, u.text.as_str())))
+}
+
+/// The (verb, object) a step instruction asks for, e.g. "now put that in the sink"
+/// -> (Place, Sink), "turn the water on" -> (ToggleOn, Faucet).
+pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
+    let ws = words(text);
+    let m = mentions(text);
+    let first = m.first().map(|(_, t)| t.task_class());
+    let last = m.last().map(|(_, t)| t.task_class());
+    let w = |k: &str| has(&ws, k);
+    let on = w("on") || w("start");
+    let off = w("off");
+    if w("wash") || w("rinse") || (w("run") && w("under")) || (w("water") && (on || off)) || w("tap") && on {
+        return Some((if off { Verb::ToggleOff } else { Verb::ToggleOn }, Some(T::Faucet)));
+    }
+    if (w("turn") || w("switch")) && off {
+        return Some((Verb::ToggleOff, first));
+    }
+    if w("turn") || w("switch") || w("start") || w("toast") && w("it") || w("cook") && w("it") {
+        return Some((Verb::ToggleOn, first));
+    }
+    if w("slice") || w("cut") {
+        return Some((Verb::Slice, m.iter().map(|(_, t)| *t).find(|t| t.info().slices_into.is_some())));
+    }
+    if w("open") {
+        return Some((Verb::Open, first));
+    }
+    if w("close") || w("shut") {
+        return Some((Verb::Close, first));
+    }
+    if w("pour") || w("empty") || (w("water") && w("plant")) {
+        return Some((Verb::Pour, last));
+    }
+    if w("put") || w("place") || w("set") {
+        return Some((Verb::Place, last));
+    }
+    if w("grab") || w("pick") || w("get") || w("take") || w("need") {
+        return Some((Verb::Pickup, first));
+    }
+    None
+}
+
+/// Every type the commander mentions anywhere, in order of first mention.
+pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for u in dialog.iter().filter(|u| u.speaker == Speaker::Commander) {
+        for (_, t) in mentions(&u.text) {
+            if !out.contains(&t) {
+                out.push(t);
+            }
+        }
+    }
+    out
+}
+
+/// The task a dialog describes: family from the statement, arguments from it (and
+/// from later instructions where the statement is vague).
+pub fn detect(dialog: &[Utterance]) -> Option<Task> {
+    let (family, text) = statement(dialog)?;
+    super::recipes::arguments(family, text, dialog)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typos_plurals_and_synonyms_match() {
+        assert!(word_matches("tomatoo", "tomato"));
+        assert!(word_matches("potaot", "potato"));
+        assert!(word_matches("potatoes", "potato"));
+        assert!(word_matches("frdige", "fridge"));
+        assert!(!word_matches("pot", "potato"));
+        assert!(!word_matches("pan", "plan"));
+        let m: Vec<T> = mentions("Put it on teh coffee mcahine, not the counter top")
+            .into_iter()
+            .map(|x| x.1)
+            .collect();
+        assert_eq!(m, vec![T::CoffeeMachine, T::CounterTop]);
+        assert_eq!(mentions("the refrigerator")[0].1, T::Fridge);
+        assert_eq!(mentions("a low table")[0].1, T::CoffeeTable);
+    }
+
+    #[test]
+    fn family_cues() {
+        assert_eq!(family_cue("Your task: can you water the plant?"), Some("Water Plant"));
+        assert_eq!(family_cue("so, can you make me a coffee?"), Some("Coffee"));
+        assert_eq!(family_cue("please clean all dishes in thee room"), Some("Clean All X"));
+        assert_eq!(family_cue("so, move every potato on a kitchen table."), Some("Put All X On Y"));
+        assert_eq!(family_cue("put every potato in one trash."), Some("Put All X In One Y"));
+        assert_eq!(family_cue("cook a potato in boiling water"), Some("Boil X"));
+        assert_eq!(family_cue("i'd like some toast on a clean plate."), Some("Plate Of Toast"));
+        assert_eq!(
+            family_cue("please place two slices of tomatoo on a plate."),
+            Some("N Slices Of X In Y")
+        );
+        assert_eq!(
+            family_cue("place two slices of cookedd potato on a bowl."),
+            Some("N Cooked Slices Of X In Y")
+        );
+        assert_eq!(family_cue("Make a sandwich."), Some("Sandwich"));
+        assert_eq!(family_cue("hello, thanks for helping."), None);
+    }
+
+    #[test]
+    fn instructions() {
+        assert_eq!(instruction("now put that in the bin."), Some((Verb::Place, Some(T::GarbageCan))));
+        assert_eq!(instruction("run it under the faucet"), Some((Verb::ToggleOn, Some(T::Faucet))));
+        assert_eq!(instruction("Turn the water off."), Some((Verb::ToggleOff, Some(T::Faucet))));
+        assert_eq!(instruction("grab teh bowl"), Some((Verb::Pickup, Some(T::Bowl))));
+        assert_eq!(instruction("cut the potaot."), Some((Verb::Slice, Some(T::Potato))));
+        assert_eq!(instruction("turn on teh microwave"), Some((Verb::ToggleOn, Some(T::Microwave))));
+        assert_eq!(instruction("lol."), None);
+        assert_eq!(count_word("two"), Some(2));
+        assert_eq!(count_word("3"), Some(3));
+    }
+}

@@ -1,0 +1,384 @@
+//! Per-family recipes: a detected task (family + arguments) expanded into subgoals,
+//! FILM-style templates of (verb, object) steps. Navigation is implicit (the executor
+//! goes to each interaction's object). Choices the family leaves open (which
+//! container carries water, microwave or stove, knife or butter knife, which table)
+//! follow what the commander mentions anywhere in the dialog.
+
+use super::lexicon::{all_mentions, count_word, mentions, words, Task};
+use hearth_env::benchmark::game::Utterance;
+use hearth_env::catalog::{classes, Affordances, ObjectType as T};
+use hearth_env::subgoal::{Subgoal, Verb};
+
+fn sg(verb: Verb, class: T) -> Subgoal {
+    Subgoal { verb, class }
+}
+
+/// How many instances an "all" recipe handles (the planner cannot count them).
+pub const ALL_REPEAT: usize = 3;
+
+fn class_word(ws: &[String], m: &[(usize, T)], i: usize) -> Option<String> {
+    // Class sets by their nouns.
+    let w = ws.get(i).map(String::as_str).unwrap_or("");
+    let _ = m;
+    Some(
+        match w {
+            "dish" | "dishes" | "dishware" => "Dishware",
+            "drinkware" => "Drinkware",
+            "tables" | "surface" | "surfaces" => "Tables",
+            _ => return None,
+        }
+        .to_string(),
+    )
+}
+
+/// The (X, prep, Y) of a "put"/"clean"/"slices" statement.
+fn xy(text: &str) -> (Option<String>, String, Option<String>) {
+    let ws = words(text);
+    let m = mentions(text);
+    let prep_at = ws.iter().position(|w| w == "in" || w == "on" || w == "into");
+    let prep = prep_at.map_or("on", |i| if ws[i] == "on" { "on" } else { "in" });
+    let mut x = None;
+    let mut y = None;
+    for (i, w) in ws.iter().enumerate() {
+        let set = class_word(&ws, &m, i);
+        let ty = m.iter().find(|(k, _)| *k == i).map(|(_, t)| t.name().to_string());
+        let Some(name) = set.or(ty) else {
+            let _ = w;
+            continue;
+        };
+        if prep_at.is_some_and(|p| i > p) {
+            if y.is_none() {
+                y = Some(name);
+            }
+        } else if x.is_none() {
+            x = Some(name);
+        }
+    }
+    (x, prep.to_string(), y)
+}
+
+fn slices_count(ws: &[String], food: &str) -> u32 {
+    // "two slices of tomato", "3 tomato slices", "a tomato slice".
+    for i in 0..ws.len() {
+        let fits = |j: usize| ws.get(j).is_some_and(|w| super::lexicon::word_matches(w, food));
+        let is_slice = |j: usize| ws.get(j).is_some_and(|w| w.starts_with("slice"));
+        if fits(i) {
+            if is_slice(i + 1) {
+                if let Some(n) = i.checked_sub(1).and_then(|j| count_word(&ws[j])) {
+                    return n;
+                }
+                if let Some(n) = i.checked_sub(2).and_then(|j| count_word(&ws[j])) {
+                    return n;
+                }
+            }
+            // "<n> slices of (cooked) food"
+            for back in 2..=4 {
+                if let Some(j) = i.checked_sub(back) {
+                    if is_slice(j + 1) || is_slice(j) {
+                        let k = if is_slice(j + 1) { j } else { j.wrapping_sub(1) };
+                        if let Some(n) = ws.get(k).and_then(|w| count_word(w)) {
+                            return n;
+                        }
+                    }
+                }
+            }
+            return 1;
+        }
+    }
+    0
+}
+
+/// The parameters of `family` from its statement `text` (and the dialog for defaults).
+pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Option<Task> {
+    let params: Vec<String> = match family {
+        "Water Plant" | "Coffee" | "Plate Of Toast" => vec![],
+        "Clean All X" | "Boil X" => {
+            let (x, _, _) = xy(text);
+            vec![x.unwrap_or_else(|| if family == "Boil X" { "Potato" } else { "Dishware" }.into())]
+        }
+        "Put All X On Y" | "Put All X In One Y" => {
+            let (x, prep, y) = xy(text);
+            vec![x?, prep, y?]
+        }
+        "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => {
+            let ws = words(text);
+            let m = mentions(text);
+            let food = m.iter().map(|(_, t)| *t).find(|t| t.info().slices_into.is_some())?;
+            let product = food.info().slices_into.map(|(p, _)| p)?;
+            let fname = food.name().to_lowercase();
+            let n = slices_count(&ws, &fname).max(1);
+            let (_, prep, y) = xy(text);
+            let y = y
+                .filter(|y| T::from_name(y).is_some_and(|t| t.has(Affordances::RECEPTACLE)))
+                .unwrap_or_else(|| "Plate".into());
+            vec![n.to_string(), product.name().into(), prep, y]
+        }
+        "Sandwich" | "Salad" => {
+            let ws = words(text);
+            let mut p = vec![
+                slices_count(&ws, "lettuce").to_string(),
+                slices_count(&ws, "tomato").to_string(),
+            ];
+            if family == "Salad" {
+                p.push(slices_count(&ws, "potato").to_string());
+            }
+            p
+        }
+        _ => {
+            let _ = dialog;
+            return None;
+        }
+    };
+    Some(Task { family, params })
+}
+
+/// The first of `options` the commander mentions, else `default`.
+fn choose(mentioned: &[T], options: &[T], default: T) -> T {
+    mentioned
+        .iter()
+        .copied()
+        .find(|t| options.contains(t))
+        .unwrap_or(default)
+}
+
+fn class_members(name: &str, mentioned: &[T]) -> Vec<T> {
+    let set: &[T] = match name {
+        "Dishware" => classes::DISHWARE,
+        "Drinkware" => classes::DRINKWARE,
+        "Tables" => classes::TABLES,
+        n => return T::from_name(n).into_iter().collect(),
+    };
+    let named: Vec<T> = set.iter().copied().filter(|t| mentioned.contains(t)).collect();
+    if named.is_empty() {
+        set.to_vec()
+    } else {
+        named
+    }
+}
+
+fn wash(out: &mut Vec<Subgoal>, x: T) {
+    out.extend([
+        sg(Verb::Place, T::Sink),
+        sg(Verb::ToggleOn, T::Faucet),
+        sg(Verb::ToggleOff, T::Faucet),
+        sg(Verb::Pickup, x),
+    ]);
+}
+
+/// Cooks the held slice `s` and picks it up again (microwave if mentioned, else stove).
+fn cook_held(out: &mut Vec<Subgoal>, s: T, mentioned: &[T]) {
+    if s == T::BreadSliced && mentioned.contains(&T::Toaster) {
+        out.extend([
+            sg(Verb::Place, T::Toaster),
+            sg(Verb::ToggleOn, T::Toaster),
+            sg(Verb::ToggleOff, T::Toaster),
+        ]);
+    } else if mentioned.contains(&T::Microwave) {
+        out.extend([
+            sg(Verb::Open, T::Microwave),
+            sg(Verb::Place, T::Microwave),
+            sg(Verb::Close, T::Microwave),
+            sg(Verb::ToggleOn, T::Microwave),
+            sg(Verb::ToggleOff, T::Microwave),
+            sg(Verb::Open, T::Microwave),
+        ]);
+    } else {
+        out.extend([
+            sg(Verb::Place, T::StoveBurner),
+            sg(Verb::ToggleOn, T::StoveBurner),
+            sg(Verb::ToggleOff, T::StoveBurner),
+        ]);
+    }
+    out.push(sg(Verb::Pickup, s));
+}
+
+fn slice_all(out: &mut Vec<Subgoal>, foods: &[T], mentioned: &[T]) {
+    let knife = choose(mentioned, &[T::Knife, T::ButterKnife], T::Knife);
+    out.push(sg(Verb::Pickup, knife));
+    for &f in foods {
+        out.push(sg(Verb::Slice, f));
+    }
+    out.push(sg(Verb::Place, T::CounterTop));
+}
+
+fn n(p: &[String], i: usize) -> usize {
+    p.get(i).and_then(|s| s.parse().ok()).unwrap_or(0)
+}
+
+/// The subgoals of a task.
+pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
+    let mentioned = all_mentions(dialog);
+    let p = &task.params;
+    let mut out = Vec::new();
+    let fill_words = mentioned.iter().any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet));
+    match task.family {
+        "Water Plant" => {
+            let fillable = [T::WateringCan, T::Pot, T::Kettle, T::Bowl, T::Cup, T::Mug, T::Bottle, T::WineBottle];
+            let c = choose(&mentioned, &fillable, T::Cup);
+            out.push(sg(Verb::Pickup, c));
+            if fill_words {
+                wash(&mut out, c);
+            }
+            out.push(sg(Verb::Pour, T::HousePlant));
+        }
+        "Coffee" => {
+            out.push(sg(Verb::Pickup, T::Mug));
+            if fill_words {
+                wash(&mut out, T::Mug);
+                out.push(sg(Verb::Pour, T::Sink));
+            }
+            out.extend([sg(Verb::Place, T::CoffeeMachine), sg(Verb::ToggleOn, T::CoffeeMachine)]);
+        }
+        "Clean All X" => {
+            for x in class_members(&p[0], &mentioned) {
+                for _ in 0..ALL_REPEAT.min(2) {
+                    out.push(sg(Verb::Pickup, x));
+                    wash(&mut out, x);
+                    out.push(sg(Verb::Place, T::CounterTop));
+                }
+            }
+        }
+        "Put All X On Y" | "Put All X In One Y" => {
+            let ys = class_members(&p[2], &mentioned);
+            let y = ys.first().copied().unwrap_or(T::CounterTop);
+            for x in class_members(&p[0], &mentioned) {
+                for _ in 0..ALL_REPEAT {
+                    out.extend([sg(Verb::Pickup, x), sg(Verb::Place, y)]);
+                }
+            }
+        }
+        "Boil X" => {
+            let x = T::from_name(&p[0]).unwrap_or(T::Potato);
+            let micro = mentioned.contains(&T::Microwave) || mentioned.contains(&T::Bowl);
+            let c = if micro { T::Bowl } else { T::Pot };
+            out.push(sg(Verb::Pickup, c));
+            wash(&mut out, c);
+            if micro {
+                out.extend([sg(Verb::Open, T::Microwave), sg(Verb::Place, T::Microwave)]);
+            } else {
+                out.push(sg(Verb::Place, T::StoveBurner));
+            }
+            out.extend([sg(Verb::Pickup, x), sg(Verb::Place, c)]);
+            if micro {
+                out.extend([
+                    sg(Verb::Close, T::Microwave),
+                    sg(Verb::ToggleOn, T::Microwave),
+                    sg(Verb::ToggleOff, T::Microwave),
+                ]);
+            } else {
+                out.push(sg(Verb::ToggleOn, T::StoveBurner));
+            }
+        }
+        "Plate Of Toast" => {
+            slice_all(&mut out, &[T::Bread], &mentioned);
+            out.push(sg(Verb::Pickup, T::BreadSliced));
+            let m: Vec<T> = vec![T::Toaster];
+            cook_held(&mut out, T::BreadSliced, &m);
+            out.push(sg(Verb::Place, T::Plate));
+        }
+        "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => {
+            let s = T::from_name(&p[1]).unwrap_or(T::TomatoSliced);
+            let src = T::ALL
+                .iter()
+                .copied()
+                .find(|t| t.info().slices_into.is_some_and(|(q, _)| q == s))
+                .unwrap_or(T::Tomato);
+            let y = T::from_name(&p[3]).unwrap_or(T::Plate);
+            slice_all(&mut out, &[src], &mentioned);
+            for _ in 0..n(p, 0).max(1) {
+                out.push(sg(Verb::Pickup, s));
+                if task.family.contains("Cooked") {
+                    cook_held(&mut out, s, &mentioned);
+                }
+                out.push(sg(Verb::Place, y));
+            }
+        }
+        "Sandwich" | "Salad" => {
+            let (nl, nt) = (n(p, 0), n(p, 1));
+            let np = if task.family == "Salad" { n(p, 2) } else { 0 };
+            let mut foods = vec![];
+            if task.family == "Sandwich" {
+                foods.push(T::Bread);
+            }
+            for (k, f) in [(nl, T::Lettuce), (nt, T::Tomato), (np, T::Potato)] {
+                if k > 0 {
+                    foods.push(f);
+                }
+            }
+            slice_all(&mut out, &foods, &mentioned);
+            if task.family == "Sandwich" {
+                for _ in 0..2 {
+                    out.push(sg(Verb::Pickup, T::BreadSliced));
+                    cook_held(&mut out, T::BreadSliced, &[T::Toaster]);
+                    out.push(sg(Verb::Place, T::Plate));
+                }
+            }
+            for (k, s) in [(nl, T::LettuceSliced), (nt, T::TomatoSliced)] {
+                for _ in 0..k {
+                    out.extend([sg(Verb::Pickup, s), sg(Verb::Place, T::Plate)]);
+                }
+            }
+            for _ in 0..np {
+                out.push(sg(Verb::Pickup, T::PotatoSliced));
+                cook_held(&mut out, T::PotatoSliced, &mentioned);
+                out.push(sg(Verb::Place, T::Plate));
+            }
+        }
+        _ => {}
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hearth_env::benchmark::game::Speaker;
+
+    fn say(text: &str) -> Utterance {
+        Utterance {
+            speaker: Speaker::Commander,
+            text: text.to_string(),
+            at: 0,
+        }
+    }
+
+    #[test]
+    fn arguments_of_put_and_slices() {
+        let d = [say("x")];
+        let t = arguments("Put All X On Y", "so, move every potato on a kitchen table.", &d).unwrap();
+        assert_eq!(t.params, vec!["Potato", "on", "DiningTable"]);
+        let t = arguments("Put All X In One Y", "put every potato in one trash.", &d).unwrap();
+        assert_eq!(t.params, vec!["Potato", "in", "GarbageCan"]);
+        let t = arguments("N Slices Of X In Y", "please place two slices of tomatoo on a plate.", &d)
+            .unwrap();
+        assert_eq!(t.params, vec!["2", "TomatoSliced", "on", "Plate"]);
+        let t = arguments("Clean All X", "So, please clean all dishes in thee room", &d).unwrap();
+        assert_eq!(t.params, vec!["Dishware"]);
+        let t = arguments("Salad", "Make a salad: a slice of lettuce and 2 tomato slices on a plate.", &d)
+            .unwrap();
+        assert_eq!(t.params, vec!["1", "2", "0"]);
+    }
+
+    #[test]
+    fn recipes_expand_families() {
+        let t = Task {
+            family: "N Slices Of X In Y",
+            params: vec!["2".into(), "TomatoSliced".into(), "on".into(), "Plate".into()],
+        };
+        let g = expand(&t, &[say("grab the butter knife")]);
+        assert_eq!(
+            g,
+            vec![
+                sg(Verb::Pickup, T::ButterKnife),
+                sg(Verb::Slice, T::Tomato),
+                sg(Verb::Place, T::CounterTop),
+                sg(Verb::Pickup, T::TomatoSliced),
+                sg(Verb::Place, T::Plate),
+                sg(Verb::Pickup, T::TomatoSliced),
+                sg(Verb::Place, T::Plate),
+            ]
+        );
+        let w = expand(&Task { family: "Water Plant", params: vec![] }, &[say("get the pot")]);
+        assert_eq!(w, vec![sg(Verb::Pickup, T::Pot), sg(Verb::Pour, T::HousePlant)]);
+    }
+}
