@@ -37,7 +37,7 @@ fn main() {
             e.1 += 1;
             if o.success { e.0 += 1; } else { *ended.entry(format!("tfd {}", o.ended)).or_default() += 1; }
             if verbose || !o.success {
-                println!("TFD {fam} fp{fp} ok={} steps={} fails={} prog={}/{} ended={} gaveup={:?}", o.success, o.steps, o.failures, o.progress, o.plan.len(), o.ended, o.given_up);
+                println!("TFD {fam} fp{fp} k{k} ok={} steps={} fails={} prog={}/{} ended={} gaveup={:?}", o.success, o.steps, o.failures, o.progress, o.plan.len(), o.ended, o.given_up);
                 if verbose { println!("   plan {:?}", o.plan.iter().map(|s| format!("{:?}:{:?}", s.verb, s.class)).collect::<Vec<_>>()); }
             }
         }

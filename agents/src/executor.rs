@@ -109,6 +109,10 @@ struct SubState {
     false_marks: u32,
     explore_legs: u32,
     searching: Option<T>,
+    focus: Option<(i32, i32)>,
+    explore_goal: Option<usize>,
+    explore_steps: u32,
+    visits: std::collections::BTreeMap<(i32, i32), u32>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -140,6 +144,8 @@ pub struct Executor {
     opened: BTreeSet<u32>,
     last_place: Option<(u32, T, u32)>,
     scan_left: u32,
+    /// What the last decision was based on (for traces).
+    pub debug: String,
     /// Counters for diagnostics: (interactions tried, interactions succeeded, moves failed).
     pub stats: (u32, u32, u32),
 }
@@ -168,6 +174,7 @@ impl Executor {
             opened: BTreeSet::new(),
             last_place: None,
             scan_left: 4,
+            debug: String::new(),
             stats: (0, 0, 0),
         }
     }
@@ -402,8 +409,47 @@ impl Executor {
         if kind.is_none() && cand.as_ref().is_some_and(|c| c.distance <= REACH) {
             return Decision::Done;
         }
-        // 2. In the map: go there.
-        let cells = self.map.class_cells(&classes);
+        // 2. In the map: go there (to the instance in sight, if one is).
+        if let Some(c) = cand.as_ref() {
+            self.sub.focus = Some(c.cell);
+        }
+        self.debug = format!(
+            "cand={:?} focus={:?} r={} agent={:?}",
+            cand.as_ref().map(|c| (c.instance, c.distance, c.cell, c.pixels)),
+            self.sub.focus,
+            self.sub.radius,
+            self.map.pose_cell(&self.pose)
+        );
+        let here = (self.pose.gx, self.pose.gz);
+        let n = self.sub.visits.entry(here).or_default();
+        *n += 1;
+        if *n > 4 {
+            // Going in circles: forget the focus and this spot's detections.
+            self.sub.visits.clear();
+            if let Some((fx, fz)) = self.sub.focus.take() {
+                self.sub.failed.extend(cand.as_ref().map(|c| c.instance));
+                self.map.mark_false(&classes, fx, fz, 3);
+            }
+            let k = self.random_move();
+            return self.motion(k);
+        }
+        let mut cells = self.map.class_cells(&classes);
+        if let Some((fx, fz)) = self.sub.focus {
+            let s = self.map.size() as i32;
+            let near: Vec<usize> = cells
+                .iter()
+                .copied()
+                .filter(|&i| {
+                    let (x, z) = (i as i32 % s, i as i32 / s);
+                    (x - fx).pow(2) + (z - fz).pow(2) <= 16
+                })
+                .collect();
+            cells = if near.is_empty() {
+                self.map.idx(fx, fz).into_iter().collect()
+            } else {
+                near
+            };
+        }
         if !cells.is_empty() {
             if let Some(d) = self.approach(verb, &classes, &cells, cand.is_some()) {
                 return d;
@@ -599,24 +645,60 @@ impl Executor {
         if verb == Verb::Navigate && self.sub.explore_legs > 40 {
             return Decision::GiveUp;
         }
-        let goals = self.explorer.goals(&self.map, &self.pose);
-        if !goals.is_empty() && self.sub.explore_legs < 60 {
-            let (x, z) = self.map.pose_cell(&self.pose);
-            let s = self.map.size();
-            let free = self.free_grid();
-            let f = DistanceField::compute(s, &free, &goals);
-            let here = f.at_xz(x, z);
-            if here.is_finite() && here > 0.0 {
-                if let Some(dir) = f.next_step(&free, x, z, STEP_CELLS) {
-                    self.sub.explore_legs += 1;
-                    self.field = Some(((u64::MAX, 0, 0, 1), f));
-                    let _ = dir;
-                    if let Some(d) = self.follow(here) {
-                        return d;
-                    }
+        let (x, z) = self.map.pose_cell(&self.pose);
+        let s = self.map.size();
+        if let Some(g) = self.sub.explore_goal {
+            let gone = !self.map.traversable(g) || self.sub.explore_steps > 40;
+            let (gx, gz) = ((g % s) as i32, (g / s) as i32);
+            let reached = (gx - x).pow(2) + (gz - z).pow(2) <= 9;
+            if gone || reached {
+                self.sub.explore_goal = None;
+                self.explorer.reached();
+                if reached {
+                    return self.motion(ActionKind::TurnLeft);
                 }
             }
+        }
+        if self.sub.explore_goal.is_none() && self.sub.explore_legs < 30 {
+            let goals = self.explorer.goals(&self.map, &self.pose);
+            if !goals.is_empty() {
+                let free = self.free_grid();
+                let me = self.map.idx(x, z).into_iter().collect::<Vec<_>>();
+                let from_me = DistanceField::compute(s, &free, &me);
+                let best = goals
+                    .iter()
+                    .copied()
+                    .filter(|&g| from_me.at(g).is_finite())
+                    .min_by(|a, b| from_me.at(*a).total_cmp(&from_me.at(*b)));
+                if let Some(g) = best {
+                    self.sub.explore_goal = Some(g);
+                    self.sub.explore_steps = 0;
+                    self.sub.explore_legs += 1;
+                } else {
+                    self.explorer.reached();
+                }
+            }
+        }
+        if let Some(g) = self.sub.explore_goal {
+            self.sub.explore_steps += 1;
+            let free = self.free_grid();
+            let goals: Vec<usize> = dilate(s, &free, &[g], 3)
+                .into_iter()
+                .filter(|&i| {
+                    let o = self.map.origin();
+                    ((i % s) as i32 - o).rem_euclid(STEP_CELLS) == 0
+                        && ((i / s) as i32 - o).rem_euclid(STEP_CELLS) == 0
+                })
+                .collect();
+            let f = DistanceField::compute(s, &free, &goals);
+            let here = f.at_xz(x, z);
+            self.field = Some(((u64::MAX, 0, 0, 1), f));
+            if let Some(d) = self.follow(here) {
+                return d;
+            }
+            self.sub.explore_goal = None;
             self.explorer.reached();
+            return self.motion(ActionKind::TurnLeft);
         }
         // Nothing left to explore: open the nearest container not opened yet.
         if self.sub.searching.is_none() && verb != Verb::Open {
