@@ -19,17 +19,38 @@ fn main() {
     }
     let mut j = Jarvis::new(cfg);
     j.reset(&g.tfd.dialog, &[]);
-    println!("plan {:?}", j.plan().iter().map(|s| format!("{:?}:{:?}", s.verb, s.class)).collect::<Vec<_>>());
+    println!(
+        "plan {:?}",
+        j.plan()
+            .iter()
+            .map(|s| format!("{:?}:{:?}", s.verb, s.class))
+            .collect::<Vec<_>>()
+    );
     let mut sim = Sim::new(fp, g.tfd.seed).unwrap();
     let mut last = None;
     while !sim.done() {
         let f = sim.render(RES, RES).unwrap();
         let sem = semantic_image(sim.world(), &f);
-        let obs = Observation { rgb: &f.rgb, depth: &f.depth, semantic: &sem, instance: &f.instance, width: RES, height: RES, last_success: last };
+        let obs = Observation {
+            rgb: &f.rgb,
+            depth: &f.depth,
+            semantic: &sem,
+            instance: &f.instance,
+            width: RES,
+            height: RES,
+            last_success: last,
+        };
         let (kd, x, y) = j.act(&obs);
-        let r = sim.step(hearth_env::Action::at(kd, x.clamp(0.0, 0.999), y.clamp(0.0, 0.999)));
+        let r = sim.step(hearth_env::Action::at(
+            kd,
+            x.clamp(0.0, 0.999),
+            y.clamp(0.0, 0.999),
+        ));
         last = Some(r.success);
-        let sg = j.plan().get(j.progress()).map(|s| format!("{:?}:{:?}", s.verb, s.class));
+        let sg = j
+            .plan()
+            .get(j.progress())
+            .map(|s| format!("{:?}:{:?}", s.verb, s.class));
         let ag = sim.world().agent;
         println!("{:4} {:?} ({x:.2},{y:.2}) ok={} {:?} tgt={:?} | sg#{} {:?} pose={:?} real=({},{},{},{})", sim.steps(), kd, r.success, r.failure, r.target.map(|t| sim.world().obj(t).kind), j.progress(), sg, j.executor_state().pose(), ag.gx, ag.gz, ag.heading, ag.pitch);
         println!("      {}", j.executor_state().debug);

@@ -89,7 +89,11 @@ mod tests {
         let p = [sg(Pickup, T::Mug), sg(Pickup, T::Apple)];
         assert_eq!(
             repair(&p, None),
-            vec![sg(Pickup, T::Mug), sg(Place, T::CounterTop), sg(Pickup, T::Apple)]
+            vec![
+                sg(Pickup, T::Mug),
+                sg(Place, T::CounterTop),
+                sg(Pickup, T::Apple)
+            ]
         );
         assert_eq!(
             repair(&[sg(Pickup, T::Apple)], Some(T::Cup)),
@@ -100,13 +104,19 @@ mod tests {
     #[test]
     fn place_onto_a_non_receptacle_is_removed() {
         let p = [sg(Pickup, T::Mug), sg(Place, T::Apple), sg(Place, T::Sink)];
-        assert_eq!(repair(&p, None), vec![sg(Pickup, T::Mug), sg(Place, T::Sink)]);
+        assert_eq!(
+            repair(&p, None),
+            vec![sg(Pickup, T::Mug), sg(Place, T::Sink)]
+        );
     }
 
     #[test]
     fn slice_of_a_non_sliceable_is_removed() {
         let p = [sg(Pickup, T::Knife), sg(Slice, T::Mug), sg(Slice, T::Bread)];
-        assert_eq!(repair(&p, None), vec![sg(Pickup, T::Knife), sg(Slice, T::Bread)]);
+        assert_eq!(
+            repair(&p, None),
+            vec![sg(Pickup, T::Knife), sg(Slice, T::Bread)]
+        );
     }
 
     #[test]
@@ -117,7 +127,11 @@ mod tests {
         );
         assert_eq!(
             repair(&[sg(Slice, T::Tomato)], Some(T::Plate)),
-            vec![sg(Place, T::CounterTop), sg(Pickup, T::Knife), sg(Slice, T::Tomato)]
+            vec![
+                sg(Place, T::CounterTop),
+                sg(Pickup, T::Knife),
+                sg(Slice, T::Tomato)
+            ]
         );
         // A butter knife in hand is a knife.
         assert_eq!(
@@ -139,7 +153,11 @@ mod tests {
         ];
         assert_eq!(
             repair(&p, None),
-            vec![sg(Open, T::Fridge), sg(ToggleOn, T::Faucet), sg(Navigate, T::Plate)]
+            vec![
+                sg(Open, T::Fridge),
+                sg(ToggleOn, T::Faucet),
+                sg(Navigate, T::Plate)
+            ]
         );
     }
 }

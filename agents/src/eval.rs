@@ -68,7 +68,11 @@ pub fn run_episode(sim: &mut Sim, agent: &mut Jarvis) -> (u32, u32, &'static str
             last_success: last,
         };
         let (k, x, y) = agent.act(&obs);
-        let r = sim.step(hearth_env::Action::at(k, x.clamp(0.0, 0.999), y.clamp(0.0, 0.999)));
+        let r = sim.step(hearth_env::Action::at(
+            k,
+            x.clamp(0.0, 0.999),
+            y.clamp(0.0, 0.999),
+        ));
         last = Some(r.success);
         if k == hearth_env::ActionKind::Stop {
             ended = "stop";
@@ -106,7 +110,12 @@ pub fn run_tfd(inst: &TfdInstance, mut cfg: JarvisConfig, ground_truth: bool) ->
 }
 
 /// Runs an EDH instance of `game`: replays the history actions, then JARVIS acts.
-pub fn run_edh(inst: &EdhInstance, game: &Game, mut cfg: JarvisConfig, ground_truth: bool) -> Option<Outcome> {
+pub fn run_edh(
+    inst: &EdhInstance,
+    game: &Game,
+    mut cfg: JarvisConfig,
+    ground_truth: bool,
+) -> Option<Outcome> {
     let mut sim = Sim::new(inst.floorplan, inst.seed).ok()?;
     let mut history = Vec::new();
     for a in game.actions.iter().take(inst.start as usize) {
@@ -127,4 +136,49 @@ pub fn run_edh(inst: &EdhInstance, game: &Game, mut cfg: JarvisConfig, ground_tr
     let mut fresh = Sim::from_world(sim.world().clone());
     let r = run_episode(&mut fresh, &mut agent);
     Some(outcome(judge(fresh.world(), &inst.expected), &agent, r))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hearth_env::benchmark::generate::{generate_game, GeneratedGame};
+    use hearth_env::expert::Mode;
+
+    fn game(family: &str, floorplan: u32, k: u64) -> GeneratedGame {
+        generate_game("t", floorplan, k, family, Mode::HumanLike { seed: k }).expect("a game")
+    }
+
+    #[test]
+    fn semantic_image_maps_instances_to_classes() {
+        let sim = Sim::new(29, 2).unwrap();
+        let f = sim.render(40, 40).unwrap();
+        let sem = semantic_image(sim.world(), &f);
+        for (s, i) in sem.iter().zip(&f.instance) {
+            match ObjectId::from_instance(*i) {
+                Some(id) => assert_eq!(*s, sim.world().obj(id).kind.id() + 1),
+                None => assert_eq!(*s, 0),
+            }
+        }
+        assert!(sem.iter().any(|&s| s > 0));
+    }
+
+    #[test]
+    fn jarvis_solves_tfd_coffee_and_put_all_from_the_dialog_alone() {
+        for (family, fp, k) in [("Coffee", 29, 2), ("Put All X On Y", 430, 18)] {
+            let g = game(family, fp, k);
+            let o = run_tfd(&g.tfd, JarvisConfig::default(), false).unwrap();
+            assert!(o.success, "{family} fp{fp}: {o:?}");
+            assert_eq!(o.ended, "stop");
+        }
+    }
+
+    #[test]
+    fn jarvis_solves_the_edh_instances_of_a_coffee_game_with_ground_truth_subgoals() {
+        let g = game("Coffee", 29, 2);
+        assert!(!g.edh.is_empty());
+        for inst in &g.edh {
+            let o = run_edh(inst, &g.game, JarvisConfig::default(), true).unwrap();
+            assert!(o.success, "{}: {o:?}", inst.id);
+        }
+    }
 }

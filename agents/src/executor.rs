@@ -152,7 +152,12 @@ pub struct Executor {
 
 impl Executor {
     /// A fresh executor: start pose at `pitch`, holding `held`.
-    pub fn new(cfg: ExecutorConfig, explorer: Box<dyn Explorer>, pitch: i16, held: Option<T>) -> Executor {
+    pub fn new(
+        cfg: ExecutorConfig,
+        explorer: Box<dyn Explorer>,
+        pitch: i16,
+        held: Option<T>,
+    ) -> Executor {
         let mut map = SemanticMap::new(cfg.map_size);
         let pose = Pose::start(pitch);
         map.mark_visited(&pose);
@@ -221,8 +226,7 @@ impl Executor {
         let inst = &p.instance;
         let depth = &p.depth;
         let skip = |i: usize| {
-            (held_inst != 0 && inst[i] == held_inst)
-                || (self.held.is_some() && depth[i] < 0.6)
+            (held_inst != 0 && inst[i] == held_inst) || (self.held.is_some() && depth[i] < 0.6)
         };
         let mut map = std::mem::replace(&mut self.map, SemanticMap::new(0));
         map.project(
@@ -345,13 +349,19 @@ impl Executor {
     fn random_move(&mut self) -> ActionKind {
         let (x, z) = self.map.pose_cell(&self.pose);
         let mut options = vec![];
-        for k in [ActionKind::Forward, ActionKind::Backward, ActionKind::PanLeft, ActionKind::PanRight] {
+        for k in [
+            ActionKind::Forward,
+            ActionKind::Backward,
+            ActionKind::PanLeft,
+            ActionKind::PanRight,
+        ] {
             if Some(k) == self.last_failed {
                 continue;
             }
-            let Some((dx, dz)) = self.move_dir(k) else { continue };
-            let clear = (1..=STEP_CELLS)
-                .all(|s| self.map.traversable_at(x + dx * s, z + dz * s));
+            let Some((dx, dz)) = self.move_dir(k) else {
+                continue;
+            };
+            let clear = (1..=STEP_CELLS).all(|s| self.map.traversable_at(x + dx * s, z + dz * s));
             if clear {
                 options.push(k);
             }
@@ -415,7 +425,8 @@ impl Executor {
         }
         self.debug = format!(
             "cand={:?} focus={:?} r={} agent={:?}",
-            cand.as_ref().map(|c| (c.instance, c.distance, c.cell, c.pixels)),
+            cand.as_ref()
+                .map(|c| (c.instance, c.distance, c.cell, c.pixels)),
             self.sub.focus,
             self.sub.radius,
             self.map.pose_cell(&self.pose)

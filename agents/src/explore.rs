@@ -103,7 +103,10 @@ mod tests {
         }
         let g = Frontier { min_dist: 10 }.goals(&m, &p);
         let o = m.origin();
-        assert_eq!(g, vec![m.idx(o, o + 15).unwrap(), m.idx(o, o + 20).unwrap()]);
+        assert_eq!(
+            g,
+            vec![m.idx(o, o + 15).unwrap(), m.idx(o, o + 20).unwrap()]
+        );
     }
 
     #[test]

@@ -189,10 +189,17 @@ impl Jarvis {
                     self.at += 1;
                     // A pickup given up makes the place that follows it pointless.
                     if g.verb == Verb::Pickup {
-                        while self.plan.get(self.at).is_some_and(|n| n.verb == Verb::Navigate) {
+                        while self
+                            .plan
+                            .get(self.at)
+                            .is_some_and(|n| n.verb == Verb::Navigate)
+                        {
                             self.at += 1;
                         }
-                        if self.plan.get(self.at).is_some_and(|n| n.verb == Verb::Place)
+                        if self
+                            .plan
+                            .get(self.at)
+                            .is_some_and(|n| n.verb == Verb::Place)
                             && self.exec.held().is_none()
                         {
                             self.at += 1;

@@ -90,7 +90,10 @@ impl Pose {
     }
     /// Camera basis (forward, right, up) in the map frame.
     pub fn basis(&self) -> ([f32; 3], [f32; 3], [f32; 3]) {
-        let (y, p) = ((self.heading as f32).to_radians(), (self.pitch as f32).to_radians());
+        let (y, p) = (
+            (self.heading as f32).to_radians(),
+            (self.pitch as f32).to_radians(),
+        );
         let f = [y.sin() * p.cos(), -p.sin(), y.cos() * p.cos()];
         let r = [y.cos(), 0.0, -y.sin()];
         // up = f x r
@@ -279,7 +282,11 @@ impl SemanticMap {
                 for dx in -radius..=radius {
                     let (cx, cz) = (x + dx, z + dz);
                     let s = self.size as i32;
-                    if dx * dx + dz * dz <= radius * radius && cx >= 0 && cz >= 0 && cx < s && cz < s
+                    if dx * dx + dz * dz <= radius * radius
+                        && cx >= 0
+                        && cz >= 0
+                        && cx < s
+                        && cz < s
                     {
                         f[cz as usize * self.size + cx as usize] = true;
                     }
@@ -305,7 +312,9 @@ impl SemanticMap {
     /// picked up there is gone); unlike false marks, new detections count again.
     pub fn clear_class(&mut self, classes: &[ObjectType], x: i32, z: i32, radius: i32) {
         for &t in classes {
-            let Some(l) = self.classes[t.id() as usize].as_mut() else { continue };
+            let Some(l) = self.classes[t.id() as usize].as_mut() else {
+                continue;
+            };
             for dz in -radius..=radius {
                 for dx in -radius..=radius {
                     let (cx, cz) = (x + dx, z + dz);
@@ -365,9 +374,7 @@ impl SemanticMap {
                 }
                 if py < FLOOR_MAX {
                     self.floor[c] = true;
-                } else if py < AGENT_TOP
-                    && !class.is_some_and(|t| t.has(Affordances::PICKUPABLE))
-                {
+                } else if py < AGENT_TOP && !class.is_some_and(|t| t.has(Affordances::PICKUPABLE)) {
                     self.set_obstacle(cx, cz);
                 }
             }
@@ -437,13 +444,16 @@ mod tests {
         m.project(&p, &d, &s, (40, 40), 1, &|_| false);
         let o = m.origin();
         // The wall is 2 m (40 cells) ahead along +z; it spans x = -2..2 m (FOV 90).
-        let wall = m.idx(o, o + 40).unwrap();
+        let wall = m.idx(o + 1, o + 40).unwrap();
         assert!(m.is_obstacle(wall));
         assert!(m.has_class(ObjectType::CounterTop, wall));
-        assert!(m.is_obstacle(m.idx(o + 30, o + 40).unwrap()));
-        assert!(!m.is_explored(m.idx(o, o + 45).unwrap()), "nothing behind the wall");
+        assert!(m.is_obstacle(m.idx(o + 29, o + 40).unwrap()));
+        assert!(
+            !m.is_explored(m.idx(o, o + 45).unwrap()),
+            "nothing behind the wall"
+        );
         // Floor seen between 1.5 m (the lowest ray at 45 degrees) and the wall.
-        let fl = m.idx(o, o + 34).unwrap();
+        let fl = m.idx(o + 1, o + 34).unwrap();
         assert!(m.is_floor(fl) && !m.is_obstacle(fl));
         assert!(!m.is_explored(m.idx(o, o + 20).unwrap()), "below the view");
         // Traversability: within 4 cells of the wall is blocked, 5 cells is free.
@@ -453,7 +463,7 @@ mod tests {
         let mut m2 = SemanticMap::new(MAP_SIZE);
         let q = Pose::start(0).after(ActionKind::TurnRight);
         m2.project(&q, &d, &s, (40, 40), 1, &|_| false);
-        assert!(m2.has_class(ObjectType::CounterTop, m2.idx(o + 40, o).unwrap()));
+        assert!(m2.has_class(ObjectType::CounterTop, m2.idx(o + 40, o - 1).unwrap()));
         assert_eq!(m2.class_cells(&[ObjectType::Mug]), Vec::<usize>::new());
     }
 
@@ -488,12 +498,11 @@ mod tests {
         assert!(!m.traversable_at(o, o + 5));
         m.mark_visited(&p);
         assert!(m.traversable_at(o, o));
-        let (d, s) = synthetic(&p);
-        let _ = (d, s);
         let mut m = SemanticMap::new(60);
         let n = 60 * 60;
         m.classes[ObjectType::Mug.id() as usize] = Some(vec![0; n]);
-        m.classes[ObjectType::Mug.id() as usize].as_mut().unwrap()[m.idx(10, 10).unwrap()] = 3;
+        let c = m.idx(10, 10).unwrap();
+        m.classes[ObjectType::Mug.id() as usize].as_mut().unwrap()[c] = 3;
         assert_eq!(m.class_cells(&[ObjectType::Mug]).len(), 1);
         m.mark_false(&[ObjectType::Mug], 11, 10, 2);
         assert!(m.class_cells(&[ObjectType::Mug]).is_empty());

@@ -81,8 +81,12 @@ pub fn pick(
     for v in (0..h).step_by(STRIDE) {
         for u in (0..w).step_by(STRIDE) {
             let i = v * w + u;
-            let Some(c) = p.semantic[i].checked_sub(1).and_then(T::from_id) else { continue };
-            let Some(rank) = classes.iter().position(|&k| k == c) else { continue };
+            let Some(c) = p.semantic[i].checked_sub(1).and_then(T::from_id) else {
+                continue;
+            };
+            let Some(rank) = classes.iter().position(|&k| k == c) else {
+                continue;
+            };
             if p.depth[i] < HELD_DEPTH {
                 continue;
             }
@@ -166,7 +170,11 @@ pub fn pick(
         };
         let reach = d <= REACH;
         let score = if !reach { 100.0 + d } else { 0.0 }
-            + if prefer == Some(a.inst) && reach { -50.0 } else { 0.0 }
+            + if prefer == Some(a.inst) && reach {
+                -50.0
+            } else {
+                0.0
+            }
             + a.rank as f32 * 10.0
             + d;
         if best.as_ref().is_none_or(|b| score < b.0) {
@@ -177,7 +185,15 @@ pub fn pick(
 }
 
 /// The map cell of the point seen at pixel (u, v) with planar depth `d`.
-fn hit_cell(pose: &Pose, map: &SemanticMap, u: usize, v: usize, w: usize, h: usize, d: f32) -> (i32, i32) {
+fn hit_cell(
+    pose: &Pose,
+    map: &SemanticMap,
+    u: usize,
+    v: usize,
+    w: usize,
+    h: usize,
+    d: f32,
+) -> (i32, i32) {
     let (f, r, up) = pose.basis();
     let t = (FOV_DEG.to_radians() * 0.5).tan();
     let sx = (2.0 * (u as f32 + 0.5) / w as f32 - 1.0) * t;
@@ -232,7 +248,10 @@ mod tests {
         let none = BTreeSet::new();
         let c = pick(&obs, &p, &pose, &map, &[T::Mug], &none, None).unwrap();
         assert_eq!(c.instance, 9);
-        let (u, v) = ((c.point[0] * w as f32) as usize, (c.point[1] * h as f32) as usize);
+        let (u, v) = (
+            (c.point[0] * w as f32) as usize,
+            (c.point[1] * h as f32) as usize,
+        );
         assert_eq!(inst[v * w + u], 9, "the click is on the mug");
         assert!(c.distance <= REACH);
         // Excluding the near mug leaves the far one, out of reach.
@@ -241,7 +260,13 @@ mod tests {
         assert_eq!(far.instance, 7);
         assert!(far.distance > REACH);
         assert!(pick(&obs, &p, &pose, &map, &[T::Apple], &none, None).is_none());
-        assert_eq!(target_classes(Verb::Place, T::Sink), vec![T::SinkBasin, T::Sink]);
-        assert_eq!(target_classes(Verb::Pickup, T::Knife), vec![T::Knife, T::ButterKnife]);
+        assert_eq!(
+            target_classes(Verb::Place, T::Sink),
+            vec![T::SinkBasin, T::Sink]
+        );
+        assert_eq!(
+            target_classes(Verb::Pickup, T::Knife),
+            vec![T::Knife, T::ButterKnife]
+        );
     }
 }

@@ -99,13 +99,15 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=m {
-        d[0][j] = j;
+    for (j, v) in d[0].iter_mut().enumerate() {
+        *v = j;
     }
     for i in 1..=n {
         for j in 1..=m {
             let c = usize::from(a[i - 1] != b[j - 1]);
-            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + c);
+            d[i][j] = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + c);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
                 d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
             }
@@ -125,12 +127,16 @@ pub fn word_matches(w: &str, k: &str) -> bool {
         4..=7 => 1,
         _ => 2,
     };
-    tol > 0 && w.len() + 2 > k.len() && edit_distance(&w, k) <= tol
+    tol > 0
+        && w.len() >= 4
+        && w.len() + 2 > k.len()
+        && w.chars().next() == k.chars().next()
+        && edit_distance(&w, k) <= tol
 }
 
 fn split_camel(name: &str) -> String {
     let mut out = String::new();
-    for (i, c) in name.chars().enumerate() {
+    for (i, c) in name.char_indices() {
         if c.is_uppercase() && i > 0 && !name[..i].ends_with("TV") {
             out.push(' ');
         }
@@ -159,7 +165,10 @@ pub fn mentions(text: &str) -> Vec<(usize, T)> {
     let mut i = 0;
     while i < ws.len() {
         let hit = lex.iter().find(|(p, _)| {
-            i + p.len() <= ws.len() && p.iter().enumerate().all(|(k, pw)| word_matches(&ws[i + k], pw))
+            i + p.len() <= ws.len()
+                && p.iter()
+                    .enumerate()
+                    .all(|(k, pw)| word_matches(&ws[i + k], pw))
         });
         match hit {
             Some((p, t)) => {
@@ -184,7 +193,9 @@ pub fn count_word(w: &str) -> Option<u32> {
     if w == "a" || w == "an" {
         return Some(1);
     }
-    N.iter().position(|n| word_matches(w, n) && w.len() >= 3).map(|p| p as u32)
+    N.iter()
+        .position(|n| word_matches(w, n) && w.len() >= 3)
+        .map(|p| p as u32)
 }
 
 fn has(ws: &[String], k: &str) -> bool {
@@ -203,7 +214,7 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
         "Sandwich"
     } else if has(&ws, "salad") {
         "Salad"
-    } else if has(&ws, "boil") || has(&ws, "boiled") || has(&ws, "boiling") {
+    } else if ws.iter().any(|w| w.starts_with("boil")) {
         "Boil X"
     } else if has(&ws, "toast") && !slice || has(&ws, "toast") && has(&ws, "plate") {
         "Plate Of Toast"
@@ -246,8 +257,16 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     let w = |k: &str| has(&ws, k);
     let on = w("on") || w("start");
     let off = w("off");
-    if w("wash") || w("rinse") || (w("run") && w("under")) || (w("water") && (on || off)) || w("tap") && on {
-        return Some((if off { Verb::ToggleOff } else { Verb::ToggleOn }, Some(T::Faucet)));
+    if w("wash")
+        || w("rinse")
+        || (w("run") && w("under"))
+        || (w("water") && (on || off))
+        || w("tap") && on
+    {
+        return Some((
+            if off { Verb::ToggleOff } else { Verb::ToggleOn },
+            Some(T::Faucet),
+        ));
     }
     if (w("turn") || w("switch")) && off {
         return Some((Verb::ToggleOff, first));
@@ -256,7 +275,12 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
         return Some((Verb::ToggleOn, first));
     }
     if w("slice") || w("cut") {
-        return Some((Verb::Slice, m.iter().map(|(_, t)| *t).find(|t| t.info().slices_into.is_some())));
+        return Some((
+            Verb::Slice,
+            m.iter()
+                .map(|(_, t)| *t)
+                .find(|t| t.info().slices_into.is_some()),
+        ));
     }
     if w("open") {
         return Some((Verb::Open, first));
@@ -319,13 +343,28 @@ mod tests {
 
     #[test]
     fn family_cues() {
-        assert_eq!(family_cue("Your task: can you water the plant?"), Some("Water Plant"));
+        assert_eq!(
+            family_cue("Your task: can you water the plant?"),
+            Some("Water Plant")
+        );
         assert_eq!(family_cue("so, can you make me a coffee?"), Some("Coffee"));
-        assert_eq!(family_cue("please clean all dishes in thee room"), Some("Clean All X"));
-        assert_eq!(family_cue("so, move every potato on a kitchen table."), Some("Put All X On Y"));
-        assert_eq!(family_cue("put every potato in one trash."), Some("Put All X In One Y"));
+        assert_eq!(
+            family_cue("please clean all dishes in thee room"),
+            Some("Clean All X")
+        );
+        assert_eq!(
+            family_cue("so, move every potato on a kitchen table."),
+            Some("Put All X On Y")
+        );
+        assert_eq!(
+            family_cue("put every potato in one trash."),
+            Some("Put All X In One Y")
+        );
         assert_eq!(family_cue("cook a potato in boiling water"), Some("Boil X"));
-        assert_eq!(family_cue("i'd like some toast on a clean plate."), Some("Plate Of Toast"));
+        assert_eq!(
+            family_cue("i'd like some toast on a clean plate."),
+            Some("Plate Of Toast")
+        );
         assert_eq!(
             family_cue("please place two slices of tomatoo on a plate."),
             Some("N Slices Of X In Y")
@@ -340,12 +379,30 @@ mod tests {
 
     #[test]
     fn instructions() {
-        assert_eq!(instruction("now put that in the bin."), Some((Verb::Place, Some(T::GarbageCan))));
-        assert_eq!(instruction("run it under the faucet"), Some((Verb::ToggleOn, Some(T::Faucet))));
-        assert_eq!(instruction("Turn the water off."), Some((Verb::ToggleOff, Some(T::Faucet))));
-        assert_eq!(instruction("grab teh bowl"), Some((Verb::Pickup, Some(T::Bowl))));
-        assert_eq!(instruction("cut the potaot."), Some((Verb::Slice, Some(T::Potato))));
-        assert_eq!(instruction("turn on teh microwave"), Some((Verb::ToggleOn, Some(T::Microwave))));
+        assert_eq!(
+            instruction("now put that in the bin."),
+            Some((Verb::Place, Some(T::GarbageCan)))
+        );
+        assert_eq!(
+            instruction("run it under the faucet"),
+            Some((Verb::ToggleOn, Some(T::Faucet)))
+        );
+        assert_eq!(
+            instruction("Turn the water off."),
+            Some((Verb::ToggleOff, Some(T::Faucet)))
+        );
+        assert_eq!(
+            instruction("grab teh bowl"),
+            Some((Verb::Pickup, Some(T::Bowl)))
+        );
+        assert_eq!(
+            instruction("cut the potaot."),
+            Some((Verb::Slice, Some(T::Potato)))
+        );
+        assert_eq!(
+            instruction("turn on teh microwave"),
+            Some((Verb::ToggleOn, Some(T::Microwave)))
+        );
         assert_eq!(instruction("lol."), None);
         assert_eq!(count_word("two"), Some(2));
         assert_eq!(count_word("3"), Some(3));

@@ -35,13 +35,18 @@ fn class_word(ws: &[String], m: &[(usize, T)], i: usize) -> Option<String> {
 fn xy(text: &str) -> (Option<String>, String, Option<String>) {
     let ws = words(text);
     let m = mentions(text);
-    let prep_at = ws.iter().position(|w| w == "in" || w == "on" || w == "into");
+    let prep_at = ws
+        .iter()
+        .position(|w| w == "in" || w == "on" || w == "into");
     let prep = prep_at.map_or("on", |i| if ws[i] == "on" { "on" } else { "in" });
     let mut x = None;
     let mut y = None;
     for (i, w) in ws.iter().enumerate() {
         let set = class_word(&ws, &m, i);
-        let ty = m.iter().find(|(k, _)| *k == i).map(|(_, t)| t.name().to_string());
+        let ty = m
+            .iter()
+            .find(|(k, _)| *k == i)
+            .map(|(_, t)| t.name().to_string());
         let Some(name) = set.or(ty) else {
             let _ = w;
             continue;
@@ -60,7 +65,10 @@ fn xy(text: &str) -> (Option<String>, String, Option<String>) {
 fn slices_count(ws: &[String], food: &str) -> u32 {
     // "two slices of tomato", "3 tomato slices", "a tomato slice".
     for i in 0..ws.len() {
-        let fits = |j: usize| ws.get(j).is_some_and(|w| super::lexicon::word_matches(w, food));
+        let fits = |j: usize| {
+            ws.get(j)
+                .is_some_and(|w| super::lexicon::word_matches(w, food))
+        };
         let is_slice = |j: usize| ws.get(j).is_some_and(|w| w.starts_with("slice"));
         if fits(i) {
             if is_slice(i + 1) {
@@ -75,7 +83,11 @@ fn slices_count(ws: &[String], food: &str) -> u32 {
             for back in 2..=4 {
                 if let Some(j) = i.checked_sub(back) {
                     if is_slice(j + 1) || is_slice(j) {
-                        let k = if is_slice(j + 1) { j } else { j.wrapping_sub(1) };
+                        let k = if is_slice(j + 1) {
+                            j
+                        } else {
+                            j.wrapping_sub(1)
+                        };
                         if let Some(n) = ws.get(k).and_then(|w| count_word(w)) {
                             return n;
                         }
@@ -94,7 +106,14 @@ pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Opti
         "Water Plant" | "Coffee" | "Plate Of Toast" => vec![],
         "Clean All X" | "Boil X" => {
             let (x, _, _) = xy(text);
-            vec![x.unwrap_or_else(|| if family == "Boil X" { "Potato" } else { "Dishware" }.into())]
+            vec![x.unwrap_or_else(|| {
+                if family == "Boil X" {
+                    "Potato"
+                } else {
+                    "Dishware"
+                }
+                .into()
+            })]
         }
         "Put All X On Y" | "Put All X In One Y" => {
             let (x, prep, y) = xy(text);
@@ -103,7 +122,10 @@ pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Opti
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => {
             let ws = words(text);
             let m = mentions(text);
-            let food = m.iter().map(|(_, t)| *t).find(|t| t.info().slices_into.is_some())?;
+            let food = m
+                .iter()
+                .map(|(_, t)| *t)
+                .find(|t| t.info().slices_into.is_some())?;
             let product = food.info().slices_into.map(|(p, _)| p)?;
             let fname = food.name().to_lowercase();
             let n = slices_count(&ws, &fname).max(1);
@@ -148,7 +170,11 @@ fn class_members(name: &str, mentioned: &[T]) -> Vec<T> {
         "Tables" => classes::TABLES,
         n => return T::from_name(n).into_iter().collect(),
     };
-    let named: Vec<T> = set.iter().copied().filter(|t| mentioned.contains(t)).collect();
+    let named: Vec<T> = set
+        .iter()
+        .copied()
+        .filter(|t| mentioned.contains(t))
+        .collect();
     if named.is_empty() {
         set.to_vec()
     } else {
@@ -210,10 +236,21 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
     let mentioned = all_mentions(dialog);
     let p = &task.params;
     let mut out = Vec::new();
-    let fill_words = mentioned.iter().any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet));
+    let fill_words = mentioned
+        .iter()
+        .any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet));
     match task.family {
         "Water Plant" => {
-            let fillable = [T::WateringCan, T::Pot, T::Kettle, T::Bowl, T::Cup, T::Mug, T::Bottle, T::WineBottle];
+            let fillable = [
+                T::WateringCan,
+                T::Pot,
+                T::Kettle,
+                T::Bowl,
+                T::Cup,
+                T::Mug,
+                T::Bottle,
+                T::WineBottle,
+            ];
             let c = choose(&mentioned, &fillable, T::Cup);
             out.push(sg(Verb::Pickup, c));
             if fill_words {
@@ -227,7 +264,10 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
                 wash(&mut out, T::Mug);
                 out.push(sg(Verb::Pour, T::Sink));
             }
-            out.extend([sg(Verb::Place, T::CoffeeMachine), sg(Verb::ToggleOn, T::CoffeeMachine)]);
+            out.extend([
+                sg(Verb::Place, T::CoffeeMachine),
+                sg(Verb::ToggleOn, T::CoffeeMachine),
+            ]);
         }
         "Clean All X" => {
             for x in class_members(&p[0], &mentioned) {
@@ -345,17 +385,35 @@ mod tests {
     #[test]
     fn arguments_of_put_and_slices() {
         let d = [say("x")];
-        let t = arguments("Put All X On Y", "so, move every potato on a kitchen table.", &d).unwrap();
+        let t = arguments(
+            "Put All X On Y",
+            "so, move every potato on a kitchen table.",
+            &d,
+        )
+        .unwrap();
         assert_eq!(t.params, vec!["Potato", "on", "DiningTable"]);
         let t = arguments("Put All X In One Y", "put every potato in one trash.", &d).unwrap();
         assert_eq!(t.params, vec!["Potato", "in", "GarbageCan"]);
-        let t = arguments("N Slices Of X In Y", "please place two slices of tomatoo on a plate.", &d)
-            .unwrap();
+        let t = arguments(
+            "N Slices Of X In Y",
+            "please place two slices of tomatoo on a plate.",
+            &d,
+        )
+        .unwrap();
         assert_eq!(t.params, vec!["2", "TomatoSliced", "on", "Plate"]);
-        let t = arguments("Clean All X", "So, please clean all dishes in thee room", &d).unwrap();
+        let t = arguments(
+            "Clean All X",
+            "So, please clean all dishes in thee room",
+            &d,
+        )
+        .unwrap();
         assert_eq!(t.params, vec!["Dishware"]);
-        let t = arguments("Salad", "Make a salad: a slice of lettuce and 2 tomato slices on a plate.", &d)
-            .unwrap();
+        let t = arguments(
+            "Salad",
+            "Make a salad: a slice of lettuce and 2 tomato slices on a plate.",
+            &d,
+        )
+        .unwrap();
         assert_eq!(t.params, vec!["1", "2", "0"]);
     }
 
@@ -363,7 +421,12 @@ mod tests {
     fn recipes_expand_families() {
         let t = Task {
             family: "N Slices Of X In Y",
-            params: vec!["2".into(), "TomatoSliced".into(), "on".into(), "Plate".into()],
+            params: vec![
+                "2".into(),
+                "TomatoSliced".into(),
+                "on".into(),
+                "Plate".into(),
+            ],
         };
         let g = expand(&t, &[say("grab the butter knife")]);
         assert_eq!(
@@ -378,7 +441,16 @@ mod tests {
                 sg(Verb::Place, T::Plate),
             ]
         );
-        let w = expand(&Task { family: "Water Plant", params: vec![] }, &[say("get the pot")]);
-        assert_eq!(w, vec![sg(Verb::Pickup, T::Pot), sg(Verb::Pour, T::HousePlant)]);
+        let w = expand(
+            &Task {
+                family: "Water Plant",
+                params: vec![],
+            },
+            &[say("get the pot")],
+        );
+        assert_eq!(
+            w,
+            vec![sg(Verb::Pickup, T::Pot), sg(Verb::Pour, T::HousePlant)]
+        );
     }
 }
