@@ -55,4 +55,11 @@ fn main() {
         println!("{:4} {:?} ({x:.2},{y:.2}) ok={} {:?} tgt={:?} | sg#{} {:?} pose={:?} real=({},{},{},{})", sim.steps(), kd, r.success, r.failure, r.target.map(|t| sim.world().obj(t).kind), j.progress(), sg, j.executor_state().pose(), ag.gx, ag.gz, ag.heading, ag.pitch);
         println!("      {}", j.executor_state().debug);
     }
+    let task = hearth_env::task::Task::new(&g.tfd.task.family, &g.tfd.task.params).unwrap();
+    println!(
+        "satisfied={} gc={:?} task={:?}",
+        task.is_satisfied(sim.world()),
+        task.goal_conditions(sim.world()),
+        g.tfd.task
+    );
 }

@@ -138,11 +138,13 @@ pub struct Executor {
     pending: Option<Pending>,
     last_failed: Option<ActionKind>,
     completed: bool,
+    failed_out: bool,
     sub: SubState,
     field: Option<((u64, usize, i32, u8), DistanceField)>,
     done_instances: BTreeSet<u32>,
     opened: BTreeSet<u32>,
-    last_place: Option<(u32, T, u32)>,
+    /// (placed instance, its class, receptacle class, receptacle instance, map cell).
+    last_place: Option<(u32, Option<T>, T, u32, (i32, i32))>,
     scan_left: u32,
     /// What the last decision was based on (for traces).
     pub debug: String,
@@ -173,6 +175,7 @@ impl Executor {
             pending: None,
             last_failed: None,
             completed: false,
+            failed_out: false,
             sub: SubState::default(),
             field: None,
             done_instances: BTreeSet::new(),
@@ -201,6 +204,7 @@ impl Executor {
     pub fn begin(&mut self) {
         self.sub = SubState::default();
         self.completed = false;
+        self.failed_out = false;
         self.field = None;
     }
 
@@ -268,7 +272,14 @@ impl Executor {
             let assume_done = matches!(k, ActionKind::Open | ActionKind::Close)
                 && self.sub.tries >= 2
                 && self.sub.searching.is_none();
-            if matches!(k, ActionKind::Open) && self.sub.searching.is_some() && give_up_instance {
+            if k == ActionKind::Pour && give_up_instance {
+                // Pouring fails only for an empty hand or container: give the step up
+                // (the loop refills and retries).
+                self.failed_out = true;
+            } else if matches!(k, ActionKind::Open)
+                && self.sub.searching.is_some()
+                && give_up_instance
+            {
                 self.opened.insert(pd.instance);
                 self.sub.searching = None;
                 self.sub.tries = 0;
@@ -295,8 +306,8 @@ impl Executor {
                 if self.held_inst != 0 {
                     self.done_instances.insert(self.held_inst);
                 }
-                if let Some(c) = pd.class {
-                    self.last_place = Some((self.held_inst, c, pd.instance));
+                if let (Some(c), Some(cell)) = (pd.class, pd.hit_cell) {
+                    self.last_place = Some((self.held_inst, self.held, c, pd.instance, cell));
                 }
                 self.held = None;
                 self.held_inst = 0;
@@ -381,6 +392,9 @@ impl Executor {
         if self.completed {
             return Decision::Done;
         }
+        if self.failed_out {
+            return Decision::GiveUp;
+        }
         if self.scan_left > 0 {
             self.scan_left -= 1;
             return self.motion(ActionKind::TurnLeft);
@@ -408,8 +422,21 @@ impl Executor {
             Verb::Pour => Some(ActionKind::Pour),
         };
         // 1. Visible and within reach: interact.
-        let (exclude, prefer) = self.instance_rules(verb, &classes);
-        let cand = target::pick(obs, p, &self.pose, &self.map, &classes, &exclude, prefer);
+        let (exclude, prefer, strict) = self.instance_rules(verb, &classes);
+        let strict = strict.filter(|_| self.sub.steps < 80);
+        let cand = target::pick(
+            obs,
+            p,
+            &self.pose,
+            &self.map,
+            &classes,
+            &exclude,
+            prefer,
+            strict.is_some(),
+        );
+        if let (Some(cell), None) = (strict, self.sub.focus) {
+            self.sub.focus = Some(cell);
+        }
         if let (Some(kind), Some(c)) = (kind, cand.as_ref()) {
             if c.distance <= REACH {
                 let point = c.point;
@@ -471,37 +498,52 @@ impl Executor {
     }
 
     /// Instances to avoid and the one to prefer for an interaction.
-    fn instance_rules(&self, verb: Verb, classes: &[T]) -> (BTreeSet<u32>, Option<u32>) {
+    /// Instances to avoid, the one to prefer, and whether only the preferred one will
+    /// do (the object just processed, the dish being filled), with where it was left.
+    fn instance_rules(
+        &self,
+        verb: Verb,
+        classes: &[T],
+    ) -> (BTreeSet<u32>, Option<u32>, Option<(i32, i32)>) {
         let mut ex = self.sub.failed.clone();
         if self.held_inst != 0 {
             ex.insert(self.held_inst);
         }
         let mut prefer = None;
+        let mut strict = None;
         match verb {
             Verb::Pickup => {
-                let again = self.last_place.filter(|(i, rc, _)| {
-                    PROCESSING.contains(rc) && self.done_instances.contains(i)
-                });
                 for i in &self.done_instances {
                     ex.insert(*i);
                 }
-                if let Some((i, _, _)) = again {
+                let again = self.last_place.filter(|(i, c, rc, _, _)| {
+                    PROCESSING.contains(rc) && *i != 0 && c.is_some_and(|c| classes.contains(&c))
+                });
+                if let Some((i, _, rc, _, cell)) = again {
                     ex.remove(&i);
                     prefer = Some(i);
+                    if rc != T::CounterTop {
+                        strict = Some(cell);
+                    }
                 }
             }
             Verb::Place => {
-                prefer = self
+                if let Some((_, _, c, r, cell)) = self
                     .last_place
-                    .filter(|(_, c, _)| classes.contains(c))
-                    .map(|(_, _, r)| r);
+                    .filter(|(_, _, c, r, _)| classes.contains(c) && *r != 0)
+                {
+                    prefer = Some(r);
+                    if !c.info().fixed {
+                        strict = Some(cell);
+                    }
+                }
             }
             Verb::Open if self.sub.searching.is_some() => {
                 ex.extend(self.opened.iter().copied());
             }
             _ => {}
         }
-        (ex, prefer)
+        (ex, prefer, strict)
     }
 
     fn goal_field(&mut self, cells: &[usize], radius: i32, mode: u8) -> &DistanceField {

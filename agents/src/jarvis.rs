@@ -72,6 +72,7 @@ pub struct Jarvis {
     exec: Executor,
     given_up: Vec<Subgoal>,
     started: bool,
+    refilled: bool,
 }
 
 impl Jarvis {
@@ -86,6 +87,7 @@ impl Jarvis {
             exec,
             given_up: vec![],
             started: false,
+            refilled: false,
         }
     }
 
@@ -137,6 +139,7 @@ impl Jarvis {
         self.exec = Jarvis::executor(&self.cfg, pitch, held);
         self.given_up.clear();
         self.started = false;
+        self.refilled = false;
     }
 
     /// The current plan.
@@ -187,6 +190,33 @@ impl Jarvis {
                 Decision::GiveUp => {
                     self.given_up.push(g);
                     self.at += 1;
+                    // A pour that failed with something in hand: fill it at the sink once.
+                    if g.verb == Verb::Pour && !self.refilled {
+                        if let Some(h) = self.exec.held() {
+                            self.refilled = true;
+                            let fill = [
+                                Subgoal {
+                                    verb: Verb::Place,
+                                    class: ObjectType::Sink,
+                                },
+                                Subgoal {
+                                    verb: Verb::ToggleOn,
+                                    class: ObjectType::Faucet,
+                                },
+                                Subgoal {
+                                    verb: Verb::ToggleOff,
+                                    class: ObjectType::Faucet,
+                                },
+                                Subgoal {
+                                    verb: Verb::Pickup,
+                                    class: h.task_class(),
+                                },
+                                g,
+                            ];
+                            let at = self.at;
+                            self.plan.splice(at..at, fill);
+                        }
+                    }
                     // A pickup given up makes the place that follows it pointless.
                     if g.verb == Verb::Pickup {
                         while self

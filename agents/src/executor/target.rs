@@ -72,6 +72,7 @@ pub fn pick(
     classes: &[T],
     exclude: &BTreeSet<u32>,
     prefer: Option<u32>,
+    only: bool,
 ) -> Option<Candidate> {
     let (w, h) = (obs.width, obs.height);
     if w == 0 || h == 0 || p.semantic.len() != w * h {
@@ -95,7 +96,7 @@ pub fn pick(
             } else {
                 0x8000_0000 | c.id() as u32
             };
-            if exclude.contains(&inst) {
+            if exclude.contains(&inst) || (only && prefer.is_some_and(|p| p != inst)) {
                 continue;
             }
             match accs.iter_mut().find(|a| a.inst == inst) {
@@ -246,7 +247,7 @@ mod tests {
         let map = SemanticMap::new(60);
         let pose = Pose::start(0);
         let none = BTreeSet::new();
-        let c = pick(&obs, &p, &pose, &map, &[T::Mug], &none, None).unwrap();
+        let c = pick(&obs, &p, &pose, &map, &[T::Mug], &none, None, false).unwrap();
         assert_eq!(c.instance, 9);
         let (u, v) = (
             (c.point[0] * w as f32) as usize,
@@ -256,10 +257,12 @@ mod tests {
         assert!(c.distance <= REACH);
         // Excluding the near mug leaves the far one, out of reach.
         let ex: BTreeSet<u32> = [9].into_iter().collect();
-        let far = pick(&obs, &p, &pose, &map, &[T::Mug], &ex, None).unwrap();
+        let far = pick(&obs, &p, &pose, &map, &[T::Mug], &ex, None, false).unwrap();
         assert_eq!(far.instance, 7);
         assert!(far.distance > REACH);
-        assert!(pick(&obs, &p, &pose, &map, &[T::Apple], &none, None).is_none());
+        let only = pick(&obs, &p, &pose, &map, &[T::Mug], &none, Some(7), true).unwrap();
+        assert_eq!(only.instance, 7);
+        assert!(pick(&obs, &p, &pose, &map, &[T::Apple], &none, None, false).is_none());
         assert_eq!(
             target_classes(Verb::Place, T::Sink),
             vec![T::SinkBasin, T::Sink]
