@@ -95,6 +95,9 @@ const PROCESSING: [T; 9] = [
     T::Pan,
     T::CounterTop,
 ];
+/// A placement: (placed instance, its class, receptacle class, receptacle instance, map cell).
+type Placed = (u32, Option<T>, T, u32, (i32, i32));
+
 /// Interaction reach used for planning (the simulator allows 1.5 m).
 pub const REACH: f32 = 1.45;
 
@@ -144,7 +147,7 @@ pub struct Executor {
     done_instances: BTreeSet<u32>,
     opened: BTreeSet<u32>,
     /// (placed instance, its class, receptacle class, receptacle instance, map cell).
-    last_place: Option<(u32, Option<T>, T, u32, (i32, i32))>,
+    last_place: Option<Placed>,
     scan_left: u32,
     /// What the last decision was based on (for traces).
     pub debug: String,
@@ -424,16 +427,13 @@ impl Executor {
         // 1. Visible and within reach: interact.
         let (exclude, prefer, strict) = self.instance_rules(verb, &classes);
         let strict = strict.filter(|_| self.sub.steps < 80);
-        let cand = target::pick(
-            obs,
-            p,
-            &self.pose,
-            &self.map,
-            &classes,
-            &exclude,
+        let want = target::Want {
+            classes: &classes,
+            exclude: &exclude,
             prefer,
-            strict.is_some(),
-        );
+            only: strict.is_some(),
+        };
+        let cand = target::pick(obs, p, &self.pose, &self.map, &want);
         if let (Some(cell), None) = (strict, self.sub.focus) {
             self.sub.focus = Some(cell);
         }

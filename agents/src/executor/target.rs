@@ -62,18 +62,29 @@ struct Acc {
     sv: f32,
 }
 
-/// The best visible candidate among `classes`, skipping `exclude`d instances; the
-/// `prefer`red instance wins when it is reachable.
+/// What to look for in a frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Want<'a> {
+    /// Acceptable classes, best first.
+    pub classes: &'a [T],
+    /// Instances to skip.
+    pub exclude: &'a BTreeSet<u32>,
+    /// The instance that wins when it is reachable.
+    pub prefer: Option<u32>,
+    /// Only the preferred instance will do.
+    pub only: bool,
+}
+
+/// The best visible candidate among `want.classes`, skipping excluded instances; the
+/// preferred instance wins when it is reachable.
 pub fn pick(
     obs: &Observation<'_>,
     p: &Percept<'_>,
     pose: &Pose,
     map: &SemanticMap,
-    classes: &[T],
-    exclude: &BTreeSet<u32>,
-    prefer: Option<u32>,
-    only: bool,
+    want: &Want<'_>,
 ) -> Option<Candidate> {
+    let (classes, exclude, prefer, only) = (want.classes, want.exclude, want.prefer, want.only);
     let (w, h) = (obs.width, obs.height);
     if w == 0 || h == 0 || p.semantic.len() != w * h {
         return None;
@@ -247,7 +258,19 @@ mod tests {
         let map = SemanticMap::new(60);
         let pose = Pose::start(0);
         let none = BTreeSet::new();
-        let c = pick(&obs, &p, &pose, &map, &[T::Mug], &none, None, false).unwrap();
+        let c = pick(
+            &obs,
+            &p,
+            &pose,
+            &map,
+            &Want {
+                classes: &[T::Mug],
+                exclude: &none,
+                prefer: None,
+                only: false,
+            },
+        )
+        .unwrap();
         assert_eq!(c.instance, 9);
         let (u, v) = (
             (c.point[0] * w as f32) as usize,
@@ -257,12 +280,48 @@ mod tests {
         assert!(c.distance <= REACH);
         // Excluding the near mug leaves the far one, out of reach.
         let ex: BTreeSet<u32> = [9].into_iter().collect();
-        let far = pick(&obs, &p, &pose, &map, &[T::Mug], &ex, None, false).unwrap();
+        let far = pick(
+            &obs,
+            &p,
+            &pose,
+            &map,
+            &Want {
+                classes: &[T::Mug],
+                exclude: &ex,
+                prefer: None,
+                only: false,
+            },
+        )
+        .unwrap();
         assert_eq!(far.instance, 7);
         assert!(far.distance > REACH);
-        let only = pick(&obs, &p, &pose, &map, &[T::Mug], &none, Some(7), true).unwrap();
+        let only = pick(
+            &obs,
+            &p,
+            &pose,
+            &map,
+            &Want {
+                classes: &[T::Mug],
+                exclude: &none,
+                prefer: Some(7),
+                only: true,
+            },
+        )
+        .unwrap();
         assert_eq!(only.instance, 7);
-        assert!(pick(&obs, &p, &pose, &map, &[T::Apple], &none, None, false).is_none());
+        assert!(pick(
+            &obs,
+            &p,
+            &pose,
+            &map,
+            &Want {
+                classes: &[T::Apple],
+                exclude: &none,
+                prefer: None,
+                only: false
+            }
+        )
+        .is_none());
         assert_eq!(
             target_classes(Verb::Place, T::Sink),
             vec![T::SinkBasin, T::Sink]
