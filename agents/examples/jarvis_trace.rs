@@ -53,7 +53,11 @@ fn main() {
             .map(|s| format!("{:?}:{:?}", s.verb, s.class));
         let ag = sim.world().agent;
         println!("{:4} {:?} ({x:.2},{y:.2}) ok={} {:?} tgt={:?} | sg#{} {:?} pose={:?} real=({},{},{},{})", sim.steps(), kd, r.success, r.failure, r.target.map(|t| sim.world().obj(t).kind), j.progress(), sg, j.executor_state().pose(), ag.gx, ag.gz, ag.heading, ag.pitch);
-        println!("      {}", j.executor_state().debug);
+        println!(
+            "      {} [{}]",
+            j.executor_state().debug,
+            j.executor_state().observed
+        );
     }
     let task = hearth_env::task::Task::new(&g.tfd.task.family, &g.tfd.task.params).unwrap();
     println!(

@@ -37,7 +37,8 @@ pub use target::{target_classes, Candidate};
 pub enum SuccessMode {
     /// From the pixel change between frames (TEACh agents get no success flag).
     /// Toggles rarely change the image, so a toggle of a visible, reachable target
-    /// counts as done once tried; Open/Close count as done after two unchanged tries.
+    /// counts as done once tried; Open/Close count as done after two unchanged tries;
+    /// a look up/down succeeds exactly when the tracked pitch stays in range.
     Pixel,
     /// The simulator's last-action flag (`Observation::last_success`).
     SimFlag,
@@ -148,9 +149,13 @@ pub struct Executor {
     opened: BTreeSet<u32>,
     /// (placed instance, its class, receptacle class, receptacle instance, map cell).
     last_place: Option<Placed>,
+    /// Where each class's last placed instance went: class -> (instance, map cell).
+    placed_objects: std::collections::BTreeMap<T, (u32, (i32, i32))>,
     scan_left: u32,
     /// What the last decision was based on (for traces).
     pub debug: String,
+    /// The last observed outcome (for traces).
+    pub observed: String,
     /// Counters for diagnostics: (interactions tried, interactions succeeded, moves failed).
     pub stats: (u32, u32, u32),
 }
@@ -184,8 +189,10 @@ impl Executor {
             done_instances: BTreeSet::new(),
             opened: BTreeSet::new(),
             last_place: None,
+            placed_objects: std::collections::BTreeMap::new(),
             scan_left: 4,
             debug: String::new(),
+            observed: String::new(),
             stats: (0, 0, 0),
         }
     }
@@ -221,10 +228,16 @@ impl Executor {
                 SuccessMode::SimFlag => obs.last_success.unwrap_or(true),
                 SuccessMode::Pixel => match pd.kind {
                     ActionKind::ToggleOn | ActionKind::ToggleOff => true,
+                    // Looking at a blank wall or ceiling changes few pixels; a pitch
+                    // change inside the camera's range always succeeds.
+                    ActionKind::LookUp | ActionKind::LookDown => {
+                        (-30..=60).contains(&self.pose.after(pd.kind).pitch)
+                    }
                     k => success::succeeded(k, &self.prev_rgb, obs.rgb, w, h),
                 },
             };
             outcome = Some(ok);
+            self.observed = format!("{:?} ok={ok}", pd.kind);
             self.apply_outcome(pd, ok);
         }
         self.prev_rgb.clear();
@@ -311,6 +324,10 @@ impl Executor {
                 }
                 if let (Some(c), Some(cell)) = (pd.class, pd.hit_cell) {
                     self.last_place = Some((self.held_inst, self.held, c, pd.instance, cell));
+                    if let (Some(h), true) = (self.held, self.held_inst != 0) {
+                        self.placed_objects
+                            .insert(h.task_class(), (self.held_inst, cell));
+                    }
                 }
                 self.held = None;
                 self.held_inst = 0;
@@ -528,7 +545,14 @@ impl Executor {
                 }
             }
             Verb::Place => {
-                if let Some((_, _, c, r, cell)) = self
+                // Into a container we carried somewhere before (the bowl in the microwave).
+                let carried = classes
+                    .iter()
+                    .find_map(|c| self.placed_objects.get(&c.task_class()).copied());
+                if let Some((i, cell)) = carried {
+                    prefer = Some(i);
+                    strict = Some(cell);
+                } else if let Some((_, _, c, r, cell)) = self
                     .last_place
                     .filter(|(_, _, c, r, _)| classes.contains(c) && *r != 0)
                 {
@@ -642,9 +666,10 @@ impl Executor {
             // Seen but out of reach: get closer.
             self.sub.radius -= 3;
             self.field = None;
-            return self
-                .approach(verb, classes, cells, false)
-                .or(Some(self.motion(ActionKind::TurnLeft)));
+            return match self.approach(verb, classes, cells, false) {
+                Some(d) => Some(d),
+                None => Some(self.motion(ActionKind::TurnLeft)),
+            };
         }
         let s = self.map.size();
         let nearest = cells
