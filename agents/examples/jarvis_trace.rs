@@ -17,6 +17,12 @@ fn main() {
     if a.get(4).is_none_or(|s| s == "gt") {
         cfg.planner = PlannerKind::GroundTruth(g.tfd.future_subgoals.clone());
     }
+    if std::env::var("DIALOG").is_ok() {
+        for u in &g.tfd.dialog {
+            println!("  [{:?}] {}", u.speaker, u.text);
+        }
+        return;
+    }
     let mut j = Jarvis::new(cfg);
     j.reset(&g.tfd.dialog, &[]);
     println!(

@@ -202,6 +202,34 @@ fn has(ws: &[String], k: &str) -> bool {
     ws.iter().any(|w| word_matches(w, k))
 }
 
+/// Sliceable foods by name.
+pub const FOODS: [(&str, T); 6] = [
+    ("apple", T::Apple),
+    ("bread", T::Bread),
+    ("lettuce", T::Lettuce),
+    ("potato", T::Potato),
+    ("tomato", T::Tomato),
+    ("egg", T::Egg),
+];
+
+/// The first sliceable food a text names.
+pub fn food(text: &str) -> Option<T> {
+    let ws = words(text);
+    ws.iter()
+        .find_map(|w| FOODS.iter().find(|(k, _)| word_matches(w, k)).map(|f| f.1))
+}
+
+/// Whether some word starts like `stem` (a typo allowed in the stem).
+fn stem(ws: &[String], stem: &str) -> bool {
+    ws.iter().any(|w| {
+        w.starts_with(stem)
+            || (w.len() >= stem.len() - 1
+                && stem.len() >= 4
+                && w.chars().next() == stem.chars().next()
+                && edit_distance(&w[..w.len().min(stem.len())], stem) <= 1)
+    })
+}
+
 /// The family a statement names, by cue words.
 pub fn family_cue(text: &str) -> Option<&'static str> {
     let ws = words(text);
@@ -214,11 +242,13 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
         "Sandwich"
     } else if has(&ws, "salad") {
         "Salad"
-    } else if ws.iter().any(|w| w.starts_with("boil")) {
+    } else if ws.iter().any(|w| {
+        w.starts_with("boil") || (w != "bowl" && w.len() >= 3 && edit_distance(w, "boil") <= 1)
+    }) {
         "Boil X"
     } else if has(&ws, "toast") && !slice || has(&ws, "toast") && has(&ws, "plate") {
         "Plate Of Toast"
-    } else if slice && m.iter().any(|(_, t)| t.info().slices_into.is_some()) {
+    } else if slice && food(text).is_some() {
         if has(&ws, "cooked") {
             "N Cooked Slices Of X In Y"
         } else {
@@ -228,7 +258,7 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
         "Coffee"
     } else if has(&ws, "plant") && (has(&ws, "water") || has(&ws, "dry")) {
         "Water Plant"
-    } else if (has(&ws, "clean") || has(&ws, "rinse") || has(&ws, "wash")) && all {
+    } else if (stem(&ws, "clean") || stem(&ws, "rinse") || stem(&ws, "wash")) && all {
         "Clean All X"
     } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
         "Put All X In One Y"
@@ -375,6 +405,16 @@ mod tests {
         );
         assert_eq!(family_cue("Make a sandwich."), Some("Sandwich"));
         assert_eq!(family_cue("hello, thanks for helping."), None);
+        assert_eq!(
+            family_cue("today: two bread slices on a plate."),
+            Some("N Slices Of X In Y")
+        );
+        assert_eq!(
+            family_cue("so, all the pans need to be cleaned."),
+            Some("Clean All X")
+        );
+        assert_eq!(family_cue("Bol the potato"), Some("Boil X"));
+        assert_eq!(family_cue("put the bowl in the sink"), None);
     }
 
     #[test]
