@@ -115,6 +115,7 @@ struct SubState {
     searching: Option<T>,
     focus: Option<(i32, i32)>,
     explore_goal: Option<usize>,
+    looked_here: bool,
     explore_steps: u32,
     visits: std::collections::BTreeMap<(i32, i32), u32>,
 }
@@ -143,6 +144,7 @@ pub struct Executor {
     last_failed: Option<ActionKind>,
     completed: bool,
     failed_out: bool,
+    thin: bool,
     sub: SubState,
     field: Option<((u64, usize, i32, u8), DistanceField)>,
     done_instances: BTreeSet<u32>,
@@ -184,6 +186,7 @@ impl Executor {
             last_failed: None,
             completed: false,
             failed_out: false,
+            thin: false,
             sub: SubState::default(),
             field: None,
             done_instances: BTreeSet::new(),
@@ -215,6 +218,7 @@ impl Executor {
         self.sub = SubState::default();
         self.completed = false;
         self.failed_out = false;
+        self.thin = false;
         self.field = None;
     }
 
@@ -510,7 +514,23 @@ impl Executor {
                 return d;
             }
         }
-        // 3. Not in the map (or given up there): explore, then search containers.
+        // 3. Not in the map (or given up there): look up and down here first (into a
+        // container just opened), then explore, then search containers.
+        if self.sub.explore_legs == 0 && self.sub.explore_goal.is_none() && !self.sub.looked_here {
+            self.sub.looks.insert(self.pose.pitch);
+            for pitch in [60i16, 0] {
+                if !self.sub.looks.contains(&pitch) {
+                    let k = if pitch > self.pose.pitch {
+                        ActionKind::LookDown
+                    } else {
+                        ActionKind::LookUp
+                    };
+                    return self.motion(k);
+                }
+            }
+            self.sub.looked_here = true;
+            self.sub.looks.clear();
+        }
         self.explore(verb)
     }
 
@@ -571,10 +591,15 @@ impl Executor {
     }
 
     fn goal_field(&mut self, cells: &[usize], radius: i32, mode: u8) -> &DistanceField {
-        let key = (self.map.version(), cells.len(), radius, mode);
+        let key = (
+            self.map.version(),
+            cells.len(),
+            radius,
+            mode + 2 * self.thin as u8,
+        );
         if self.field.as_ref().is_none_or(|(k, _)| *k != key) {
             let s = self.map.size();
-            let free: Vec<bool> = (0..s * s).map(|i| self.map.traversable(i)).collect();
+            let free = self.free_grid();
             let o = self.map.origin();
             let on_lattice = |i: usize| {
                 let (x, z) = ((i % s) as i32 - o, (i / s) as i32 - o);
@@ -596,7 +621,11 @@ impl Executor {
 
     fn free_grid(&self) -> Vec<bool> {
         let s = self.map.size();
-        (0..s * s).map(|i| self.map.traversable(i)).collect()
+        if self.thin {
+            (0..s * s).map(|i| self.map.traversable_thin(i)).collect()
+        } else {
+            (0..s * s).map(|i| self.map.traversable(i)).collect()
+        }
     }
 
     /// Moves along the field towards its goals; None when at a goal or unreachable.
@@ -650,6 +679,12 @@ impl Executor {
                     return Some(d);
                 }
                 break;
+            }
+            if r >= 30 && !self.thin {
+                // Unreachable at the full agent radius: try the thin dilation.
+                self.thin = true;
+                self.sub.radius = 12;
+                continue;
             }
             if r >= 30 {
                 // Unreachable even dilated: these detections are useless.
@@ -752,6 +787,9 @@ impl Executor {
                     self.sub.explore_goal = Some(g);
                     self.sub.explore_steps = 0;
                     self.sub.explore_legs += 1;
+                } else if !self.thin {
+                    self.thin = true;
+                    return self.explore(verb);
                 } else {
                     self.explorer.reached();
                 }

@@ -33,6 +33,8 @@ const FLOOR_MAX: f32 = 0.08;
 const AGENT_TOP: f32 = 1.8;
 /// Agent radius in cells (squared, exclusive) used to dilate obstacles.
 const RADIUS2: i32 = 16;
+/// The thin dilation (squared cells, exclusive).
+const THIN_RADIUS2: i32 = 5;
 /// Depth range used for mapping (metres).
 const MIN_DEPTH: f32 = 0.5;
 const MAX_DEPTH: f32 = 6.0;
@@ -112,6 +114,7 @@ pub struct SemanticMap {
     size: usize,
     obstacle: Vec<bool>,
     blocked: Vec<u16>,
+    blocked_thin: Vec<u16>,
     explored: Vec<bool>,
     floor: Vec<bool>,
     visited: Vec<bool>,
@@ -129,6 +132,7 @@ impl SemanticMap {
             size,
             obstacle: vec![false; n],
             blocked: vec![0; n],
+            blocked_thin: vec![0; n],
             explored: vec![false; n],
             floor: vec![false; n],
             visited: vec![false; n],
@@ -189,6 +193,11 @@ impl SemanticMap {
     pub fn traversable(&self, i: usize) -> bool {
         self.visited[i] || self.blocked[i] == 0
     }
+    /// Traversability with obstacles dilated by only 0.1 m (a fallback where the full
+    /// agent radius closes a passage that quantisation made look narrower).
+    pub fn traversable_thin(&self, i: usize) -> bool {
+        self.visited[i] || self.blocked_thin[i] == 0
+    }
     /// Traversability of cell (x, z); outside the map is not traversable.
     pub fn traversable_at(&self, x: i32, z: i32) -> bool {
         self.idx(x, z).is_some_and(|i| self.traversable(i))
@@ -200,6 +209,9 @@ impl SemanticMap {
                 if dx * dx + dz * dz < RADIUS2 {
                     if let Some(j) = self.idx(x + dx, z + dz) {
                         self.blocked[j] = self.blocked[j].saturating_add(1);
+                        if dx * dx + dz * dz < THIN_RADIUS2 {
+                            self.blocked_thin[j] = self.blocked_thin[j].saturating_add(1);
+                        }
                     }
                 }
             }
