@@ -38,7 +38,8 @@ pub enum SuccessMode {
     /// From the pixel change between frames (TEACh agents get no success flag).
     /// Toggles rarely change the image, so a toggle of a visible, reachable target
     /// counts as done once tried; Open/Close count as done after two unchanged tries;
-    /// a look up/down succeeds exactly when the tracked pitch stays in range.
+    /// a look up/down succeeds exactly when the tracked pitch stays in range; other
+    /// motions succeed when the frame changed at all (a failed one leaves it identical).
     Pixel,
     /// The simulator's last-action flag (`Observation::last_success`).
     SimFlag,
@@ -237,6 +238,7 @@ impl Executor {
                     ActionKind::LookUp | ActionKind::LookDown => {
                         (-30..=60).contains(&self.pose.after(pd.kind).pitch)
                     }
+                    k if k.is_motion() => success::any_change(&self.prev_rgb, obs.rgb),
                     k => success::succeeded(k, &self.prev_rgb, obs.rgb, w, h),
                 },
             };
@@ -635,7 +637,10 @@ impl Executor {
             return None;
         }
         let free = self.free_grid();
-        let dir = self.field.as_ref()?.1.next_step(&free, x, z, STEP_CELLS)?;
+        let field = &self.field.as_ref()?.1;
+        let dir = field
+            .next_step(&free, x, z, STEP_CELLS)
+            .or_else(|| field.descend(x, z, 12))?;
         if self.pose.pitch != 30 {
             let k = if self.pose.pitch > 30 {
                 ActionKind::LookUp
@@ -674,6 +679,8 @@ impl Executor {
         loop {
             let r = self.sub.radius;
             let here = self.goal_field(cells, r, 0).at_xz(x, z);
+            self.debug
+                .push_str(&format!(" here={here:.1}/r{r}/thin{}", self.thin));
             if here.is_finite() {
                 if let Some(d) = self.follow(here) {
                     return Some(d);

@@ -128,6 +128,42 @@ impl DistanceField {
     }
 }
 
+impl DistanceField {
+    /// The lattice direction of the steepest-descent path from (x, z): the path is
+    /// followed over 8-neighbours for up to `steps` cells and the dominant axis of
+    /// its displacement is returned (None at a goal or a local minimum).
+    pub fn descend(&self, x: i32, z: i32, steps: usize) -> Option<(i32, i32)> {
+        let (mut cx, mut cz) = (x, z);
+        for _ in 0..steps {
+            let here = self.at_xz(cx, cz);
+            if here == 0.0 {
+                break;
+            }
+            let mut best = (cx, cz, here);
+            for dz in -1..=1 {
+                for dx in -1..=1 {
+                    let v = self.at_xz(cx + dx, cz + dz);
+                    if v < best.2 {
+                        best = (cx + dx, cz + dz, v);
+                    }
+                }
+            }
+            if (best.0, best.1) == (cx, cz) {
+                break;
+            }
+            (cx, cz) = (best.0, best.1);
+        }
+        let (dx, dz) = (cx - x, cz - z);
+        if dx == 0 && dz == 0 {
+            None
+        } else if dx.abs() >= dz.abs() {
+            Some((dx.signum(), 0))
+        } else {
+            Some((0, dz.signum()))
+        }
+    }
+}
+
 /// Goal cells `goals` dilated by `radius` cells (a disc), restricted to `free` cells:
 /// the goal set used when the goal itself is not traversable.
 pub fn dilate(size: usize, free: &[bool], goals: &[usize], radius: i32) -> Vec<usize> {
@@ -236,6 +272,8 @@ mod tests {
         assert_eq!(f.next_step(&free, 3, 15, 5), Some((0, -1)));
         // At the goal there is no better move.
         assert_eq!(f.next_step(&free, 3, 5, 5), None);
+        assert_eq!(f.descend(3, 5, 10), None);
+        assert_eq!(f.descend(3, 15, 10), Some((0, -1)));
         // A goal on the wall is unreachable until dilated.
         let wall = 8 * size + 10;
         let none = DistanceField::compute(size, &free, &dilate(size, &free, &[wall], 0));

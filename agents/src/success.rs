@@ -48,6 +48,14 @@ pub fn largest_changed_region(a: &[u8], b: &[u8], w: usize, h: usize) -> usize {
     best
 }
 
+/// Whether two frames differ at all. The renderer is deterministic, so a motion that
+/// failed leaves the frame byte-identical, while a successful one (a strafe along a
+/// plain wall included) changes at least a few pixels: for motions this is the
+/// success test (FILM's 100 px region misses strafes along uniform walls).
+pub fn any_change(a: &[u8], b: &[u8]) -> bool {
+    a.len() == b.len() && a != b
+}
+
 /// The region size above which action `kind` counts as successful at `w` x `h`.
 pub fn threshold(kind: ActionKind, w: usize, h: usize) -> usize {
     let base = match kind {
@@ -95,6 +103,8 @@ mod tests {
         let mut d = a.clone();
         d[0] = 105;
         assert_eq!(largest_changed_region(&a, &d, 300, 300), 0);
+        assert!(any_change(&a, &d));
+        assert!(!any_change(&a, &a));
     }
 
     #[test]
