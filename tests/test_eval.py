@@ -38,6 +38,10 @@ def test_expert_solves_and_random_fails(dataset: Path, tmp_path: Path) -> None:
                          limit=3, commander=level, progress=False)  # fmt: skip
         levels[level] = s
         assert s["config"]["commander"] == level and s["overall"]["sr"] == 1.0
+        recs = [
+            json.loads(x) for x in (tmp_path / level / "results.jsonl").read_text().splitlines()
+        ]
+        assert {r["commander"] for r in recs} == {level}
     assert "commander: no_location" in (tmp_path / "no_location" / "summary.md").read_text()
     edh = evaluate.run("expert", "edh", "valid_seen", tmp_path / "edh", dataset=dataset,
                        limit=10, progress=False)  # fmt: skip
@@ -100,3 +104,37 @@ def test_the_cli_evaluates_and_reports(
     assert "| random tfd valid_unseen | 4 | 0.0 [0.0] |" in rep
     assert (tmp_path / "r" / "report.md").read_text().strip() == rep.strip()
     assert cli.main(["report", str(tmp_path / "nothing")]) == 2
+
+
+def test_jarvis_and_its_ablations_run_through_the_evaluator(dataset: Path, tmp_path: Path) -> None:
+    runs = {}
+    for ablation in (None, "gt_subgoals", "ideal_executor"):
+        out = tmp_path / str(ablation)
+        runs[ablation] = evaluate.run("jarvis", "tfd", "valid_seen", out, dataset=dataset,
+                                      limit=2, ablation=ablation, progress=False)  # fmt: skip
+        recs = [json.loads(x) for x in (out / "results.jsonl").read_text().splitlines()]
+        assert len(recs) == 2 and all(r["end"] != "crashed" for r in recs), recs
+        want = "jarvis" if ablation is None else f"jarvis ({ablation})"
+        assert {r["agent"] for r in recs} == {want}
+    with pytest.raises(ValueError, match="ideal_executor"):
+        evaluate.run("jarvis", "tfd", "valid_seen", tmp_path / "x", dataset=dataset,
+                     ablation="no_brain")  # fmt: skip
+
+
+def test_hand_written_dialogs_and_planner_quality(dataset: Path, tmp_path: Path) -> None:
+    s = evaluate.run("expert", "tfd", "valid_seen", tmp_path / "h", dataset=dataset,
+                     dialogs="human", limit=3, progress=False)  # fmt: skip
+    assert s["overall"]["n"] == 3 and s["overall"]["sr"] == 1.0
+    assert _ids(tmp_path / "h") == ["human-00.tfd", "human-01.tfd", "human-02.tfd"]
+    assert "hand-written dialogs" in (tmp_path / "h" / "summary.md").read_text()
+    with pytest.raises(ValueError, match="benchmark='tfd'"):
+        evaluate.run("expert", "edh", "valid_seen", tmp_path / "e", dataset=dataset,
+                     dialogs="human")  # fmt: skip
+    q = evaluate.planner_quality("valid_seen", dataset)
+    assert q["edh"]["all"]["n"] == len(hearth.data.load("valid_seen", dataset).instances("edh"))
+    assert q["tfd"]["all"]["n"] == 12 and q["human"]["all"]["n"] == 36
+    for scores in q.values():
+        for v in scores.values():
+            assert 0 <= v["exact"] <= v["edit"] <= 1 and 0 <= v["exact_no_nav"] <= 1
+    table = evaluate.render_planner_quality(q)
+    assert table.splitlines()[-1].startswith("| all |")

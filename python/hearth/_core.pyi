@@ -14,6 +14,7 @@ GAME_FORMAT_VERSION: int
 GENERATOR_VERSION: int
 SPLITS: list[str]
 EVAL_AGENTS: list[str]
+JARVIS_ABLATIONS: list[str]
 COMMANDER_LEVELS: list[str]
 
 class HearthError(Exception): ...
@@ -198,5 +199,8 @@ def evaluate(
     seed: int = 0,
     workers: int = 0,
     commander: str = "full",
+    ablation: str | None = None,
 ) -> list[str]: ...
+def human_tfd_instances() -> list[str]: ...
+def planner_quality(benchmark: str, records: list[str]) -> dict[str, dict[str, Any]]: ...
 def split_metrics(records: list[str]) -> dict[str, Any]: ...

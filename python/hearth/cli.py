@@ -174,7 +174,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 
 #: The agents ``hearth demo`` evaluates on a sample of valid_unseen EDH.
-DEMO_AGENTS: tuple[str, ...] = ("expert", "random")
+DEMO_AGENTS: tuple[str, ...] = ("jarvis", "expert", "random")
 
 
 def _demo_benchmark(args: argparse.Namespace, out: Path) -> None:

@@ -30,6 +30,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         seed=args.seed,
         ablation=args.ablation,
         commander=args.commander_info,
+        dialogs=args.dialogs,
         dataset=args.data,
         progress=not args.quiet,
     )
@@ -52,6 +53,8 @@ def _load_summary(folder: str) -> dict[str, Any]:
 def _label(s: dict[str, Any]) -> str:
     c = s["config"]
     tail = f" ({c['ablation']})" if c["ablation"] else ""
+    if c.get("dialogs") == "human":
+        tail += " [hand-written dialogs]"
     if c.get("commander"):
         tail += f" [{c['commander']}]"
     return f"{c['agent']}{tail} {c['benchmark']} {c['split']}"
@@ -123,6 +126,12 @@ def plots(folders: list[str], out: Path) -> list[Path]:
     return written
 
 
+def cmd_planner(args: argparse.Namespace) -> int:
+    """Runs ``hearth planner``."""
+    print(evaluate.render_planner_quality(evaluate.planner_quality(args.split, args.data)))
+    return 0
+
+
 def cmd_report(args: argparse.Namespace) -> int:
     """Runs ``hearth report``."""
     text = report(args.folders)
@@ -145,7 +154,13 @@ def add_parsers(sub: Any) -> None:
     e.add_argument("--out", required=True, help="results folder (resumed if it exists)")
     e.add_argument("--limit", type=int, help="only the first N instances")
     e.add_argument("--workers", type=int, default=0, help="threads (default: one per core)")
-    e.add_argument("--ablation", help="an ablation of the agent")
+    e.add_argument("--ablation", choices=list(evaluate.ABLATIONS), help="a JARVIS ablation")
+    e.add_argument(
+        "--dialogs",
+        choices=list(evaluate.DIALOGS),
+        default="generated",
+        help="TfD: the dataset's dialogs (default) or the hand-written human-style ones",
+    )
     e.add_argument("--seed", type=int, default=0, help="seed of stochastic agents")
     e.add_argument(
         "--commander-info",
@@ -156,6 +171,11 @@ def add_parsers(sub: Any) -> None:
     e.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
     e.set_defaults(func=cmd_eval)
+
+    q = sub.add_parser("planner", help="language-planner accuracy (exact / edit distance)")
+    q.add_argument("--split", default="valid_unseen", choices=list(data.SPLITS))
+    q.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
+    q.set_defaults(func=cmd_planner)
 
     r = sub.add_parser("report", help="compare evaluation folders side by side")
     r.add_argument("folders", nargs="+", help="`hearth eval --out` folders")

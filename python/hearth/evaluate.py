@@ -33,6 +33,10 @@ from hearth._progress import Progress
 AGENTS: tuple[str, ...] = tuple(_core.EVAL_AGENTS)
 #: Benchmark names and the dataset kind of their instances.
 BENCHMARKS: dict[str, str] = {"edh": "edh", "tfd": "tfd", "tatc": "tatc"}
+#: JARVIS's ablations (Table 4).
+ABLATIONS: tuple[str, ...] = tuple(_core.JARVIS_ABLATIONS)
+#: Dialog sources: the dataset's generated dialogs, or the hand-written human-style ones.
+DIALOGS = ("generated", "human")
 #: The TATC commander's information levels (Table 2).
 COMMANDER_LEVELS: tuple[str, ...] = tuple(_core.COMMANDER_LEVELS)
 #: Failure-count buckets of Table 5.
@@ -75,13 +79,16 @@ def run(
     seed: int = 0,
     ablation: str | None = None,
     commander: str = "full",
+    dialogs: str = "generated",
     dataset: str | os.PathLike[str] | None = None,
     progress: bool = True,
 ) -> dict[str, Any]:
     """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
 
     TATC episodes get a commander at information level `commander` (one of
-    :data:`COMMANDER_LEVELS`); the other benchmarks ignore it.
+    :data:`COMMANDER_LEVELS`); the other benchmarks ignore it. ``dialogs="human"``
+    (TfD only) evaluates on the hand-written human-style dialogs instead of the
+    split's instances (each in the first unseen home where its task is feasible).
     """
     if agent not in AGENTS:
         raise ValueError(f"unknown agent {agent!r}: expected one of {', '.join(AGENTS)}")
@@ -89,14 +96,23 @@ def run(
         raise ValueError(f"unknown benchmark {benchmark!r}: expected one of edh, tfd, tatc")
     if limit is not None and limit < 1:
         raise ValueError("limit must be a positive number of instances")
-    if ablation is not None:
-        raise ValueError(f"agent {agent!r} has no ablation {ablation!r}")
+    if ablation is not None and (agent != "jarvis" or ablation not in ABLATIONS):
+        raise ValueError(
+            f"agent {agent!r} has no ablation {ablation!r}: jarvis has {', '.join(ABLATIONS)}"
+        )
+    if dialogs not in DIALOGS:
+        raise ValueError(f"unknown dialogs {dialogs!r}: expected 'generated' or 'human'")
+    if dialogs == "human" and benchmark != "tfd":
+        raise ValueError("the human-style dialogs are TfD instances: use benchmark='tfd'")
     if commander not in COMMANDER_LEVELS:
         raise ValueError(
             f"unknown commander level {commander!r}: expected one of {', '.join(COMMANDER_LEVELS)}"
         )
     part = data.load(split, dataset)
-    instances = part.instances(BENCHMARKS[benchmark])
+    if dialogs == "human":
+        instances = [data.TfdInstance.from_json(r) for r in _core.human_tfd_instances()]
+    else:
+        instances = part.instances(BENCHMARKS[benchmark])
     if limit is not None:
         instances = instances[:limit]
     games = {g.id: g.raw for g in part.instances("games")} if benchmark == "edh" else None
@@ -108,6 +124,7 @@ def run(
         "split": split,
         "ablation": ablation,
         "commander": commander if benchmark == "tatc" else None,
+        "dialogs": dialogs,
         "limit": limit,
         "seed": seed,
         "dataset": data.DATASET_VERSION,
@@ -138,7 +155,16 @@ def run(
     with open(results_file, "a", encoding="utf-8") as f:
         for k in range(0, len(todo), chunk):
             batch = todo[k : k + chunk]
-            got = _core.evaluate(benchmark, [i.raw for i in batch], agent, games, seed, workers)
+            got = _core.evaluate(
+                benchmark,
+                [i.raw for i in batch],
+                agent,
+                games,
+                seed,
+                workers,
+                commander=commander,
+                ablation=ablation,
+            )
             f.write("".join(r + "\n" for r in got))
             f.flush()
             os.fsync(f.fileno())
@@ -207,6 +233,8 @@ def render_summary(s: dict[str, Any]) -> str:
     title = f"{c['agent']}" + (f" ({c['ablation']})" if c["ablation"] else "")
     if c.get("commander"):
         title += f", commander: {c['commander']}"
+    if c.get("dialogs") == "human":
+        title += ", hand-written dialogs"
     out = [
         f"# {title} on {c['benchmark'].upper()} {c['split']}",
         "",
@@ -242,4 +270,39 @@ def render_summary(s: dict[str, Any]) -> str:
     ]
     for code, v in s["failure_reasons"].items():
         out.append(f"| {code} | {v['category']} | {_pct(v['share'])} % |")
+    return "\n".join(out)
+
+
+def planner_quality(
+    split: str, dataset: str | os.PathLike[str] | None = None
+) -> dict[str, dict[str, Any]]:
+    """The lexicon planner's future-subgoal accuracy on `split`'s EDH and TfD instances
+    and on the hand-written dialogs: ``{"edh": {family: scores}, "tfd": ..., "human": ...}``."""
+    part = data.load(split, dataset)
+    return {
+        "edh": _core.planner_quality("edh", [i.raw for i in part.instances("edh")]),
+        "tfd": _core.planner_quality("tfd", [i.raw for i in part.instances("tfd")]),
+        "human": _core.planner_quality("tfd", _core.human_tfd_instances()),
+    }
+
+
+def render_planner_quality(q: dict[str, dict[str, Any]]) -> str:
+    """Markdown: exact-match and edit-distance accuracy per family, side by side."""
+    fams = [*sorted({f for v in q.values() for f in v if f != "all"}), "all"]
+    cols = list(q)
+    out = [
+        "| family | " + " | ".join(f"{c} exact / edit (no nav)" for c in cols) + " |",
+        "|---|" + "---|" * len(cols),
+    ]
+    for fam in fams:
+        cells = []
+        for c in cols:
+            v = q[c].get(fam)
+            cells.append(
+                "-"
+                if v is None
+                else f"{_pct(v['exact'])} / {_pct(v['edit'])} "
+                f"({_pct(v['exact_no_nav'])} / {_pct(v['edit_no_nav'])}), n={v['n']}"
+            )
+        out.append(f"| {fam} | " + " | ".join(cells) + " |")
     return "\n".join(out)

@@ -3,19 +3,32 @@
 //! aggregates records into TEACh's split metrics.
 
 use crate::errors::{self, Kind};
+use hearth_agents::eval::planning::score_by_family;
 use hearth_agents::eval::{
-    evaluate_many_with, EvalRecord, ExpertAgent, InfoLevel, Instance, RandomAgent,
+    evaluate_many_with, EvalRecord, ExpertAgent, IdealExecutor, InfoLevel, Instance, JarvisAgent,
+    RandomAgent, ABLATIONS,
 };
+use hearth_agents::eval::{human_dialogs, human_instance};
+use hearth_agents::planner::{Lexicon, Planner};
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::game::Game;
 use hearth_env::benchmark::tatc::TatcInstance;
+use hearth_env::subgoal::Subgoal;
 use hearth_env::task::SplitMetrics;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::BTreeMap;
 
 /// The agents `evaluate` can run.
-pub const AGENTS: [&str; 2] = ["expert", "random"];
+pub const AGENTS: [&str; 3] = ["jarvis", "expert", "random"];
+/// JARVIS's ablations: its own switches plus the language planner with an ideal executor.
+pub const JARVIS_ABLATIONS: [&str; 5] = [
+    "ideal_executor",
+    ABLATIONS[0],
+    ABLATIONS[1],
+    ABLATIONS[2],
+    ABLATIONS[3],
+];
 /// The benchmarks.
 pub const BENCHMARKS: [&str; 3] = ["edh", "tfd", "tatc"];
 
@@ -62,7 +75,7 @@ fn id_seed(id: &str) -> u64 {
 /// Evaluates `agent` on instance records (JSON lines of `benchmark`); EDH
 /// instances need their games (`games`: id -> JSON). Returns JSON records in order.
 #[pyfunction]
-#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full"))]
+#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full", ablation = None))]
 #[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
@@ -73,7 +86,15 @@ fn evaluate(
     seed: u64,
     workers: usize,
     commander: &str,
+    ablation: Option<&str>,
 ) -> PyResult<Vec<String>> {
+    if let Some(a) = ablation {
+        if agent != "jarvis" || !JARVIS_ABLATIONS.contains(&a) {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "agent {agent:?} has no ablation {a:?}: jarvis has {JARVIS_ABLATIONS:?}"
+            )));
+        }
+    }
     let level = InfoLevel::from_name(commander).ok_or_else(|| {
         pyo3::exceptions::PyValueError::new_err(format!(
             "unknown commander information level {commander:?}: expected one of {:?}",
@@ -89,14 +110,96 @@ fn evaluate(
     // Per-instance seeds from the ids: a record never depends on batching.
     let seeds: Vec<u64> = inst.iter().map(|i| id_seed(i.id()) ^ seed).collect();
     let out = py.detach(|| {
-        errors::guard("evaluate", || match agent {
-            "expert" => evaluate_many_with(&inst, workers, level, |_| ExpertAgent::new()),
-            _ => evaluate_many_with(&inst, workers, level, |k| RandomAgent::new(seeds[k])),
+        errors::guard("evaluate", || match (agent, ablation) {
+            ("expert", _) => evaluate_many_with(&inst, workers, level, |_| ExpertAgent::new()),
+            ("random", _) => {
+                evaluate_many_with(&inst, workers, level, |k| RandomAgent::new(seeds[k]))
+            }
+            (_, Some("ideal_executor")) => {
+                let plan =
+                    |d: &[hearth_env::benchmark::game::Utterance],
+                     h: &[hearth_env::subgoal::Subgoal]| Lexicon.plan(d, h);
+                evaluate_many_with(&inst, workers, level, |_| {
+                    IdealExecutor::new("jarvis (ideal_executor)", &plan)
+                })
+            }
+            (_, a) => evaluate_many_with(&inst, workers, level, |k| {
+                // The ablation name was checked above.
+                JarvisAgent::new(a, seeds[k]).unwrap_or_else(|| unreachable!())
+            }),
         })
     })?;
     out.iter()
         .map(|r| serde_json::to_string(r).map_err(|e| errors::err(Kind::Internal, e.to_string())))
         .collect()
+}
+
+/// The TfD instances of the hand-written human-style dialogs (JSON), in fixture order.
+#[pyfunction]
+fn human_tfd_instances(py: Python<'_>) -> PyResult<Vec<String>> {
+    let out = py.detach(|| {
+        errors::guard("human_tfd_instances", || -> Result<Vec<String>, String> {
+            let ds = human_dialogs()?;
+            ds.iter()
+                .enumerate()
+                .map(|(k, d)| {
+                    let t = human_instance(k, d)?;
+                    serde_json::to_string(&t).map_err(|e| e.to_string())
+                })
+                .collect()
+        })
+    })?;
+    out.map_err(|e| errors::err(Kind::Dataset, e))
+}
+
+/// The lexicon planner's predicted future subgoals against the instances' ground
+/// truth: per family (and "all"), exact-match and edit-distance accuracy, with and
+/// without Navigate subgoals.
+#[pyfunction]
+fn planner_quality<'py>(
+    py: Python<'py>,
+    benchmark: &str,
+    records: Vec<String>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let items: Vec<(String, Vec<Subgoal>, Vec<Subgoal>)> = match benchmark {
+        "edh" => records
+            .iter()
+            .map(|r| {
+                let i: EdhInstance = parse("EDH", r)?;
+                let pred = Lexicon.plan(&i.dialog_history, &i.history_subgoals);
+                Ok((i.task.family, pred, i.future_subgoals))
+            })
+            .collect::<PyResult<_>>()?,
+        "tfd" => records
+            .iter()
+            .map(|r| {
+                let i: TfdInstance = parse("TfD", r)?;
+                let pred = Lexicon.plan(&i.dialog, &[]);
+                Ok((i.task.family, pred, i.future_subgoals))
+            })
+            .collect::<PyResult<_>>()?,
+        other => {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "planner quality is measured on edh or tfd, not {other:?}"
+            )))
+        }
+    };
+    let scores = score_by_family(
+        items
+            .iter()
+            .map(|(f, p, t)| (f.as_str(), p.clone(), t.as_slice())),
+    );
+    let d = PyDict::new(py);
+    for (fam, s) in scores {
+        let e = PyDict::new(py);
+        e.set_item("n", s.n)?;
+        e.set_item("exact", s.exact_rate())?;
+        e.set_item("edit", s.edit_rate())?;
+        e.set_item("exact_no_nav", s.exact_rate_interactions())?;
+        e.set_item("edit_no_nav", s.edit_rate_interactions())?;
+        d.set_item(fam, e)?;
+    }
+    Ok(d)
 }
 
 /// SR, GC, TLW-SR, TLW-GC and n of a list of JSON records (TEACH_FACTS 5).
@@ -119,11 +222,14 @@ fn split_metrics<'py>(py: Python<'py>, records: Vec<String>) -> PyResult<Bound<'
 /// Adds the evaluator to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("EVAL_AGENTS", AGENTS.to_vec())?;
+    m.add("JARVIS_ABLATIONS", JARVIS_ABLATIONS.to_vec())?;
     m.add(
         "COMMANDER_LEVELS",
         InfoLevel::ALL.map(|l| l.name()).to_vec(),
     )?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(split_metrics, m)?)?;
+    m.add_function(wrap_pyfunction!(human_tfd_instances, m)?)?;
+    m.add_function(wrap_pyfunction!(planner_quality, m)?)?;
     Ok(())
 }

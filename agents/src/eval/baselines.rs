@@ -35,10 +35,8 @@ impl EvalAgent for RandomAgent {
     }
     fn act(&mut self, view: &View<'_>) -> Action {
         let obs = Observation {
-            rgb: &[],
-            width: 0,
-            height: 0,
-            last_success: view.last.is_none_or(|r| r.success),
+            last_success: view.last.map(|r| r.success),
+            ..Observation::rgb_only(&[], 0, 0)
         };
         self.policy.act(&obs)
     }

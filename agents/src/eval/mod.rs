@@ -17,6 +17,8 @@
 mod baselines;
 mod human;
 mod ideal;
+mod jarvis_agent;
+pub mod jarvis_run;
 pub mod planning;
 #[cfg(test)]
 pub(crate) mod tests;
@@ -25,6 +27,7 @@ pub use crate::commander::{InfoLevel, Message};
 pub use baselines::{ExpertAgent, RandomAgent};
 pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
 pub use ideal::{IdealExecutor, PlanFn};
+pub use jarvis_agent::{JarvisAgent, ABLATIONS};
 
 use crate::commander::Commander;
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
@@ -94,6 +97,8 @@ pub struct EpisodeStart<'a> {
     pub history_records: &'a [ActionRecord],
     /// EDH: the history's subgoals.
     pub history_subgoals: &'a [Subgoal],
+    /// The reference's future subgoals. Privileged: only ground-truth ablations read it.
+    pub future_subgoals: &'a [Subgoal],
     /// The running episode. Privileged: only full-state agents (the expert) read it.
     pub episode: &'a Episode,
 }
@@ -284,10 +289,10 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
         Err(e) => return crashed(inst, name, ref_len(inst), e.to_string(), t0),
     };
     let run = catch_unwind(AssertUnwindSafe(|| {
-        let (dialog, subgoals): (&[Utterance], &[Subgoal]) = match inst {
-            Instance::Edh(i, _) => (&i.dialog_history, &i.history_subgoals),
-            Instance::Tfd(i) => (&i.dialog, &[]),
-            Instance::Tatc(_) => (&[], &[]),
+        let (dialog, subgoals, future): (&[Utterance], &[Subgoal], &[Subgoal]) = match inst {
+            Instance::Edh(i, _) => (&i.dialog_history, &i.history_subgoals, &i.future_subgoals),
+            Instance::Tfd(i) => (&i.dialog, &[], &i.future_subgoals),
+            Instance::Tatc(_) => (&[], &[], &[]),
         };
         let world = ep.sim().world();
         let records: Vec<ActionRecord> = history
@@ -307,6 +312,7 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
             history: &history,
             history_records: &records,
             history_subgoals: subgoals,
+            future_subgoals: future,
             episode: &ep,
         });
         let mut by_reason: BTreeMap<String, u32> = BTreeMap::new();
