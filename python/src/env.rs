@@ -489,7 +489,7 @@ impl EnvCore {
     /// Turns the episode just reset into an EDH episode: replays the history of
     /// `instance` (EDH JSON) from `game` (game JSON), then restarts the counters
     /// with the segment's expected state changes as the goal. Returns
-    /// `{"actions": [[id, x, y, success, failure], ...], "frames": [rgb, ...]}`.
+    /// `{"actions": [[id, x, y, success, failure, target type], ...], "frames": [rgb, ...]}`.
     #[pyo3(signature = (instance, game, frames = false))]
     fn start_edh<'py>(
         &mut self,
@@ -513,6 +513,7 @@ impl EnvCore {
             .detach(|| guard("start_edh", || ep.start_edh(&inst, &game, frames)))?
             .map_err(env_error)?;
         let actions = PyList::empty(py);
+        let world = ep.sim().world();
         for r in &results {
             actions.append((
                 r.action.kind.id(),
@@ -520,6 +521,9 @@ impl EnvCore {
                 r.action.point[1],
                 r.success,
                 r.failure.map(|f| f.code()),
+                r.target
+                    .and_then(|t| world.objects.get(t.index()))
+                    .map(|o| o.kind.name()),
             ))?;
         }
         let d = PyDict::new(py);

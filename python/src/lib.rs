@@ -6,6 +6,7 @@
 //! tree rooted at `HearthError` ([`errors`]). The Python package `hearth`
 //! (in `python/hearth/`) re-exports these and adds the CLI and environments.
 
+mod agents;
 mod convert;
 mod data;
 mod env;
@@ -102,6 +103,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     eval::register(m)?;
     oracle::register(m)?;
     m.add_class::<env::EnvCore>()?;
+    m.add_class::<agents::JarvisCore>()?;
     m.add_class::<vec::VecCore>()?;
     m.add_function(wrap_pyfunction!(text::dialog_vocabulary, m)?)?;
     sim::register(m)

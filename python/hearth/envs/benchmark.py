@@ -218,7 +218,7 @@ class EDHEnv(BenchmarkEnv):
     Each reset starts one EDH instance: the recorded game is replayed up to the start of
     the segment (so the first observation is what the agent sees when prediction starts),
     and the dialog so far is in ``info["dialog"]``. ``info["history"]`` holds the history
-    actions (``[action, x, y, success, failure]``), their subgoals and, with
+    actions (``[action, x, y, success, failure, target type]``), their subgoals and, with
     ``history_frames=True``, the frame before each history action. Options as TfD-v0.
 
     ## Rewards

@@ -1,0 +1,112 @@
+"""Agents that act on hearth environments from Python.
+
+:class:`Jarvis` is the JARVIS neuro-symbolic baseline (language planner, task-level
+common sense, semantic map, Fast Marching navigation, action-level common sense,
+frontier exploration), implemented in Rust (``hearth-agents``). It sees only what a
+TEACh follower sees: the egocentric frames (with oracle depth and segmentation, i.e.
+the env's ``depth`` and ``semantic`` observations), the dialog and, in EDH, its own
+past actions, all from ``obs`` and ``info``. Its pose comes from integrating its own
+actions.
+
+Example:
+    >>> import gymnasium as gym, hearth
+    >>> from hearth.agents import Jarvis
+    >>> env = gym.make("hearth/TfD-v0", observations=Jarvis.required_observations)
+    >>> agent = Jarvis()
+    >>> obs, info = env.reset(seed=0)
+    >>> done = False
+    >>> while not done:
+    ...     obs, reward, terminated, truncated, info = env.step(agent.act(obs, info))
+    ...     done = terminated or truncated
+    >>> agent.reset()
+
+For whole benchmark splits, ``hearth eval --agent jarvis`` runs the same agent
+entirely in Rust on worker threads.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, ClassVar
+
+import numpy as np
+
+from hearth._core import InvalidOptionError, JarvisCore
+
+
+class Jarvis:
+    """JARVIS as a policy for any hearth env: ``act(obs, info) -> action``.
+
+    Args:
+        explorer: "frontier" (default) or "random" (the "no exploration policy" ablation).
+        commonsense: task-level common sense on the plan (Algorithm 2).
+        success: "pixel" (success from pixel change, as TEACh agents must) or
+            "sim_flag" (the env's ``info["action_success"]``, an oracle ablation).
+        seed: seed of its random choices.
+    """
+
+    #: The observation keys it needs (pass them as the env's ``observations`` kwarg).
+    required_observations: ClassVar[tuple[str, ...]] = ("rgb", "depth", "semantic")
+
+    def __init__(
+        self,
+        explorer: str = "frontier",
+        commonsense: bool = True,
+        success: str = "pixel",
+        seed: int = 0,
+    ) -> None:
+        self._core = JarvisCore(explorer, commonsense, success, seed)
+        self._success = success
+
+    def __repr__(self) -> str:
+        c = self._core.config()
+        return (
+            f"Jarvis(explorer={c['explorer']!r}, commonsense={c['commonsense']}, "
+            f"success={c['success']!r})"
+        )
+
+    def reset(self) -> None:
+        """Forgets the episode; call between episodes."""
+        self._core.reset()
+
+    @property
+    def plan(self) -> list[tuple[str, str]]:
+        """The current plan of (verb, object class) subgoals."""
+        return list(self._core.plan())
+
+    def _start(self, info: Mapping[str, Any]) -> None:
+        if "dialog" not in info:
+            raise InvalidOptionError(
+                "Jarvis needs info['dialog'] (the hearth envs provide it); got keys "
+                f"{sorted(info)}"
+            )
+        dialog = [(str(s), str(t)) for s, t in info["dialog"]]
+        history = [
+            (int(a[0]), bool(a[3]), a[5] if len(a) > 5 else None)
+            for a in info.get("history", {}).get("actions", [])
+        ]
+        self._core.start(dialog, history)
+
+    def act(self, obs: Mapping[str, np.ndarray], info: Mapping[str, Any]) -> dict[str, Any]:
+        """The next action ``{"action": id, "point": float32 (x, y)}`` for the env."""
+        missing = [k for k in self.required_observations if k not in obs]
+        if missing:
+            raise InvalidOptionError(
+                f"Jarvis needs the observations {list(self.required_observations)}; missing "
+                f"{missing}: make the env with observations={list(self.required_observations)}"
+            )
+        if not self._core.started:
+            self._start(info)
+        last = None
+        if self._success == "sim_flag" and info.get("action", -1) != -1:
+            last = bool(info.get("action_success"))
+        a, x, y = self._core.act(
+            np.ascontiguousarray(obs["rgb"], dtype=np.uint8),
+            np.ascontiguousarray(obs["depth"], dtype=np.float32),
+            np.ascontiguousarray(obs["semantic"], dtype=np.int32),
+            last,
+        )
+        return {"action": int(a), "point": np.array([x, y], dtype=np.float32)}
+
+
+__all__ = ["Jarvis"]
