@@ -176,45 +176,55 @@ impl VecCore {
     }
 
     fn numeric_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.eps.len();
+        let mut ints: [Vec<i64>; 6] = std::array::from_fn(|_| Vec::with_capacity(n));
+        let (mut seeds, mut prog) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut success, mut action_ok) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for e in &self.eps {
+            let (sat, tot) = e.goal_conditions();
+            let w = e.sim().world();
+            let row = [
+                i64::from(w.floorplan),
+                i64::from(e.sim().steps()),
+                i64::from(e.sim().failures()),
+                i64::from(sat),
+                i64::from(tot),
+                e.last().map_or(-1, |r| i64::from(r.action.kind.id())),
+            ];
+            for (col, v) in ints.iter_mut().zip(row) {
+                col.push(v);
+            }
+            seeds.push(w.seed);
+            prog.push(e.progress());
+            success.push(sat == tot);
+            action_ok.push(e.last().is_none_or(|r| r.success));
+        }
         let d = PyDict::new(py);
-        let col = |f: &dyn Fn(&Episode) -> i64| -> Vec<i64> { self.eps.iter().map(f).collect() };
-        let ints: [(&str, Vec<i64>); 6] = [
-            ("floorplan", col(&|e| i64::from(e.sim().world().floorplan))),
-            ("steps", col(&|e| i64::from(e.sim().steps()))),
-            ("failures", col(&|e| i64::from(e.sim().failures()))),
-            ("goal_satisfied", col(&|e| i64::from(e.goal_conditions().0))),
-            ("goal_total", col(&|e| i64::from(e.goal_conditions().1))),
-            (
-                "action",
-                col(&|e| e.last().map_or(-1, |r| i64::from(r.action.kind.id()))),
-            ),
+        let names = [
+            "floorplan",
+            "steps",
+            "failures",
+            "goal_satisfied",
+            "goal_total",
+            "action",
         ];
-        for (k, v) in ints {
+        for (k, v) in names.into_iter().zip(ints) {
             d.set_item(k, PyArray1::from_owned_array(py, Array1::from_vec(v)))?;
         }
-        let seeds: Vec<u64> = self.eps.iter().map(|e| e.sim().world().seed).collect();
         d.set_item(
             "seed",
             PyArray1::from_owned_array(py, Array1::from_vec(seeds)),
         )?;
-        let prog: Vec<f64> = self.eps.iter().map(|e| e.progress()).collect();
         d.set_item(
             "progress",
             PyArray1::from_owned_array(py, Array1::from_vec(prog)),
         )?;
-        let bools: [(&str, Vec<bool>); 2] = [
-            ("success", self.eps.iter().map(|e| e.success()).collect()),
-            (
-                "action_success",
-                self.eps
-                    .iter()
-                    .map(|e| e.last().is_none_or(|r| r.success))
-                    .collect(),
-            ),
-        ];
-        for (k, v) in bools {
-            d.set_item(k, PyArray1::from_owned_array(py, Array1::from_vec(v)))?;
-        }
+        d.set_item(
+            "success",
+            PyArray1::from_owned_array(py, Array1::from_vec(success)),
+        )?;
+        let ok = Array1::from_vec(action_ok);
+        d.set_item("action_success", PyArray1::from_owned_array(py, ok))?;
         Ok(d)
     }
 

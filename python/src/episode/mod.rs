@@ -180,6 +180,7 @@ pub struct Episode {
     dialog: Vec<(Speaker, String)>,
     dialog_generated: bool,
     base: (u32, u32),
+    gc: (u32, u32),
     progress: f64,
     terminated: bool,
     truncated: bool,
@@ -239,6 +240,7 @@ impl Episode {
             dialog,
             dialog_generated: generated,
             base: (0, 0),
+            gc: (0, 0),
             progress: 0.0,
             terminated: false,
             truncated: false,
@@ -277,7 +279,8 @@ impl Episode {
         };
         self.family = family;
         self.params = params;
-        self.base = self.goal_conditions();
+        self.gc = self.eval_goal();
+        self.base = self.gc;
         self.progress = 0.0;
         self.terminated = false;
         self.truncated = false;
@@ -469,8 +472,12 @@ impl Episode {
         None
     }
 
-    /// (satisfied, total) goal conditions now.
+    /// (satisfied, total) goal conditions now (cached after every reset and step).
     pub fn goal_conditions(&self) -> (u32, u32) {
+        self.gc
+    }
+
+    fn eval_goal(&self) -> (u32, u32) {
         match &self.goal {
             Goal::Task(t) => t.goal_conditions(self.sim.world()),
             Goal::Pickup => (u32::from(self.sim.world().agent.held.is_some()), 1),
@@ -501,7 +508,8 @@ impl Episode {
             ))));
         }
         let r = self.sim.step(action);
-        let gc = self.goal_conditions();
+        let gc = self.eval_goal();
+        self.gc = gc;
         let p = self.progress_of(gc);
         let reward = p - self.progress;
         self.progress = p;
@@ -615,11 +623,6 @@ impl Episode {
     pub fn progress(&self) -> f64 {
         self.progress
     }
-    /// Whether every goal condition holds.
-    pub fn success(&self) -> bool {
-        let (s, t) = self.goal_conditions();
-        s == t
-    }
 
     /// The serialisable state.
     pub fn state(&self) -> State {
@@ -663,6 +666,7 @@ impl Episode {
         self.truncated = s.truncated;
         self.seed = s.seed;
         self.last = s.last;
+        self.gc = self.eval_goal();
         self.refresh_slots();
         Ok(())
     }
