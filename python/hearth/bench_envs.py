@@ -147,15 +147,24 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
         print(f"  {label:<44} {statistics.median(rs):>12,.0f} steps/s", flush=True)
     for envs in (1, 2, n):
         play, venv = vector_player(envs, ["rgb"], 128, seed)
+        t0 = os.times()
         rs = [rate(play, seconds) for _ in range(runs)]
+        t1 = os.times()
+        # CPU time of this process per wall second: below the thread count means the
+        # machine was busy with other work (the rates then understate the scaling).
+        busy = (t1.user + t1.system - t0.user - t0.system) / max(t1.elapsed - t0.elapsed, 1e-9)
         label = f"vector env {envs} envs, rgb 128x128 ({venv.threads} threads)"
         out[label] = {
             "median_steps_per_s": statistics.median(rs),
             "runs": rs,
             "num_envs": envs,
             "threads": venv.threads,
+            "cpu_per_wall": busy,
         }
-        print(f"  {label:<44} {statistics.median(rs):>12,.0f} steps/s", flush=True)
+        print(
+            f"  {label:<44} {statistics.median(rs):>12,.0f} steps/s  (cpu/wall {busy:.2f})",
+            flush=True,
+        )
     mg = [minigrid_rate(seconds, seed) for _ in range(runs)]
     if mg[0] is not None:
         med = statistics.median([m for m in mg if m is not None])

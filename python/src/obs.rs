@@ -117,18 +117,27 @@ pub fn single<'py>(py: Python<'py>, cfg: &Config, o: Obs) -> PyResult<Bound<'py,
     Ok(d)
 }
 
+/// The buffers of every observation, end to end.
+fn concat<T: Copy>(obs: &[Obs], part: impl Fn(&Obs) -> &Vec<T>) -> Vec<T> {
+    let mut v = Vec::with_capacity(obs.iter().map(|o| part(o).len()).sum());
+    for o in obs {
+        v.extend_from_slice(part(o));
+    }
+    v
+}
+
 /// A dict of fresh batched arrays (leading axis = env index).
 pub fn batch<'py>(py: Python<'py>, cfg: &Config, obs: Vec<Obs>) -> PyResult<Bound<'py, PyDict>> {
     let (n, h, w) = (obs.len(), cfg.height, cfg.width);
     let k = cfg.obs;
     let d = PyDict::new(py);
     if k.rgb {
-        let v: Vec<u8> = obs.iter().flat_map(|o| o.rgb.iter().copied()).collect();
+        let v: Vec<u8> = concat(&obs, |o| &o.rgb);
         let a = Array4::from_shape_vec((n, h, w, 3), v).map_err(|_| bad("rgb"))?;
         d.set_item("rgb", PyArray4::from_owned_array(py, a))?;
     }
     if k.depth {
-        let v: Vec<f32> = obs.iter().flat_map(|o| o.depth.iter().copied()).collect();
+        let v: Vec<f32> = concat(&obs, |o| &o.depth);
         let a = Array3::from_shape_vec((n, h, w), v).map_err(|_| bad("depth"))?;
         d.set_item("depth", PyArray3::from_owned_array(py, a))?;
     }

@@ -82,13 +82,17 @@ fn run_all(
         return results;
     }
     std::thread::scope(|s| {
-        let parts = eps
+        let mut parts = eps
             .chunks_mut(chunk)
             .zip(jobs.chunks(chunk))
             .zip(results.chunks_mut(chunk));
-        let mut handles = Vec::new();
-        for ((e, j), r) in parts {
-            handles.push(s.spawn(move || work(e, j, r)));
+        // The calling thread works on the first chunk; helpers take the others.
+        let first = parts.next();
+        let handles: Vec<_> = parts
+            .map(|((e, j), r)| s.spawn(move || work(e, j, r)))
+            .collect();
+        if let Some(((e, j), r)) = first {
+            work(e, j, r);
         }
         for h in handles {
             // A worker panic is re-raised here and caught by the caller's guard.
