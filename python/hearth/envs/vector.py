@@ -207,7 +207,10 @@ class HearthVectorEnv(VectorEnv):
                 f"envs {np.flatnonzero(mask).tolist()} have ended; reset them with "
                 "reset(options={'reset_mask': ...}) (autoreset_mode DISABLED)"
             )
-        seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
+        if mask.any():
+            seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
+        else:
+            seeds = [0] * self.num_envs
         if pts is None:
             out = self._core.step_flat(acts, seeds, mask.tolist())
         else:
