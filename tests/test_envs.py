@@ -22,9 +22,12 @@ def test_envs_are_registered_on_import() -> None:
     assert "hearth/Pickup-v0" in HEARTH_IDS
 
 
+@pytest.mark.parametrize(
+    "observations", [["rgb"], ["rgb", "depth", "instance", "semantic", "pose"]]
+)
 @pytest.mark.parametrize("env_id", HEARTH_IDS)
-def test_gymnasium_check_env(env_id: str) -> None:
-    env = gym.make(env_id, width=64, height=64)
+def test_gymnasium_check_env(env_id: str, observations: list[str]) -> None:
+    env = gym.make(env_id, width=64, height=48, observations=observations)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # any checker warning fails the test
         check_env(env.unwrapped)
