@@ -171,8 +171,9 @@ impl Sim {
     }
 
     /// Zeroes the step and failure counters and reopens the episode, keeping the
-    /// world as it is: a curriculum start (e.g. an expert walked the agent up to an
-    /// object) then counts its limits from there.
+    /// world as it is: a curriculum start (an expert walked the agent up to an
+    /// object) or an EDH episode (the history replayed) then counts its
+    /// 1000-step / 30-failure limits from there.
     pub fn restart_counters(&mut self) {
         self.steps = 0;
         self.failures = 0;
@@ -260,15 +261,6 @@ impl Sim {
             .filter(|(_, c)| *c > 0)
             .map(|(i, c)| (ObjectId(i as u32), c))
             .collect()
-    }
-
-    /// Starts counting steps and failures from zero again (and reopens a
-    /// finished episode): an EDH episode replays its history, then the agent's
-    /// own 1000-step / 30-failure budget starts.
-    pub fn reset_counters(&mut self) {
-        self.steps = 0;
-        self.failures = 0;
-        self.done = false;
     }
 
     /// Takes one action.

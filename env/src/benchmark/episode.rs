@@ -126,7 +126,7 @@ impl Episode {
         let task = task_of(&inst.id, &inst.task)?;
         let (mut sim, history) = replay_prefix(game, inst.start as usize)
             .map_err(|e| EpisodeError::History(inst.id.clone(), Box::new(e)))?;
-        sim.reset_counters();
+        sim.restart_counters();
         let total = inst.expected.iter().map(|e| e.count - e.start).sum();
         let ep = Episode {
             benchmark: Benchmark::Edh,

@@ -62,7 +62,7 @@ impl Episode {
             }
             out.push(r);
         }
-        self.sim.reset_counters();
+        self.sim.restart_counters();
         self.goal = Goal::Edh(task, inst.expected.clone());
         self.start();
         Ok((out, seen))
