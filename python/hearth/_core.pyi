@@ -207,7 +207,10 @@ def split_metrics(records: list[str]) -> dict[str, Any]: ...
 
 class JarvisCore:
     def __init__(
-        self, explorer: str = "frontier", commonsense: bool = True, success: str = "pixel",
+        self,
+        explorer: str = "frontier",
+        commonsense: bool = True,
+        success: str = "pixel",
         seed: int = 0,
     ) -> None: ...
     def reset(self) -> None: ...

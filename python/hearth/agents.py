@@ -77,8 +77,7 @@ class Jarvis:
     def _start(self, info: Mapping[str, Any]) -> None:
         if "dialog" not in info:
             raise InvalidOptionError(
-                "Jarvis needs info['dialog'] (the hearth envs provide it); got keys "
-                f"{sorted(info)}"
+                f"Jarvis needs info['dialog'] (the hearth envs provide it); got keys {sorted(info)}"
             )
         dialog = [(str(s), str(t)) for s, t in info["dialog"]]
         history = [
