@@ -1,8 +1,10 @@
 //! The TATC commander (DESIGN 3; TEACH_FACTS 6): it knows the task and sees
-//! the home only through the three oracle calls. Each turn it runs
+//! the home only through the three oracle calls. Its first message states the
+//! task (a paraphrase, as a human commander would); then each turn it runs
 //! ProgressCheck, takes the first unmet step, and when that step changes (or the
 //! follower has made no progress for [`REPEAT_AFTER`] of its actions) tells the
-//! follower what to do next, with as much help as its information level allows:
+//! follower what to do next in plain words (object types as people name them),
+//! with as much help as its information level allows:
 //!
 //! - [`InfoLevel::Full`]: the step, where the object is (SelectOid on the step's
 //!   object, or SearchObject on its type; the visible container when it is
@@ -17,10 +19,14 @@
 
 use hearth_env::benchmark::oracle::{progress_check, search_object, select_oid, Located};
 use hearth_env::catalog::ObjectType;
+use hearth_env::dialog::names;
+use hearth_env::dialog::statement::statement;
 use hearth_env::geom::heading_dir;
 use hearth_env::sim::Sim;
 use hearth_env::task::Task;
 use hearth_env::world::GRID;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 /// Follower actions without progress after which the commander repeats itself.
 pub const REPEAT_AFTER: u32 = 40;
@@ -88,6 +94,20 @@ pub struct Commander {
     last: Option<String>,
     quiet: u32,
     done_said: bool,
+    stated: bool,
+}
+
+/// `text` with every catalog type name ("RemoteControl") in plain words ("remote control").
+pub fn plain_words(text: &str) -> String {
+    let mut types: Vec<ObjectType> = ObjectType::ALL.to_vec();
+    types.sort_by_key(|t| std::cmp::Reverse(t.name().len()));
+    let mut out = text.to_string();
+    for t in types {
+        if out.contains(t.name()) {
+            out = out.replace(t.name(), &names::plain(t));
+        }
+    }
+    out
 }
 
 fn hint(sim: &Sim, loc: &Located, level: InfoLevel) -> Hint {
@@ -142,6 +162,7 @@ impl Commander {
             last: None,
             quiet: 0,
             done_said: false,
+            stated: false,
         }
     }
 
@@ -152,6 +173,14 @@ impl Commander {
 
     /// One commander turn before the follower acts: a message, or nothing.
     pub fn act(&mut self, sim: &Sim) -> Option<Message> {
+        if !self.stated {
+            self.stated = true;
+            let mut rng = ChaCha8Rng::seed_from_u64(sim.world().seed);
+            return Some(Message {
+                text: statement(&self.task, &mut rng),
+                hint: None,
+            });
+        }
         let p = progress_check(sim, &self.task);
         if p.success {
             if self.done_said {
@@ -196,7 +225,10 @@ impl Commander {
                 h = Some(hh);
             }
         }
-        Some(Message { text, hint: h })
+        Some(Message {
+            text: plain_words(&text),
+            hint: h,
+        })
     }
 }
 
@@ -217,8 +249,11 @@ mod tests {
         let sim = Sim::new(1, 0).unwrap();
         let task = Task::new("Coffee", &[]).unwrap();
         let mut full = Commander::new(task.clone(), InfoLevel::Full);
+        let statement = full.act(&sim).expect("the task statement");
+        assert!(statement.hint.is_none() && !statement.text.is_empty());
         let m = full.act(&sim).expect("a first instruction");
-        assert!(m.text.contains("Mug"), "{}", m.text);
+        assert!(m.text.contains("mug"), "{}", m.text);
+        assert!(!m.text.contains("Mug "), "plain words: {}", m.text);
         let h = m.hint.expect("a location at full information");
         assert!(h.ahead.is_finite() && h.left.is_finite());
         // Nothing changed: it stays quiet until REPEAT_AFTER turns have passed.
@@ -227,15 +262,26 @@ mod tests {
         }
         assert!(full.act(&sim).is_some());
         let mut noseg = Commander::new(task.clone(), InfoLevel::NoSegmentation);
+        assert_eq!(noseg.act(&sim).unwrap().text, statement.text);
         let m2 = noseg.act(&sim).unwrap();
         assert_eq!(m2.text, m.text);
         let h2 = m2.hint.unwrap();
         assert!(h2.hotspots.is_empty());
         assert_eq!((h2.ahead, h2.left), (h.ahead, h.left));
         let mut noloc = Commander::new(task, InfoLevel::NoLocation);
+        noloc.act(&sim);
         let m3 = noloc.act(&sim).unwrap();
         assert!(m3.hint.is_none());
         assert!(m.text.starts_with(&m3.text), "{} / {}", m.text, m3.text);
+    }
+
+    #[test]
+    fn type_names_read_as_plain_words() {
+        assert_eq!(
+            plain_words("Put a RemoteControl on a CoffeeTable."),
+            "Put a remote on a coffee table."
+        );
+        assert_eq!(plain_words("Rinse the Mug"), "Rinse the mug");
     }
 
     #[test]

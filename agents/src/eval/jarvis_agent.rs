@@ -133,7 +133,11 @@ impl EvalAgent for JarvisAgent {
             text: message.text.clone(),
             at: self.records.len() as u32,
         });
-        let done = extract(&self.records);
-        self.jarvis.replan(&self.dialog, &done);
+        // Replan only when the current plan is used up (or empty): a commander
+        // repeating the next step must not make JARVIS start over.
+        if self.jarvis.progress() >= self.jarvis.plan().len() {
+            let done = extract(&self.records);
+            self.jarvis.replan(&self.dialog, &done);
+        }
     }
 }
