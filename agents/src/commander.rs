@@ -66,6 +66,8 @@ impl InfoLevel {
 /// Where the step's object is, relative to the follower when the message is sent.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Hint {
+    /// The type asked about (the step's object).
+    pub requested: ObjectType,
     /// The object's type (its visible container's when it is hidden).
     pub object_type: ObjectType,
     /// Metres ahead of the follower (negative: behind).
@@ -116,6 +118,7 @@ fn hint(sim: &Sim, loc: &Located, level: InfoLevel) -> Hint {
     let (px, pz) = (a.gx as f32 * GRID, a.gz as f32 * GRID);
     let (dx, dz) = (loc.world_xz[0] - px, loc.world_xz[1] - pz);
     Hint {
+        requested: sim.world().obj(loc.requested).kind,
         object_type: loc.object_type,
         ahead: dx * fx as f32 + dz * fz as f32,
         left: -dx * fz as f32 + dz * fx as f32,
@@ -287,6 +290,7 @@ mod tests {
     #[test]
     fn direction_words_follow_the_offset() {
         let h = |ahead, left| Hint {
+            requested: ObjectType::Mug,
             object_type: ObjectType::Mug,
             ahead,
             left,

@@ -201,7 +201,11 @@ impl Executor {
         }
     }
 
-    /// The map.
+    /// The semantic map, to record what the agent was told (TATC hints).
+    pub fn map_mut(&mut self) -> &mut SemanticMap {
+        &mut self.map
+    }
+    /// The semantic map.
     pub fn map(&self) -> &SemanticMap {
         &self.map
     }

@@ -164,6 +164,24 @@ impl Jarvis {
         }
     }
 
+    /// Records a told location: an object of class `t` about `ahead` metres in
+    /// front and `left` metres to the left of the current pose (TATC commander
+    /// hints). Navigation then heads there as if it had been seen.
+    pub fn hint(&mut self, t: ObjectType, ahead: f32, left: f32) {
+        let pose = self.exec.pose();
+        let (fx, fz) = crate::semantic_map::heading_dir(pose.heading);
+        let (fx, fz) = (fx as f32, fz as f32);
+        let (dx, dz) = (ahead * fx - left * fz, ahead * fz + left * fx);
+        let map = self.exec.map_mut();
+        let (px, pz) = map.pose_cell(&pose);
+        let cell = crate::semantic_map::CELL;
+        let (x, z) = (
+            px + (dx / cell).round() as i32,
+            pz + (dz / cell).round() as i32,
+        );
+        map.hint_class(t.task_class(), x, z, 3);
+    }
+
     /// The current plan.
     pub fn plan(&self) -> &[Subgoal] {
         &self.plan

@@ -284,6 +284,28 @@ impl SemanticMap {
         out
     }
 
+    /// Records class `t` within `radius` cells of (x, z) from a told location (a
+    /// TATC commander's hint), clearing earlier false marks there.
+    pub fn hint_class(&mut self, t: ObjectType, x: i32, z: i32, radius: i32) {
+        let n = self.size * self.size;
+        let k = t.id() as usize;
+        let s = self.size as i32;
+        for dz in -radius..=radius {
+            for dx in -radius..=radius {
+                let (cx, cz) = (x + dx, z + dz);
+                if dx * dx + dz * dz > radius * radius || cx < 0 || cz < 0 || cx >= s || cz >= s {
+                    continue;
+                }
+                let i = cz as usize * self.size + cx as usize;
+                self.classes[k].get_or_insert_with(|| vec![0; n])[i] = 1;
+                if let Some(f) = self.false_det[k].as_mut() {
+                    f[i] = false;
+                }
+            }
+        }
+        self.version += 1;
+    }
+
     /// Marks detections of `classes` within `radius` cells of (x, z) as false.
     pub fn mark_false(&mut self, classes: &[ObjectType], x: i32, z: i32, radius: i32) {
         let n = self.size * self.size;

@@ -128,6 +128,13 @@ impl EvalAgent for JarvisAgent {
         Action::at(kind, x, y)
     }
     fn hear(&mut self, message: &Message) {
+        if let Some(h) = &message.hint {
+            // Where the step's object is, when it is in plain sight (an object
+            // hidden in a container is not at its container's map cells).
+            if h.object_type == h.requested {
+                self.jarvis.hint(h.requested, h.ahead, h.left);
+            }
+        }
         self.dialog.push(Utterance {
             speaker: Speaker::Commander,
             text: message.text.clone(),
