@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import warnings
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium import spaces
@@ -62,8 +63,9 @@ def test_flat_actions_decode_to_slot_points_and_masks() -> None:
         env.step(1.5)
 
 
-def test_sb3_check_env_accepts_the_learner_view() -> None:
-    env = learner_env("hearth/Pickup-v0", k=4, dialog_length=16, width=40, height=40)
+@pytest.mark.parametrize("env_id", [k for k in gym.registry if k.startswith("hearth/")])
+def test_sb3_check_env_accepts_the_learner_view(env_id: str) -> None:
+    env = learner_env(env_id, k=4, dialog_length=16, width=40, height=40)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         sb3_check_env(env, warn=True)
