@@ -593,8 +593,10 @@ impl Executor {
     }
 
     fn goal_field(&mut self, cells: &[usize], radius: i32, mode: u8) -> &DistanceField {
+        let (ax, az) = self.map.pose_cell(&self.pose);
+        let agent = self.map.idx(ax, az);
         let key = (
-            self.map.version(),
+            self.map.version() ^ ((agent.unwrap_or(0) as u64) << 40),
             cells.len(),
             radius,
             mode + 2 * self.thin as u8,
@@ -615,7 +617,7 @@ impl Executor {
             } else {
                 cells.iter().copied().filter(|&i| free[i]).collect()
             };
-            let f = DistanceField::compute(s, &free, &goals);
+            let f = DistanceField::compute_until(s, &free, &goals, agent);
             self.field = Some((key, f));
         }
         &self.field.as_ref().expect("set just above").1
@@ -813,7 +815,7 @@ impl Executor {
                         && ((i / s) as i32 - o).rem_euclid(STEP_CELLS) == 0
                 })
                 .collect();
-            let f = DistanceField::compute(s, &free, &goals);
+            let f = DistanceField::compute_until(s, &free, &goals, self.map.idx(x, z));
             let here = f.at_xz(x, z);
             self.field = Some(((u64::MAX, 0, 0, 1), f));
             if let Some(d) = self.follow(here) {

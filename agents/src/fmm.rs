@@ -35,6 +35,18 @@ impl Ord for Item {
 impl DistanceField {
     /// Fast Marching from `goals` over cells where `free[i]` (goal cells count as free).
     pub fn compute(size: usize, free: &[bool], goals: &[usize]) -> DistanceField {
+        DistanceField::compute_until(size, free, goals, None)
+    }
+
+    /// Like [`DistanceField::compute`], but stops once cell `until` is final: every
+    /// cell closer to the goals than `until` is then exact (all a descent from `until`
+    /// needs), farther ones may be unknown (infinite).
+    pub fn compute_until(
+        size: usize,
+        free: &[bool],
+        goals: &[usize],
+        until: Option<usize>,
+    ) -> DistanceField {
         let n = size * size;
         let mut dist = vec![f32::INFINITY; n];
         let mut done = vec![false; n];
@@ -51,6 +63,9 @@ impl DistanceField {
                 continue;
             }
             done[i] = true;
+            if until == Some(i) {
+                break;
+            }
             let (x, z) = ((i % size) as i32, (i / size) as i32);
             for (dx, dz) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
                 let (nx, nz) = (x + dx, z + dz);
@@ -251,6 +266,14 @@ mod tests {
                     b[i]
                 );
                 assert!(f.at(i) >= eu - 1e-3, "cell {i}: {} < {eu}", f.at(i));
+            }
+        }
+        // Early termination keeps every distance below the stop cell exact.
+        let stop = 9 * size + 7;
+        let g = DistanceField::compute_until(size, &free, &goals, Some(stop));
+        for i in 0..size * size {
+            if f.at(i) <= f.at(stop) {
+                assert_eq!(g.at(i), f.at(i), "cell {i}");
             }
         }
         // Inside the closed box: unreachable.

@@ -77,9 +77,12 @@ impl Planner for Lexicon {
                     .iter()
                     .position(|g| g.verb == verb && class.is_none_or(|c| g.class == c))
                     .or_else(|| rest.iter().position(|g| g.verb == verb));
-                match hit {
-                    Some(k) => rest[..=k].to_vec(),
-                    None => rest,
+                match (hit, class) {
+                    (Some(k), _) => rest[..=k].to_vec(),
+                    // An instruction the recipe does not foresee (open this drawer):
+                    // the segment is that step.
+                    (None, Some(c)) => vec![Subgoal { verb, class: c }],
+                    (None, None) => rest,
                 }
             }
             None => rest,
@@ -128,5 +131,11 @@ mod tests {
         let p = Lexicon.plan(&d2, &[sg(Verb::Pickup, T::Mug)]);
         assert_eq!(p, vec![sg(Verb::Place, T::CoffeeMachine)]);
         assert!(GroundTruth(vec![]).plan(&d2, &[]).is_empty());
+        let d3 = [
+            say("make coffee in a clean mug."),
+            say("you need to open the cabinet."),
+        ];
+        let p = Lexicon.plan(&d3, &[sg(Verb::Navigate, T::Cabinet)]);
+        assert_eq!(p, vec![sg(Verb::Open, T::Cabinet)]);
     }
 }
