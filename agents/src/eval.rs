@@ -133,7 +133,11 @@ pub fn run_edh(
     }
     let mut agent = Jarvis::new(cfg);
     agent.reset(&inst.dialog_history, &history);
-    let mut fresh = Sim::from_world(sim.world().clone());
+    // The agent's own episode: fresh step and failure counters, the history's world
+    // (the home's cached navigation grid is reused).
+    let mut fresh = Sim::new(inst.floorplan, inst.seed).ok()?;
+    let world = sim.world().clone();
+    fresh.edit(|w| *w = world);
     let r = run_episode(&mut fresh, &mut agent);
     Some(outcome(judge(fresh.world(), &inst.expected), &agent, r))
 }
