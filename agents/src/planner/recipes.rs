@@ -104,16 +104,10 @@ fn slices_count(ws: &[String], food: &str) -> u32 {
 pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Option<Task> {
     let params: Vec<String> = match family {
         "Water Plant" | "Coffee" | "Plate Of Toast" => vec![],
-        "Clean All X" | "Boil X" => {
+        "Boil X" => vec!["Potato".into()],
+        "Clean All X" => {
             let (x, _, _) = xy(text);
-            vec![x.unwrap_or_else(|| {
-                if family == "Boil X" {
-                    "Potato"
-                } else {
-                    "Dishware"
-                }
-                .into()
-            })]
+            vec![x.unwrap_or_else(|| "Dishware".into())]
         }
         "Put All X On Y" | "Put All X In One Y" => {
             let (x, prep, y) = xy(text);
@@ -121,11 +115,7 @@ pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Opti
         }
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => {
             let ws = words(text);
-            let m = mentions(text);
-            let food = m
-                .iter()
-                .map(|(_, t)| *t)
-                .find(|t| t.info().slices_into.is_some())?;
+            let food = super::lexicon::food(text)?;
             let product = food.info().slices_into.map(|(p, _)| p)?;
             let fname = food.name().to_lowercase();
             let n = slices_count(&ws, &fname).max(1);
@@ -401,6 +391,24 @@ mod tests {
         )
         .unwrap();
         assert_eq!(t.params, vec!["2", "TomatoSliced", "on", "Plate"]);
+        let t = arguments(
+            "N Slices Of X In Y",
+            "today: two bread slices on a plate.",
+            &d,
+        );
+        assert_eq!(t.unwrap().params, vec!["2", "BreadSliced", "on", "Plate"]);
+        let t = arguments(
+            "N Cooked Slices Of X In Y",
+            "place three cooked bread slices on a plate",
+            &d,
+        );
+        assert_eq!(t.unwrap().params, vec!["3", "BreadSliced", "on", "Plate"]);
+        assert_eq!(
+            arguments("Boil X", "Bol the potato in a bowl", &d)
+                .unwrap()
+                .params,
+            vec!["Potato"]
+        );
         let t = arguments(
             "Clean All X",
             "So, please clean all dishes in thee room",
