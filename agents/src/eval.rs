@@ -167,8 +167,18 @@ mod tests {
     }
 
     #[test]
-    fn jarvis_solves_tfd_coffee_and_put_all_from_the_dialog_alone() {
-        for (family, fp, k) in [("Coffee", 29, 2), ("Put All X On Y", 430, 18)] {
+    fn jarvis_solves_tfd_instances_of_eight_families_from_the_dialog_alone() {
+        let cases = [
+            ("Coffee", 29, 2),
+            ("Put All X On Y", 430, 18),
+            ("Water Plant", 17, 89),
+            ("Clean All X", 19, 55),
+            ("Boil X", 4, 70),
+            ("Plate Of Toast", 23, 227),
+            ("N Slices Of X In Y", 26, 176),
+            ("Salad", 10, 88),
+        ];
+        for (family, fp, k) in cases {
             let g = game(family, fp, k);
             let o = run_tfd(&g.tfd, JarvisConfig::default(), false).unwrap();
             assert!(o.success, "{family} fp{fp}: {o:?}");
