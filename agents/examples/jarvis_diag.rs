@@ -1,5 +1,6 @@
 //! Diagnostic: JARVIS on generated TfD and EDH instances; SR per family and why
-//! episodes failed. `cargo run --release -p hearth-agents --example jarvis_diag -- [games] [gt|lex] [pixel|flag]`
+//! episodes failed. `cargo run --release -p hearth-agents --example jarvis_diag -- [games] [gt|lex] [pixel|flag] [family]`
+//! (EXPLORER=random: the random-exploration ablation; VERBOSE=1: every episode)
 use hearth_agents::eval::{run_edh, run_tfd};
 use hearth_agents::executor::SuccessMode;
 use hearth_agents::jarvis::JarvisConfig;
@@ -23,8 +24,14 @@ fn main() {
         None => FAMILIES[..11].to_vec(),
     };
     let verbose = std::env::var("VERBOSE").is_ok();
+    let explorer = if std::env::var("EXPLORER").is_ok_and(|e| e == "random") {
+        hearth_agents::jarvis::ExplorerKind::Random
+    } else {
+        hearth_agents::jarvis::ExplorerKind::Frontier
+    };
     let cfg = JarvisConfig {
         success,
+        explorer,
         ..JarvisConfig::default()
     };
     let fps = hearth_env::scene::floorplan_ids();

@@ -63,6 +63,30 @@ impl Default for JarvisConfig {
     }
 }
 
+/// Washing or filling happens in the sink: a (ToggleOn, Faucet) planned while the
+/// hand holds something first puts it into the sink (a rule beyond Algorithm 2, for
+/// plans cut mid-task such as EDH segments that start at "rinse it").
+pub fn wash_in_sink(plan: &[Subgoal], held: Option<ObjectType>) -> Vec<Subgoal> {
+    let mut out = Vec::with_capacity(plan.len() + 1);
+    let mut held = held;
+    for &g in plan {
+        match g.verb {
+            Verb::Pickup => held = Some(g.class),
+            Verb::Place => held = None,
+            Verb::ToggleOn if g.class == ObjectType::Faucet && held.is_some() => {
+                out.push(Subgoal {
+                    verb: Verb::Place,
+                    class: ObjectType::Sink,
+                });
+                held = None;
+            }
+            _ => {}
+        }
+        out.push(g);
+    }
+    out
+}
+
 /// The JARVIS agent.
 pub struct Jarvis {
     cfg: JarvisConfig,
@@ -131,7 +155,7 @@ impl Jarvis {
             PlannerKind::GroundTruth(g) => GroundTruth(g.clone()).plan(dialog, &hist),
         };
         self.plan = if self.cfg.commonsense {
-            commonsense::repair(&raw, held)
+            wash_in_sink(&commonsense::repair(&raw, held), held)
         } else {
             raw
         };
@@ -253,5 +277,55 @@ impl Policy for Jarvis {
         self.at = 0;
         self.exec = Jarvis::executor(&self.cfg, 30, None);
         self.started = false;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sg(verb: Verb, class: ObjectType) -> Subgoal {
+        Subgoal { verb, class }
+    }
+
+    #[test]
+    fn washing_a_held_object_puts_it_into_the_sink_first() {
+        let p = [sg(Verb::ToggleOn, ObjectType::Faucet)];
+        assert_eq!(
+            wash_in_sink(&p, Some(ObjectType::Mug)),
+            vec![sg(Verb::Place, ObjectType::Sink), p[0]]
+        );
+        assert_eq!(wash_in_sink(&p, None), p.to_vec());
+        let q = [
+            sg(Verb::Pickup, ObjectType::Pot),
+            sg(Verb::Place, ObjectType::Sink),
+            p[0],
+        ];
+        assert_eq!(wash_in_sink(&q, None), q.to_vec());
+    }
+
+    #[test]
+    fn jarvis_stops_when_the_plan_is_empty_and_integrates_history() {
+        let mut j = Jarvis::new(JarvisConfig {
+            planner: PlannerKind::GroundTruth(vec![]),
+            ..JarvisConfig::default()
+        });
+        let hist = [
+            ActionRecord {
+                kind: ActionKind::LookDown,
+                success: true,
+                target: None,
+            },
+            ActionRecord {
+                kind: ActionKind::Pickup,
+                success: true,
+                target: Some(ObjectType::Mug),
+            },
+        ];
+        j.reset(&[], &hist);
+        assert_eq!(j.executor_state().pose().pitch, 60);
+        assert_eq!(j.executor_state().held(), Some(ObjectType::Mug));
+        let obs = Observation::rgb_only(&[], 0, 0);
+        assert_eq!(j.act(&obs).0, ActionKind::Stop);
     }
 }

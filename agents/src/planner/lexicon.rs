@@ -235,7 +235,10 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
     let ws = words(text);
     let m = mentions(text);
     let slice = has(&ws, "slice") || has(&ws, "slices");
-    let all = has(&ws, "all") || has(&ws, "every") || has(&ws, "them");
+    let tidy = ws
+        .windows(2)
+        .any(|p| p[1] == "up" && p[0].starts_with("ti"));
+    let all = has(&ws, "all") || has(&ws, "every") || has(&ws, "them") || tidy;
     Some(if has(&ws, "breakfast") {
         "Breakfast"
     } else if has(&ws, "sandwich") {
@@ -415,6 +418,10 @@ mod tests {
         );
         assert_eq!(family_cue("Bol the potato"), Some("Boil X"));
         assert_eq!(family_cue("put the bowl in the sink"), None);
+        assert_eq!(
+            family_cue("today we tiy up: soap in the cabinets."),
+            Some("Put All X On Y")
+        );
     }
 
     #[test]
