@@ -17,10 +17,15 @@ const HELD_DEPTH: f32 = 0.45;
 /// Pixel sampling stride when looking for targets.
 const STRIDE: usize = 2;
 
-/// The object classes that satisfy a subgoal class for a verb: SinkBasin before Sink
-/// (objects must go into the basin), any knife for a knife.
+/// The object classes that satisfy a subgoal class for a verb: only the basin for
+/// placing into or pouring into a sink or bathtub, any knife for a knife.
 pub fn target_classes(verb: Verb, class: T) -> Vec<T> {
     match class {
+        // Objects go into the basin (only there do they get washed or filled).
+        T::Sink | T::SinkBasin if matches!(verb, Verb::Place | Verb::Pour) => vec![T::SinkBasin],
+        T::Bathtub | T::BathtubBasin if matches!(verb, Verb::Place | Verb::Pour) => {
+            vec![T::BathtubBasin]
+        }
         T::Sink | T::SinkBasin => vec![T::SinkBasin, T::Sink],
         T::Bathtub | T::BathtubBasin => vec![T::BathtubBasin, T::Bathtub],
         T::Knife | T::ButterKnife if verb == Verb::Pickup => vec![class, other_knife(class)],
@@ -322,8 +327,9 @@ mod tests {
             }
         )
         .is_none());
+        assert_eq!(target_classes(Verb::Place, T::Sink), vec![T::SinkBasin]);
         assert_eq!(
-            target_classes(Verb::Place, T::Sink),
+            target_classes(Verb::Navigate, T::Sink),
             vec![T::SinkBasin, T::Sink]
         );
         assert_eq!(
