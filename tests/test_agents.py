@@ -33,7 +33,7 @@ def _episode(env: gym.Env, agent: Jarvis, instance: str) -> tuple[dict, list[int
 
 
 def test_jarvis_needs_its_observations_and_the_dialog() -> None:
-    assert Jarvis.required_observations == ("rgb", "depth", "semantic")
+    assert Jarvis.required_observations == ("rgb", "depth", "semantic", "instance")
     env = gym.make("hearth/TfD-v0", split="valid_seen", width=32, height=32)
     obs, info = env.reset(seed=0)
     with pytest.raises(hearth.InvalidOptionError, match=r"observations=\['rgb', 'depth'"):

@@ -4,7 +4,7 @@
 common sense, semantic map, Fast Marching navigation, action-level common sense,
 frontier exploration), implemented in Rust (``hearth-agents``). It sees only what a
 TEACh follower sees: the egocentric frames (with oracle depth and segmentation, i.e.
-the env's ``depth`` and ``semantic`` observations), the dialog and, in EDH, its own
+the env's ``depth``, ``semantic`` and ``instance`` observations), the dialog and, in EDH, its own
 past actions, all from ``obs`` and ``info``. Its pose comes from integrating its own
 actions.
 
@@ -46,7 +46,7 @@ class Jarvis:
     """
 
     #: The observation keys it needs (pass them as the env's ``observations`` kwarg).
-    required_observations: ClassVar[tuple[str, ...]] = ("rgb", "depth", "semantic")
+    required_observations: ClassVar[tuple[str, ...]] = ("rgb", "depth", "semantic", "instance")
 
     def __init__(
         self,
@@ -103,6 +103,7 @@ class Jarvis:
             np.ascontiguousarray(obs["rgb"], dtype=np.uint8),
             np.ascontiguousarray(obs["depth"], dtype=np.float32),
             np.ascontiguousarray(obs["semantic"], dtype=np.int32),
+            np.ascontiguousarray(obs["instance"], dtype=np.int32),
             last,
         )
         return {"action": int(a), "point": np.array([x, y], dtype=np.float32)}

@@ -127,12 +127,13 @@ impl JarvisCore {
     }
 
     /// One step from the env's arrays: returns (action id, x, y).
-    #[pyo3(signature = (rgb, depth, semantic, last_success = None))]
+    #[pyo3(signature = (rgb, depth, semantic, instance, last_success = None))]
     fn act(
         &mut self,
         rgb: PyReadonlyArray3<'_, u8>,
         depth: PyReadonlyArray2<'_, f32>,
         semantic: PyReadonlyArray2<'_, i32>,
+        instance: PyReadonlyArray2<'_, i32>,
         last_success: Option<bool>,
     ) -> PyResult<(u8, f32, f32)> {
         let agent = self
@@ -141,14 +142,20 @@ impl JarvisCore {
             .ok_or_else(|| errors::err(Kind::EpisodeFinished, "call start() before act()"))?;
         let shape = rgb.shape().to_vec();
         let (h, w) = (shape[0], shape[1]);
-        if depth.shape() != [h, w] || semantic.shape() != [h, w] || shape[2] != 3 {
+        if depth.shape() != [h, w]
+            || semantic.shape() != [h, w]
+            || instance.shape() != [h, w]
+            || shape[2] != 3
+        {
             return Err(errors::err(
                 Kind::InvalidOption,
                 format!(
-                    "rgb {:?}, depth {:?} and semantic {:?} must be HxWx3, HxW and HxW",
+                    "rgb {:?}, depth {:?}, semantic {:?} and instance {:?} must be HxWx3, HxW, \
+                     HxW and HxW",
                     shape,
                     depth.shape(),
-                    semantic.shape()
+                    semantic.shape(),
+                    instance.shape()
                 ),
             ));
         }
@@ -163,11 +170,16 @@ impl JarvisCore {
             .iter()
             .map(|&c| u16::try_from(c).unwrap_or(0))
             .collect();
+        let inst: Vec<u32> = instance
+            .as_array()
+            .iter()
+            .map(|&c| u32::try_from(c).unwrap_or(0))
+            .collect();
         let obs = Observation {
             rgb: &rgb,
             depth: &depth,
             semantic: &sem,
-            instance: &[],
+            instance: &inst,
             width: w,
             height: h,
             last_success,
