@@ -59,15 +59,16 @@ fn run_one(ep: &mut Episode, job: Job, spec: &ResetSpec) -> Result<Out, EnvError
     })
 }
 
-/// Runs the jobs over `threads` workers (contiguous chunks).
+/// Runs the jobs on `pool` (one contiguous chunk of episodes per worker; a
+/// persistent pool, since starting threads on every step costs more than a
+/// 128 px step in some VMs). `None` runs them on the calling thread.
 fn run_all(
     eps: &mut [Episode],
     jobs: &[Option<Job>],
     spec: &ResetSpec,
-    threads: usize,
+    pool: Option<&rayon::ThreadPool>,
 ) -> Vec<Option<Result<Out, EnvError>>> {
     let n = eps.len();
-    let chunk = n.div_ceil(threads.max(1)).max(1);
     let mut results: Vec<Option<Result<Out, EnvError>>> = (0..n).map(|_| None).collect();
     let work =
         |eps: &mut [Episode], jobs: &[Option<Job>], res: &mut [Option<Result<Out, EnvError>>]| {
@@ -77,28 +78,19 @@ fn run_all(
                 }
             }
         };
-    if threads <= 1 || n <= 1 {
+    let Some(pool) = pool.filter(|_| n > 1) else {
         work(eps, jobs, &mut results);
         return results;
-    }
-    std::thread::scope(|s| {
-        let mut parts = eps
+    };
+    let chunk = n.div_ceil(pool.current_num_threads().max(1)).max(1);
+    // A worker panic is re-raised by `scope` and caught by the caller's guard.
+    pool.scope(|s| {
+        for ((e, j), r) in eps
             .chunks_mut(chunk)
             .zip(jobs.chunks(chunk))
-            .zip(results.chunks_mut(chunk));
-        // The calling thread works on the first chunk; helpers take the others.
-        let first = parts.next();
-        let handles: Vec<_> = parts
-            .map(|((e, j), r)| s.spawn(move || work(e, j, r)))
-            .collect();
-        if let Some(((e, j), r)) = first {
-            work(e, j, r);
-        }
-        for h in handles {
-            // A worker panic is re-raised here and caught by the caller's guard.
-            if let Err(p) = h.join() {
-                std::panic::resume_unwind(p);
-            }
+            .zip(results.chunks_mut(chunk))
+        {
+            s.spawn(move |_| work(e, j, r));
         }
     });
     results
@@ -110,6 +102,8 @@ pub struct VecCore {
     cfg: Config,
     eps: Vec<Episode>,
     threads: usize,
+    /// The persistent workers (`None` with one thread).
+    pool: Option<rayon::ThreadPool>,
     /// Set when a call panicked: episodes may be half-updated.
     broken: bool,
 }
@@ -127,9 +121,9 @@ impl VecCore {
                 "this vector env is unusable after an internal error; create a new one",
             ));
         }
-        let threads = self.threads;
+        let pool = self.pool.as_ref();
         let eps = &mut self.eps;
-        let res = py.detach(|| guard("vector step", || run_all(eps, &jobs, &spec, threads)));
+        let res = py.detach(|| guard("vector step", || run_all(eps, &jobs, &spec, pool)));
         let res = match res {
             Ok(r) => r,
             Err(e) => {
@@ -303,10 +297,26 @@ impl VecCore {
                 })
             })?
             .map_err(env_error)?;
+        let pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| {
+                        err(
+                            Kind::Internal,
+                            format!("cannot start {threads} threads: {e}"),
+                        )
+                    })?,
+            )
+        } else {
+            None
+        };
         Ok(VecCore {
             cfg,
             eps,
             threads,
+            pool,
             broken: false,
         })
     }
