@@ -98,8 +98,11 @@ def test_the_cli_evaluates_and_reports(
         assert code == 0
     text = capsys.readouterr().out
     assert "# random on TFD valid_unseen" in text
-    assert cli.main(["report", str(a), str(b), "--out", str(tmp_path / "r")]) == 0
+    assert cli.main(["report", str(a), str(b), "--out", str(tmp_path / "r"), "--plots"]) == 0
     rep = capsys.readouterr().out
+    for png in ("sr_per_family.png", "failure_reasons.png"):
+        assert (tmp_path / "r" / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rep = rep[: rep.index("wrote ")]
     assert "| expert tfd valid_unseen | 4 | 100.0 [" in rep
     assert "| random tfd valid_unseen | 4 | 0.0 [0.0] |" in rep
     assert (tmp_path / "r" / "report.md").read_text().strip() == rep.strip()

@@ -108,7 +108,7 @@ def plots(folders: list[str], out: Path) -> list[Path]:
         ("failure_reasons", "Failure reasons (% of failed actions)", "failure_reasons.png"),
     ):
         cats = sorted({c for s in runs for c in s[key]})
-        fig, ax = plt.subplots(figsize=(max(6, 0.7 * len(cats) * len(runs)), 4))
+        fig, ax = plt.subplots(figsize=(min(16, max(6, 0.25 * len(cats) * len(runs))), 5))
         width = 0.8 / max(len(runs), 1)
         for i, s in enumerate(runs):
             field = "sr" if key == "by_family" else "share"
