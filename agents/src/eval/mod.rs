@@ -28,11 +28,13 @@ pub use baselines::{ExpertAgent, RandomAgent};
 pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
 pub use ideal::{IdealExecutor, PlanFn};
 pub use jarvis_agent::{JarvisAgent, ABLATIONS};
+pub use jarvis_run::semantic_image;
 
 use crate::commander::Commander;
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::episode::{Benchmark, Episode, EpisodeError};
 use hearth_env::benchmark::game::{Game, Utterance};
+pub use hearth_env::benchmark::generate::par_map;
 use hearth_env::benchmark::tatc::TatcInstance;
 use hearth_env::render::Frame;
 use hearth_env::sim::{StepResult, MAX_FAILURES, MAX_STEPS};
@@ -42,7 +44,6 @@ use hearth_env::{Action, ActionKind};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// Frame size agents see (TEACh's 300 x 300).
@@ -113,19 +114,6 @@ pub struct View<'a> {
     /// The previous step's result (the success flag is only for ablations that
     /// allow it; TEACh's agents do not get it).
     pub last: Option<&'a StepResult>,
-}
-
-/// The ground-truth semantic image of a frame: `ObjectType::id() + 1` per pixel.
-pub fn semantic_image(world: &hearth_env::World, frame: &Frame) -> Vec<u16> {
-    frame
-        .instance
-        .iter()
-        .map(|&v| {
-            hearth_env::ObjectId::from_instance(v)
-                .and_then(|id| world.objects.get(id.index()))
-                .map_or(0, |o| o.kind.id() + 1)
-        })
-        .collect()
 }
 
 /// An agent under evaluation.
@@ -425,36 +413,4 @@ pub fn evaluate_many_with<A: EvalAgent>(
         let mut agent = make(k);
         evaluate_with(&instances[k], &mut agent, level)
     })
-}
-
-/// `f(0..n)` on `workers` threads (0: one per core), results in index order.
-pub fn par_map<T: Send>(n: usize, workers: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
-    let workers = match workers {
-        0 => std::thread::available_parallelism().map_or(1, |w| w.get()),
-        w => w,
-    }
-    .clamp(1, n.max(1));
-    let next = AtomicUsize::new(0);
-    let mut out: Vec<(usize, T)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..workers)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let k = next.fetch_add(1, Ordering::Relaxed);
-                        if k >= n {
-                            break mine;
-                        }
-                        mine.push((k, f(k)));
-                    }
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
-            .collect()
-    });
-    out.sort_by_key(|(k, _)| *k);
-    out.into_iter().map(|(_, r)| r).collect()
 }

@@ -77,6 +77,19 @@ pub fn count(w: &World, class: ObjectType, property: Property) -> u32 {
         .count() as u32
 }
 
+/// EDH goal conditions (satisfied, total) in `w`: an expectation "count of C
+/// with P rises from s to c" is c - s conditions, min(now - s, c - s) of them
+/// satisfied.
+pub fn conditions(w: &World, expected: &[Expectation]) -> (u32, u32) {
+    expected.iter().fold((0, 0), |(sat, tot), e| {
+        let need = e.count.saturating_sub(e.start);
+        let got = count(w, e.class, e.property)
+            .saturating_sub(e.start)
+            .min(need);
+        (sat + got, tot + need)
+    })
+}
+
 /// Whether every expectation is met in `w` (an instance with none is trivially met).
 pub fn judge(w: &World, expected: &[Expectation]) -> bool {
     expected

@@ -15,7 +15,7 @@
 //! ([`super::edh::judge`]). Path length L counts the agent's actions except Stop
 //! and Text (the reference L* has neither).
 
-use super::edh::{count, EdhInstance, Expectation, TfdInstance};
+use super::edh::{EdhInstance, Expectation, TfdInstance};
 use super::game::{Game, ReplayError};
 use super::tatc::TatcInstance;
 use crate::action::{Action, ActionKind};
@@ -81,31 +81,11 @@ fn sim_of(id: &str, floorplan: u32, seed: u64) -> Result<Sim, EpisodeError> {
     Sim::new(floorplan, seed).map_err(|e| EpisodeError::Sim(id.to_string(), e))
 }
 
-/// Replays the first `n` actions of `game`, checking every outcome.
+/// Replays the first `n` actions of `game` from its initial state, checking every outcome.
 pub fn replay_prefix(game: &Game, n: usize) -> Result<(Sim, Vec<StepResult>), ReplayError> {
     let mut sim =
         Sim::new(game.floorplan, game.seed).map_err(|e| ReplayError::Sim(game.id.clone(), e))?;
-    let mut results = Vec::with_capacity(n);
-    for (index, a) in game.actions.iter().take(n).enumerate() {
-        let action = Sim::decode_action(a.action as i64, a.x, a.y).map_err(|error| {
-            ReplayError::BadAction {
-                id: game.id.clone(),
-                index,
-                error,
-            }
-        })?;
-        let r = sim.step(action);
-        if (r.success, r.failure, r.target) != (a.success, a.failure, a.target) {
-            return Err(ReplayError::Diverged {
-                id: game.id.clone(),
-                index,
-                action: action.kind.name(),
-                got: format!("{:?}", (r.success, r.failure, r.target)),
-                recorded: format!("{:?}", (a.success, a.failure, a.target)),
-            });
-        }
-        results.push(r);
-    }
+    let results = game.replay_on(&mut sim, n, |_| {})?;
     Ok((sim, results))
 }
 
@@ -127,7 +107,7 @@ impl Episode {
         let (mut sim, history) = replay_prefix(game, inst.start as usize)
             .map_err(|e| EpisodeError::History(inst.id.clone(), Box::new(e)))?;
         sim.restart_counters();
-        let total = inst.expected.iter().map(|e| e.count - e.start).sum();
+        let total = super::edh::conditions(sim.world(), &inst.expected).1;
         let ep = Episode {
             benchmark: Benchmark::Edh,
             id: inst.id.clone(),
@@ -219,18 +199,7 @@ impl Episode {
     /// Goal conditions (satisfied, total) now.
     pub fn conditions(&self) -> (u32, u32) {
         match self.benchmark {
-            Benchmark::Edh => {
-                let w = self.sim.world();
-                let sat = self
-                    .expected
-                    .iter()
-                    .map(|e| {
-                        (count(w, e.class, e.property).saturating_sub(e.start))
-                            .min(e.count - e.start)
-                    })
-                    .sum();
-                (sat, self.init.1)
-            }
+            Benchmark::Edh => super::edh::conditions(self.sim.world(), &self.expected),
             Benchmark::Tfd | Benchmark::Tatc => self.task.goal_conditions(self.sim.world()),
         }
     }

@@ -245,8 +245,30 @@ impl Game {
         }
         let mut sim = Sim::new(self.floorplan, self.seed)
             .map_err(|e| ReplayError::Sim(self.id.clone(), e))?;
-        let mut results = Vec::with_capacity(self.actions.len());
-        for (index, a) in self.actions.iter().enumerate() {
+        let results = self.replay_on(&mut sim, self.actions.len(), |_| {})?;
+        let got = state_hash(sim.world());
+        if got != self.final_state {
+            return Err(ReplayError::FinalState {
+                id: self.id.clone(),
+                got,
+                recorded: self.final_state.clone(),
+            });
+        }
+        Ok((sim, results))
+    }
+
+    /// Steps the first `n` recorded actions on `sim` (which must be at the game's
+    /// initial state, or where an earlier call left it), checking every outcome;
+    /// `before` sees the simulator before each action (e.g. to render the frame
+    /// the follower saw). Returns the step results.
+    pub fn replay_on(
+        &self,
+        sim: &mut Sim,
+        n: usize,
+        mut before: impl FnMut(&Sim),
+    ) -> Result<Vec<StepResult>, ReplayError> {
+        let mut results = Vec::with_capacity(n.min(self.actions.len()));
+        for (index, a) in self.actions.iter().take(n).enumerate() {
             let action = Sim::decode_action(a.action as i64, a.x, a.y).map_err(|error| {
                 ReplayError::BadAction {
                     id: self.id.clone(),
@@ -254,6 +276,7 @@ impl Game {
                     error,
                 }
             })?;
+            before(sim);
             let r = sim.step(action);
             if (r.success, r.failure, r.target) != (a.success, a.failure, a.target) {
                 return Err(ReplayError::Diverged {
@@ -266,15 +289,7 @@ impl Game {
             }
             results.push(r);
         }
-        let got = state_hash(sim.world());
-        if got != self.final_state {
-            return Err(ReplayError::FinalState {
-                id: self.id.clone(),
-                got,
-                recorded: self.final_state.clone(),
-            });
-        }
-        Ok((sim, results))
+        Ok(results)
     }
 
     /// The record as one line of JSON.

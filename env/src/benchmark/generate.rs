@@ -191,7 +191,7 @@ fn initial_object(initial: &World, now: &World, id: ObjectId) -> Option<ObjectId
 }
 
 /// A 64-bit mix (splitmix64 finaliser): derived seeds from several parts.
-fn mix(mut z: u64) -> u64 {
+pub fn mix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
@@ -443,28 +443,34 @@ pub fn generate_slots(
     count: usize,
     config: &SplitConfig,
 ) -> Vec<SlotOutcome> {
-    let workers = match config.workers {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    par_map(count, config.workers, |k| {
+        generate_slot(split, base_seed, start + k, config)
+    })
+}
+
+/// `f(0..n)` on `workers` threads (0: one per core); results in index order,
+/// whatever the thread count. A panic in `f` is re-raised on the caller.
+pub fn par_map<T: Send>(n: usize, workers: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    let workers = match workers {
+        0 => std::thread::available_parallelism().map_or(1, |w| w.get()),
         w => w,
     }
-    .clamp(1, count.max(1));
+    .clamp(1, n.max(1));
     if workers == 1 {
-        return (start..start + count)
-            .map(|i| generate_slot(split, base_seed, i, config))
-            .collect();
+        return (0..n).map(f).collect();
     }
     let next = AtomicUsize::new(0);
-    let mut done: Vec<(usize, SlotOutcome)> = std::thread::scope(|scope| {
+    let mut done: Vec<(usize, T)> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..workers)
             .map(|_| {
                 scope.spawn(|| {
                     let mut mine = Vec::new();
                     loop {
                         let k = next.fetch_add(1, Ordering::Relaxed);
-                        if k >= count {
+                        if k >= n {
                             break mine;
                         }
-                        mine.push((k, generate_slot(split, base_seed, start + k, config)));
+                        mine.push((k, f(k)));
                     }
                 })
             })

@@ -197,13 +197,7 @@ pub struct Episode {
     slots: Vec<Slot>,
 }
 
-/// A 64-bit mix (splitmix64 finaliser).
-pub fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
+pub use hearth_env::benchmark::generate::mix;
 
 fn unknown_floorplan(fp: u32) -> EnvError {
     EnvError::Floorplan(scene::SceneError::UnknownFloorplan(fp).to_string())
