@@ -39,7 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from hearth import _core
-from hearth._core import DatasetError, UnknownSplitError
+from hearth._core import DatasetError, InvalidOptionError, UnknownSplitError
 from hearth._progress import Progress
 
 #: Layout version of the dataset directory (manifest keys, file names).
@@ -445,7 +445,7 @@ class SplitData:
     def instances(self, kind: str) -> list[Any]:
         """All records of `kind` ("games", "edh", "tfd", "tatc") as a cached list."""
         if kind not in KINDS:
-            raise ValueError(f"unknown kind {kind!r}: expected one of {', '.join(KINDS)}")
+            raise InvalidOptionError(f"unknown kind {kind!r}: expected one of {', '.join(KINDS)}")
         if kind not in self._cache:
             self._cache[kind] = list(self._iter(kind))
         return self._cache[kind]
@@ -635,9 +635,11 @@ def generate(
     for name, n in sizes.items():
         _check_split(name)
         if not isinstance(n, int) or n < 1:
-            raise ValueError(f"split {name!r}: the number of games must be a positive integer")
+            raise InvalidOptionError(
+                f"split {name!r}: the number of games must be a positive integer"
+            )
     if expert not in ("human", "shortest"):
-        raise ValueError(f"unknown expert mode {expert!r}: expected 'human' or 'shortest'")
+        raise InvalidOptionError(f"unknown expert mode {expert!r}: expected 'human' or 'shortest'")
     fams = None if families is None else list(families)
     if fams is not None:
         allowed = _core.task_families()

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from hearth import _core, data
-from hearth._core import DatasetError
+from hearth._core import DatasetError, InvalidOptionError
 from hearth._progress import Progress
 
 #: The agents the evaluator runs.
@@ -91,21 +91,21 @@ def run(
     split's instances (each in the first unseen home where its task is feasible).
     """
     if agent not in AGENTS:
-        raise ValueError(f"unknown agent {agent!r}: expected one of {', '.join(AGENTS)}")
+        raise InvalidOptionError(f"unknown agent {agent!r}: expected one of {', '.join(AGENTS)}")
     if benchmark not in BENCHMARKS:
-        raise ValueError(f"unknown benchmark {benchmark!r}: expected one of edh, tfd, tatc")
+        raise InvalidOptionError(f"unknown benchmark {benchmark!r}: expected one of edh, tfd, tatc")
     if limit is not None and limit < 1:
-        raise ValueError("limit must be a positive number of instances")
+        raise InvalidOptionError("limit must be a positive number of instances")
     if ablation is not None and (agent != "jarvis" or ablation not in ABLATIONS):
-        raise ValueError(
+        raise InvalidOptionError(
             f"agent {agent!r} has no ablation {ablation!r}: jarvis has {', '.join(ABLATIONS)}"
         )
     if dialogs not in DIALOGS:
-        raise ValueError(f"unknown dialogs {dialogs!r}: expected 'generated' or 'human'")
+        raise InvalidOptionError(f"unknown dialogs {dialogs!r}: expected 'generated' or 'human'")
     if dialogs == "human" and benchmark != "tfd":
-        raise ValueError("the human-style dialogs are TfD instances: use benchmark='tfd'")
+        raise InvalidOptionError("the human-style dialogs are TfD instances: use benchmark='tfd'")
     if commander not in COMMANDER_LEVELS:
-        raise ValueError(
+        raise InvalidOptionError(
             f"unknown commander level {commander!r}: expected one of {', '.join(COMMANDER_LEVELS)}"
         )
     part = data.load(split, dataset)

@@ -66,9 +66,10 @@ fn generate_slots<'py>(
         "human" => false,
         "shortest" => true,
         other => {
-            return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "unknown expert mode {other:?}: expected \"human\" or \"shortest\""
-            )))
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!("unknown expert mode {other:?}: expected \"human\" or \"shortest\""),
+            ))
         }
     };
     let config = SplitConfig {

@@ -58,9 +58,10 @@ fn instances(
             }
             "tfd" => Ok(Instance::Tfd(Box::new(parse::<TfdInstance>("TfD", r)?))),
             "tatc" => Ok(Instance::Tatc(Box::new(parse::<TatcInstance>("TATC", r)?))),
-            other => Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "unknown benchmark {other:?}: expected one of {BENCHMARKS:?}"
-            ))),
+            other => Err(errors::err(
+                Kind::InvalidOption,
+                format!("unknown benchmark {other:?}: expected one of {BENCHMARKS:?}"),
+            )),
         })
         .collect()
 }
@@ -90,21 +91,26 @@ fn evaluate(
 ) -> PyResult<Vec<String>> {
     if let Some(a) = ablation {
         if agent != "jarvis" || !JARVIS_ABLATIONS.contains(&a) {
-            return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "agent {agent:?} has no ablation {a:?}: jarvis has {JARVIS_ABLATIONS:?}"
-            )));
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!("agent {agent:?} has no ablation {a:?}: jarvis has {JARVIS_ABLATIONS:?}"),
+            ));
         }
     }
     let level = InfoLevel::from_name(commander).ok_or_else(|| {
-        pyo3::exceptions::PyValueError::new_err(format!(
-            "unknown commander information level {commander:?}: expected one of {:?}",
-            InfoLevel::ALL.map(|l| l.name())
-        ))
+        errors::err(
+            Kind::InvalidOption,
+            format!(
+                "unknown commander information level {commander:?}: expected one of {:?}",
+                InfoLevel::ALL.map(|l| l.name())
+            ),
+        )
     })?;
     if !AGENTS.contains(&agent) {
-        return Err(pyo3::exceptions::PyValueError::new_err(format!(
-            "unknown agent {agent:?}: expected one of {AGENTS:?}"
-        )));
+        return Err(errors::err(
+            Kind::InvalidOption,
+            format!("unknown agent {agent:?}: expected one of {AGENTS:?}"),
+        ));
     }
     let inst = instances(benchmark, &records, &games.unwrap_or_default())?;
     // Per-instance seeds from the ids: a record never depends on batching.
@@ -179,9 +185,10 @@ fn planner_quality<'py>(
             })
             .collect::<PyResult<_>>()?,
         other => {
-            return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "planner quality is measured on edh or tfd, not {other:?}"
-            )))
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!("planner quality is measured on edh or tfd, not {other:?}"),
+            ))
         }
     };
     let scores = score_by_family(
