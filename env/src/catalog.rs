@@ -379,6 +379,15 @@ impl ObjectType {
         matches!(self, ObjectType::SinkBasin | ObjectType::BathtubBasin)
     }
 
+    /// The whole type a slice product is cut from (Tomato for TomatoSliced,
+    /// Egg for EggCracked); `None` for everything that is not a slice product.
+    pub fn slice_source(self) -> Option<ObjectType> {
+        ObjectType::ALL
+            .iter()
+            .copied()
+            .find(|s| s.info().slices_into.is_some_and(|(p, _)| p == self))
+    }
+
     /// Whether the type is a knife that can slice.
     pub fn is_knife(self) -> bool {
         matches!(self, ObjectType::Knife | ObjectType::ButterKnife)

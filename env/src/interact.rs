@@ -106,6 +106,7 @@ pub fn pickup(
     // `pos + (carry - pos)` can miss `carry` by a rounding step; pin it exactly.
     world.obj_mut(target).pos = carry;
     world.obj_mut(target).parent = None;
+    world.obj_mut(target).state.placed = false;
     world.agent.held = Some(target);
     events.push(Event::PickedUp(target));
     Ok(())
@@ -169,6 +170,7 @@ pub fn place(
     world.translate(held, spot - world.obj(held).pos);
     world.obj_mut(held).pos = spot;
     world.obj_mut(held).parent = Some(target);
+    world.obj_mut(held).state.placed = true;
     world.agent.held = None;
     events.push(Event::Placed(held, target));
     Ok(())

@@ -61,6 +61,10 @@ pub struct ObjectState {
     pub used_up: bool,
     /// Broken.
     pub broken: bool,
+    /// The agent placed it (or what it was cut from) where it now rests; false
+    /// until its first Place and again while it is held.
+    #[serde(default)]
+    pub placed: bool,
 }
 
 /// One object of the world.
@@ -84,6 +88,9 @@ pub struct Object {
     pub alive: bool,
     /// A functional link: a StoveKnob's burner, a Faucet's basin.
     pub link: Option<ObjectId>,
+    /// The object it was cut from (slices), if any.
+    #[serde(default)]
+    pub source: Option<ObjectId>,
 }
 
 impl Object {
@@ -346,21 +353,21 @@ impl World {
             .iter()
             .filter(move |o| o.alive && o.parent == Some(id))
     }
+    /// The receptacles `id` rests on or in, innermost first: its parent, the
+    /// parent's parent, and so on (finite even if links were to loop).
+    pub fn ancestors(&self, id: ObjectId) -> impl Iterator<Item = ObjectId> + '_ {
+        let mut cur = self.obj(id).parent;
+        let mut left = self.objects.len();
+        std::iter::from_fn(move || {
+            let p = cur.filter(|_| left > 0)?;
+            left -= 1;
+            cur = self.obj(p).parent;
+            Some(p)
+        })
+    }
     /// Whether `id` is (transitively) inside `ancestor`.
     pub fn is_inside(&self, id: ObjectId, ancestor: ObjectId) -> bool {
-        let mut cur = self.obj(id).parent;
-        let mut guard = 0;
-        while let Some(p) = cur {
-            if p == ancestor {
-                return true;
-            }
-            cur = self.obj(p).parent;
-            guard += 1;
-            if guard > self.objects.len() {
-                return false;
-            }
-        }
-        false
+        self.ancestors(id).any(|p| p == ancestor)
     }
     /// Whether the object is hidden from view: inside a closed openable container
     /// (directly or through its parents).
@@ -403,6 +410,7 @@ impl World {
             state: ObjectState::default(),
             alive: true,
             link: None,
+            source: None,
         });
         id
     }

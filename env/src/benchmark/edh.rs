@@ -1,100 +1,184 @@
-//! EDH and TfD instances cut from game records (TEACH_FACTS section 6).
+//! EDH and TfD instances cut from game records.
 //!
 //! EDH (Execution from Dialog History): a segment of a game that starts right
 //! after a dialog act and ends at a later one. Segments between consecutive
 //! dialog acts that contain no successful object interaction are merged with the
-//! next one; a segment is kept only if a task-relevant object changed state in it.
-//! Each instance carries the dialog and action history, history and future
-//! subgoals, the state changes that judge success and the goal-condition counts
-//! at its start and end. TfD (Trajectory from Dialog) is the whole game.
+//! next one. Each instance carries the dialog and action history, history and
+//! future subgoals, the state changes that judge success and the goal-condition
+//! counts at its start. TfD (Trajectory from Dialog) is the whole game.
 //!
-//! EDH success is judged by object type, not identity (TEACh): for every
-//! [`Expectation`], the number of live objects of its class with its property at
-//! the end of the prediction must reach the reference's count.
+//! EDH judging is TEACh's: every object that changed in the reference segment
+//! gives (its type, the property, the new value); equal triples are counted,
+//! and the segment is solved when, for each triple, at least that many objects
+//! of the type have that value at the end ([`Expectation`]). Each such object
+//! carries 2 goal conditions (type and property; a slice that was cut carries
+//! only its type), judged with the task checker's rules, so any objects of the
+//! right type count, whoever changed them. Only changes that contribute to the
+//! game's task are kept ([`contributes`]); a segment without one, or whose
+//! expectations already hold at its start, is no instance.
 
 use super::game::{Game, ReplayError, TaskSpec, Utterance};
 use crate::catalog::ObjectType;
 use crate::subgoal::{extract, ActionRecord, Subgoal};
-use crate::task::{Task, TaskDef};
-use crate::world::{Liquid, World};
+use crate::task::check::{self, Report};
+use crate::task::definition::{Cond, Definition, Determiner, Flag, ObjectsPart, Part, PartKind};
+use crate::task::{Class, Task};
+use crate::world::{Object, ObjectId, World};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
-/// A property whose count over a class is compared at the end of an EDH segment.
+/// What changed about an object in a reference segment, named as TEACh's
+/// state changes name it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-pub enum Property {
-    /// The object exists (slices appear when their source is sliced).
-    Exists,
-    /// Not dirty.
-    Clean,
-    /// Holds this liquid.
-    Filled(Liquid),
-    /// Cooked.
-    Cooked,
-    /// Boiled.
-    Boiled,
-    /// Rests directly on or in an object of this class.
-    On(ObjectType),
-    /// Open.
-    Open,
-    /// Switched on.
-    SwitchedOn,
+#[serde(tag = "property", content = "value")]
+pub enum Change {
+    /// `objectType`: the object is new, cut from another (a slice).
+    #[serde(rename = "objectType")]
+    Cut,
+    /// `isDirty`.
+    #[serde(rename = "isDirty")]
+    Dirty(bool),
+    /// `isCooked`.
+    #[serde(rename = "isCooked")]
+    Cooked(bool),
+    /// `simbotIsBoiled`.
+    #[serde(rename = "simbotIsBoiled")]
+    Boiled(bool),
+    /// `isFilledWithLiquid`.
+    #[serde(rename = "isFilledWithLiquid")]
+    FilledWithLiquid(bool),
+    /// `simbotIsFilledWithCoffee`.
+    #[serde(rename = "simbotIsFilledWithCoffee")]
+    FilledWithCoffee(bool),
+    /// `isToggled`.
+    #[serde(rename = "isToggled")]
+    Toggled(bool),
+    /// `isOpen`.
+    #[serde(rename = "isOpen")]
+    Open(bool),
+    /// `isPickedUp`.
+    #[serde(rename = "isPickedUp")]
+    PickedUp(bool),
+    /// `isBroken`.
+    #[serde(rename = "isBroken")]
+    Broken(bool),
+    /// `isUsedUp`.
+    #[serde(rename = "isUsedUp")]
+    UsedUp(bool),
+    /// `simbotLastParentReceptacle`: the type of the receptacle the agent last
+    /// placed it on or in (`None`: picked up since).
+    #[serde(rename = "simbotLastParentReceptacle")]
+    LastPlacedOn(Option<ObjectType>),
 }
 
-impl Property {
-    fn holds(self, w: &World, o: &crate::world::Object) -> bool {
-        let s = &o.state;
+/// The flags whose changes are recorded, in a fixed order.
+const FLAGS: [Flag; 10] = [
+    Flag::Dirty,
+    Flag::Cooked,
+    Flag::Boiled,
+    Flag::FilledWithLiquid,
+    Flag::FilledWithCoffee,
+    Flag::Toggled,
+    Flag::Open,
+    Flag::PickedUp,
+    Flag::Broken,
+    Flag::UsedUp,
+];
+
+impl Change {
+    fn of_flag(f: Flag, v: bool) -> Change {
+        match f {
+            Flag::Dirty => Change::Dirty(v),
+            Flag::Cooked => Change::Cooked(v),
+            Flag::Boiled => Change::Boiled(v),
+            Flag::FilledWithLiquid => Change::FilledWithLiquid(v),
+            Flag::FilledWithCoffee => Change::FilledWithCoffee(v),
+            Flag::Toggled => Change::Toggled(v),
+            Flag::Open => Change::Open(v),
+            Flag::PickedUp => Change::PickedUp(v),
+            Flag::Broken => Change::Broken(v),
+            Flag::UsedUp => Change::UsedUp(v),
+            Flag::Receptacle => Change::Cut, // never recorded: not in FLAGS
+        }
+    }
+
+    /// The condition an object must meet besides its type (`None`: the type alone).
+    pub fn cond(self) -> Option<Cond> {
+        let is = |f, v| Some(Cond::Is(f, v));
         match self {
-            Property::Exists => true,
-            Property::Clean => o.kind.has(crate::catalog::Affordances::DIRTYABLE) && !s.dirty,
-            Property::Filled(l) => s.liquid == Some(l),
-            Property::Cooked => s.cooked,
-            Property::Boiled => s.boiled,
-            Property::On(c) => o.parent.is_some_and(|p| w.obj(p).kind.task_class() == c),
-            Property::Open => s.open,
-            Property::SwitchedOn => s.on,
+            Change::Cut => None,
+            Change::Dirty(v) => is(Flag::Dirty, v),
+            Change::Cooked(v) => is(Flag::Cooked, v),
+            Change::Boiled(v) => is(Flag::Boiled, v),
+            Change::FilledWithLiquid(v) => is(Flag::FilledWithLiquid, v),
+            Change::FilledWithCoffee(v) => is(Flag::FilledWithCoffee, v),
+            Change::Toggled(v) => is(Flag::Toggled, v),
+            Change::Open(v) => is(Flag::Open, v),
+            Change::PickedUp(v) => is(Flag::PickedUp, v),
+            Change::Broken(v) => is(Flag::Broken, v),
+            Change::UsedUp(v) => is(Flag::UsedUp, v),
+            Change::LastPlacedOn(t) => Some(Cond::LastPlacedOn(t)),
         }
     }
 }
 
-/// "At least `count` live objects of `class` have `property`."
+/// "At least `count` live objects of `object_type` show `change` at the end."
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Expectation {
-    /// The class (task class: SinkBasin reads as Sink).
-    pub class: ObjectType,
-    /// The property.
-    pub property: Property,
-    /// How many had it when the segment started.
-    pub start: u32,
-    /// How many had it at the end of the reference segment (more than `start`).
+    /// The object type (SinkBasin reads as Sink).
+    pub object_type: ObjectType,
+    /// The property and its value.
+    #[serde(flatten)]
+    pub change: Change,
+    /// How many objects of the type changed that way in the reference.
     pub count: u32,
 }
 
-/// Number of live objects of `class` with `property` in `w`.
-pub fn count(w: &World, class: ObjectType, property: Property) -> u32 {
-    w.live()
-        .filter(|o| o.kind.task_class() == class && property.holds(w, o))
-        .count() as u32
+/// The checker's definition of a segment's expectations: one part per
+/// expectation, asking `count` objects of its type with its property.
+pub fn definition(expected: &[Expectation]) -> Definition {
+    let parts = expected
+        .iter()
+        .map(|e| Part {
+            name: format!("{} {:?}", e.object_type.name(), e.change),
+            det: if e.count == 1 {
+                Determiner::A
+            } else {
+                Determiner::N(e.count)
+            },
+            kind: PartKind::Objects(ObjectsPart {
+                class: Class::Type(e.object_type),
+                by_type: true,
+                conds: e.change.cond().into_iter().collect(),
+                shareable: false,
+                describe_primary: e.change == Change::Cut,
+                describe_conds: true,
+            }),
+        })
+        .collect();
+    Definition {
+        name: "EDH".into(),
+        params: vec![],
+        anchor: None,
+        parts,
+        placements: vec![],
+    }
 }
 
-/// EDH goal conditions (satisfied, total) in `w`: an expectation "count of C
-/// with P rises from s to c" is c - s conditions, min(now - s, c - s) of them
-/// satisfied.
+/// The checker's report on `expected` in `w`.
+pub fn report(w: &World, expected: &[Expectation]) -> Report {
+    check::check(&definition(expected), w, 1)
+}
+
+/// EDH goal conditions (satisfied, total) in `w`.
 pub fn conditions(w: &World, expected: &[Expectation]) -> (u32, u32) {
-    expected.iter().fold((0, 0), |(sat, tot), e| {
-        let need = e.count.saturating_sub(e.start);
-        let got = count(w, e.class, e.property)
-            .saturating_sub(e.start)
-            .min(need);
-        (sat + got, tot + need)
-    })
+    let r = report(w, expected);
+    (r.satisfied, r.total)
 }
 
 /// Whether every expectation is met in `w` (an instance with none is trivially met).
 pub fn judge(w: &World, expected: &[Expectation]) -> bool {
-    expected
-        .iter()
-        .all(|e| count(w, e.class, e.property) >= e.count)
+    report(w, expected).success
 }
 
 /// One EDH instance.
@@ -122,9 +206,11 @@ pub struct EdhInstance {
     pub future_subgoals: Vec<Subgoal>,
     /// The state changes that judge success.
     pub expected: Vec<Expectation>,
-    /// Goal conditions (satisfied, total) at `start`.
+    /// EDH goal conditions (satisfied, total) of `expected` at `start`.
+    pub expected_init: (u32, u32),
+    /// Task goal conditions (satisfied, total) at `start`.
     pub init_gc: (u32, u32),
-    /// Goal conditions (satisfied, total) at `end` of the reference.
+    /// Task goal conditions (satisfied, total) at `end` of the reference.
     pub final_gc: (u32, u32),
 }
 
@@ -160,62 +246,146 @@ pub struct TfdInstance {
     pub final_gc: (u32, u32),
 }
 
-/// Every type a task talks about, plus the sources of the slices it needs.
-pub fn relevant_types(def: &TaskDef) -> BTreeSet<ObjectType> {
-    let mut out = BTreeSet::new();
-    for c in &def.components {
-        for t in c.class.types() {
-            out.insert(t.task_class());
-            for s in ObjectType::ALL {
-                if s.info().slices_into.is_some_and(|(p, _)| p == t) {
-                    out.insert(*s);
+/// A (type, property, value) the task's definition checks.
+enum Fact {
+    /// Objects of the class meet the condition.
+    Has(Class, bool, Cond),
+    /// A slice of this type exists.
+    Cut(ObjectType),
+    /// Objects of the head class rest on objects of the tail class.
+    Placed((Class, bool), (Class, bool)),
+}
+
+/// Whether objects of type `t` are in `class` (by type, or by class membership,
+/// where a slice belongs to the classes of what it was cut from).
+fn type_in(class: &Class, by_type: bool, t: ObjectType) -> bool {
+    if by_type {
+        matches!(class, Class::Type(c) if c.task_class() == t.task_class())
+    } else {
+        class.matches(t.slice_source().unwrap_or(t))
+    }
+}
+
+fn part_class(p: &Part) -> Option<(Class, bool)> {
+    match &p.kind {
+        PartKind::Objects(o) => Some((o.class.clone(), o.by_type)),
+        PartKind::Task(d) => d.anchor_objects().map(|o| (o.class.clone(), o.by_type)),
+    }
+}
+
+fn facts(def: &Definition, out: &mut Vec<Fact>) {
+    for p in &def.parts {
+        match &p.kind {
+            PartKind::Objects(o) if !o.shareable => {
+                if let Class::Type(t) = o.class {
+                    if o.by_type && t.slice_source().is_some() {
+                        out.push(Fact::Cut(t));
+                    }
                 }
+                out.extend(
+                    o.conds
+                        .iter()
+                        .map(|c| Fact::Has(o.class.clone(), o.by_type, *c)),
+                );
+            }
+            PartKind::Objects(_) => {}
+            PartKind::Task(d) => facts(d, out),
+        }
+    }
+    for pl in &def.placements {
+        let Some(tail) = def.part(&pl.tail).and_then(part_class) else {
+            continue;
+        };
+        for (h, _) in &pl.heads {
+            if let Some(head) = def.part(h).and_then(part_class) {
+                out.push(Fact::Placed(head, tail.clone()));
             }
         }
     }
-    for s in &def.subtasks {
-        out.extend(relevant_types(&s.def));
-    }
-    out
 }
 
-fn properties(w: &World) -> Vec<Property> {
-    let mut ps = vec![
-        Property::Exists,
-        Property::Clean,
-        Property::Cooked,
-        Property::Boiled,
-        Property::Open,
-        Property::SwitchedOn,
-    ];
-    ps.extend([Liquid::Water, Liquid::Coffee, Liquid::Wine].map(Property::Filled));
-    let receptacles: BTreeSet<ObjectType> = w
-        .live()
-        .filter(|o| o.kind.has(crate::catalog::Affordances::RECEPTACLE))
-        .map(|o| o.kind.task_class())
-        .collect();
-    ps.extend(receptacles.into_iter().map(Property::On));
-    ps
+/// Whether a change of an object of type `t` contributes to the task of `def`:
+/// the task checks that property with that value on objects of that type (a
+/// slice it asks for was cut; an object it places went onto the kind of
+/// receptacle it asks for).
+pub fn contributes(def: &Definition, t: ObjectType, change: Change) -> bool {
+    let mut fs = Vec::new();
+    facts(def, &mut fs);
+    fs.iter().any(|f| match (f, change) {
+        (Fact::Cut(p), Change::Cut) => *p == t,
+        (Fact::Placed((hc, hb), (tc, tb)), Change::LastPlacedOn(Some(r))) => {
+            type_in(hc, *hb, t) && type_in(tc, *tb, r)
+        }
+        (Fact::Has(c, b, cond), ch) => ch.cond() == Some(*cond) && type_in(c, *b, t),
+        _ => false,
+    })
 }
 
-/// The expectations of a reference segment from world `a` to world `b`.
-pub fn expectations(a: &World, b: &World, relevant: &BTreeSet<ObjectType>) -> Vec<Expectation> {
+/// TEACh's "last parent receptacle" of an object, by id (see [`check::last_placed_on`]).
+fn placed_on(w: &World, o: &Object) -> Option<Option<ObjectId>> {
+    check::last_placed_on(w, o)
+}
+
+/// Every change of a live object between world `a` (the segment's start) and
+/// world `b` (its end), as (object type, change), objects in id order. A slice
+/// cut during the segment is compared with what it was cut from. A property
+/// that TEACh derives from another is recorded once: a boiling as boiled (not
+/// also cooked), coffee as coffee (not also as a liquid).
+pub fn changes(a: &World, b: &World) -> Vec<(ObjectType, Change)> {
     let mut out = Vec::new();
-    let props = properties(b);
-    for &class in relevant {
-        for &p in &props {
-            let (s, e) = (count(a, class, p), count(b, class, p));
-            if e > s {
-                out.push(Expectation {
-                    class,
-                    property: p,
-                    start: s,
-                    count: e,
-                });
+    for o in b.live() {
+        let alive_in_a = |id: ObjectId| a.objects.get(id.index()).filter(|x| x.alive);
+        let (base, cut) = match alive_in_a(o.id) {
+            Some(x) => (x, false),
+            None => match o.source.and_then(alive_in_a) {
+                Some(x) => (x, true),
+                None => continue,
+            },
+        };
+        let mut ch = Vec::new();
+        if cut {
+            ch.push(Change::Cut);
+        }
+        for f in FLAGS {
+            let v = check::flag(b, o, f);
+            if check::flag(a, base, f) != v {
+                ch.push(Change::of_flag(f, v));
             }
         }
+        if ch.iter().any(|c| matches!(c, Change::Boiled(_))) {
+            ch.retain(|c| !matches!(c, Change::Cooked(_)));
+        }
+        if ch.iter().any(|c| matches!(c, Change::FilledWithCoffee(_))) {
+            ch.retain(|c| !matches!(c, Change::FilledWithLiquid(_)));
+        }
+        let now = placed_on(b, o);
+        if now != placed_on(a, base) {
+            if let Some(p) = now {
+                ch.push(Change::LastPlacedOn(p.map(|p| b.obj(p).kind.task_class())));
+            }
+        }
+        out.extend(ch.into_iter().map(|c| (o.kind, c)));
     }
     out
+}
+
+/// The expectations of a reference segment from world `a` to world `b`: its
+/// changes that contribute to the task of `def`, counted per (type, change).
+pub fn expectations(a: &World, b: &World, def: &Definition) -> Vec<Expectation> {
+    let mut counts: BTreeMap<(ObjectType, Change), u32> = BTreeMap::new();
+    for (t, c) in changes(a, b) {
+        if contributes(def, t, c) {
+            *counts.entry((t, c)).or_default() += 1;
+        }
+    }
+    counts
+        .into_iter()
+        .map(|((object_type, change), count)| Expectation {
+            object_type,
+            change,
+            count,
+        })
+        .collect()
 }
 
 /// Cuts a game into its EDH instances and its TfD instance (replaying it once).
@@ -264,7 +434,6 @@ pub fn cut(game: &Game, task: &Task) -> Result<(Vec<EdhInstance>, TfdInstance), 
             .as_ref()
             .expect("snapshots are taken at every boundary")
     };
-    let relevant = relevant_types(task.def());
     let bounds: Vec<usize> = bounds.into_iter().collect();
     let mut edh = Vec::new();
     let mut k = 0;
@@ -283,8 +452,10 @@ pub fn cut(game: &Game, task: &Task) -> Result<(Vec<EdhInstance>, TfdInstance), 
         let seg = &records[start..end];
         if seg.iter().any(|r| r.success && r.kind.is_interaction()) {
             let (a, b) = (world_at(start), world_at(end));
-            let expected = expectations(a, b, &relevant);
-            if !expected.is_empty() {
+            let expected = expectations(a, b, task.definition());
+            // A segment whose expectations already hold where it starts would be
+            // solved by stopping at once: no instance.
+            if !expected.is_empty() && !judge(a, &expected) {
                 edh.push(EdhInstance {
                     id: format!("{}.edh{}", game.id, edh.len()),
                     game: game.id.clone(),
@@ -301,6 +472,7 @@ pub fn cut(game: &Game, task: &Task) -> Result<(Vec<EdhInstance>, TfdInstance), 
                         .collect(),
                     history_subgoals: extract(&records[..start]),
                     future_subgoals: extract(seg),
+                    expected_init: conditions(a, &expected),
                     expected,
                     init_gc: task.goal_conditions(a),
                     final_gc: task.goal_conditions(b),
@@ -391,6 +563,7 @@ mod tests {
                 "{}: already met at the start",
                 e.id
             );
+            assert_eq!(conditions(start.world(), &e.expected), e.expected_init);
             let stop = replay_to(&game, e.end);
             assert!(
                 judge(stop.world(), &e.expected),
@@ -405,6 +578,38 @@ mod tests {
         assert_eq!(cut(&game, &task).unwrap().0, edh);
     }
 
+    /// Asserts the checker's (success, satisfied, total) of `expected` in `w`
+    /// (each value below is what TEACh's checker gives on the same objects and
+    /// state changes; `HEARTH_TEACH_DUMP` as in the task tests).
+    #[track_caller]
+    fn expect(expected: &[Expectation], w: &World, want: (bool, u32, u32)) {
+        if let Ok(path) = std::env::var("HEARTH_TEACH_DUMP") {
+            use std::io::Write;
+            let line = serde_json::json!({
+                "case": std::panic::Location::caller().to_string(),
+                "state_changes": crate::task::export::teach_state_changes(expected),
+                "objects": crate::task::export::teach_objects(w),
+                "expected": [want.0, want.1, want.2],
+            });
+            let mut f = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(path)
+                .expect("dump file");
+            writeln!(f, "{line}").expect("dump");
+        }
+        let r = report(w, expected);
+        assert_eq!((r.success, r.satisfied, r.total), want, "{:#?}", r.subgoals);
+    }
+
+    fn ex(object_type: ObjectType, change: Change, count: u32) -> Expectation {
+        Expectation {
+            object_type,
+            change,
+            count,
+        }
+    }
+
     #[test]
     fn slicing_is_judged_by_type_not_identity() {
         let task = Task::new(
@@ -416,27 +621,29 @@ mod tests {
         let tomato = sim.world().find(ObjectType::Tomato).unwrap();
         let steps = plan_slice(sim.world(), tomato).expect("kitchen 2 has a knife");
         let (game, end) = play("k2", 2, 1, &task, &steps);
-        assert!(end.world().find(ObjectType::TomatoSliced).is_some());
+        let made = end
+            .world()
+            .live()
+            .filter(|o| o.kind == ObjectType::TomatoSliced)
+            .count();
+        assert!(made > 1);
         let (edh, _) = cut(&game, &task).unwrap();
         let slicing = edh
             .iter()
-            .find(|e| {
-                e.expected
-                    .iter()
-                    .any(|x| x.class == ObjectType::TomatoSliced && x.property == Property::Exists)
-            })
+            .find(|e| e.expected.iter().any(|x| x.change == Change::Cut))
             .expect("a segment that slices the tomato");
-        let x = slicing
+        let x = *slicing
             .expected
             .iter()
-            .find(|x| x.class == ObjectType::TomatoSliced)
+            .find(|x| x.change == Change::Cut)
             .unwrap();
-        assert_eq!((x.start, x.count), (0, 7), "a tomato gives 7 slices");
-        // Any 7 tomato slices count, whoever made them.
+        assert_eq!(x.object_type, ObjectType::TomatoSliced);
+        assert_eq!(x.count as usize, made, "every slice cut counts");
+        // Any tomato slices count, whoever made them.
         let mut w = replay_to(&game, slicing.start).world().clone();
-        assert!(!judge(&w, std::slice::from_ref(x)));
+        assert!(!judge(&w, &[x]));
         let p = w.find(ObjectType::CounterTop).unwrap();
-        for _ in 0..7 {
+        for _ in 0..made {
             let pos = w.obj(p).support_box().center();
             w.add(
                 ObjectType::TomatoSliced,
@@ -446,6 +653,128 @@ mod tests {
                 Some(p),
             );
         }
-        assert!(judge(&w, std::slice::from_ref(x)));
+        assert!(judge(&w, &[x]));
+    }
+
+    #[test]
+    fn partial_credit_counts_objects_of_the_type() {
+        use crate::rules::testutil::{counter, kitchen, put_in};
+        let mut w = kitchen();
+        let c = counter(&mut w);
+        let tomato = put_in(&mut w, ObjectType::Tomato, c);
+        let cut3 = [ex(ObjectType::TomatoSliced, Change::Cut, 3)];
+        // The whole tomato could still give every slice: one missing place, 0 met.
+        expect(&cut3, &w, (false, 0, 3));
+        put_in(&mut w, ObjectType::TomatoSliced, c);
+        expect(&cut3, &w, (false, 1, 3));
+        w.obj_mut(tomato).alive = false;
+        put_in(&mut w, ObjectType::TomatoSliced, c);
+        put_in(&mut w, ObjectType::TomatoSliced, c);
+        expect(&cut3, &w, (true, 3, 3));
+        // Two mugs must be clean: one is, the other meets its type only.
+        let clean2 = [ex(ObjectType::Mug, Change::Dirty(false), 2)];
+        let m1 = put_in(&mut w, ObjectType::Mug, c);
+        let m2 = put_in(&mut w, ObjectType::Mug, c);
+        w.obj_mut(m2).state.dirty = true;
+        expect(&clean2, &w, (false, 3, 4));
+        w.obj_mut(m2).state.dirty = false;
+        expect(&clean2, &w, (true, 4, 4));
+        // Both together: each expectation is checked on its own.
+        let both = [cut3[0], clean2[0]];
+        w.obj_mut(m1).state.dirty = true;
+        expect(&both, &w, (false, 6, 7));
+    }
+
+    #[test]
+    fn placements_count_only_what_the_agent_placed() {
+        use crate::rules::testutil::{counter, kitchen, put_in};
+        let mut w = kitchen();
+        let c = counter(&mut w);
+        let plate = put_in(&mut w, ObjectType::Plate, c);
+        let on_counter = [ex(
+            ObjectType::Plate,
+            Change::LastPlacedOn(Some(ObjectType::CounterTop)),
+            1,
+        )];
+        // A plate that was always on the counter was never placed there.
+        expect(&on_counter, &w, (false, 1, 2));
+        w.obj_mut(plate).state.placed = true;
+        expect(&on_counter, &w, (true, 2, 2));
+        // Held, it was last picked up.
+        w.obj_mut(plate).parent = None;
+        w.obj_mut(plate).state.placed = false;
+        w.agent.held = Some(plate);
+        expect(&on_counter, &w, (false, 1, 2));
+    }
+
+    #[test]
+    fn changes_go_both_ways_and_only_the_tasks_are_kept() {
+        use crate::rules::testutil::{counter, kitchen, put, put_in};
+        let mut a = kitchen();
+        let c = counter(&mut a);
+        let fridge = put(&mut a, ObjectType::Fridge, [0.5, 0.0, 3.0], None);
+        a.obj_mut(fridge).state.open = true;
+        let basin = put_in(&mut a, ObjectType::SinkBasin, c);
+        let mug = put_in(&mut a, ObjectType::Mug, c);
+        a.obj_mut(mug).state.dirty = true;
+        let apple = put_in(&mut a, ObjectType::Apple, c);
+        let potato = put_in(&mut a, ObjectType::Potato, c);
+        let mut b = a.clone();
+        b.obj_mut(fridge).state.open = false;
+        b.obj_mut(mug).state.dirty = false;
+        b.obj_mut(mug).parent = Some(basin);
+        b.obj_mut(mug).state.placed = true;
+        b.obj_mut(apple).parent = None;
+        b.agent.held = Some(apple);
+        b.obj_mut(potato).state.cooked = true;
+        b.obj_mut(potato).state.boiled = true;
+        let ch = changes(&a, &b);
+        assert_eq!(
+            ch,
+            vec![
+                (ObjectType::Fridge, Change::Open(false)),
+                (ObjectType::Mug, Change::Dirty(false)),
+                (
+                    ObjectType::Mug,
+                    Change::LastPlacedOn(Some(ObjectType::Sink))
+                ),
+                (ObjectType::Apple, Change::PickedUp(true)),
+                (ObjectType::Apple, Change::LastPlacedOn(None)),
+                // Boiling is recorded as boiled, not also as cooked.
+                (ObjectType::Potato, Change::Boiled(true)),
+            ]
+        );
+        let coffee = Task::new("Coffee", &[]).unwrap();
+        let kept = expectations(&a, &b, coffee.definition());
+        assert_eq!(kept, vec![ex(ObjectType::Mug, Change::Dirty(false), 1)]);
+        let boil = Task::new("Boil X", &["Potato".into()]).unwrap();
+        let kept = expectations(&a, &b, boil.definition());
+        assert_eq!(kept, vec![ex(ObjectType::Potato, Change::Boiled(true), 1)]);
+        let put_all =
+            Task::new("Put All X On Y", &["Mug", "in", "Sink"].map(String::from)).unwrap();
+        let kept = expectations(&a, &b, put_all.definition());
+        assert_eq!(
+            kept,
+            vec![ex(
+                ObjectType::Mug,
+                Change::LastPlacedOn(Some(ObjectType::Sink)),
+                1
+            )]
+        );
+    }
+
+    #[test]
+    fn expectations_serialize_with_teachs_property_names() {
+        let e = ex(ObjectType::Mug, Change::FilledWithCoffee(true), 2);
+        let j = serde_json::to_value(e).unwrap();
+        assert_eq!(
+            j,
+            serde_json::json!({"object_type": "Mug", "property": "simbotIsFilledWithCoffee",
+                               "value": true, "count": 2})
+        );
+        let back: Expectation = serde_json::from_value(j).unwrap();
+        assert_eq!(back, e);
+        let cut = serde_json::to_value(ex(ObjectType::AppleSliced, Change::Cut, 1)).unwrap();
+        assert_eq!(cut["property"], "objectType");
     }
 }

@@ -107,14 +107,14 @@ impl Episode {
         let (mut sim, history) = replay_prefix(game, inst.start as usize)
             .map_err(|e| EpisodeError::History(inst.id.clone(), Box::new(e)))?;
         sim.restart_counters();
-        let total = super::edh::conditions(sim.world(), &inst.expected).1;
+        let init = super::edh::conditions(sim.world(), &inst.expected);
         let ep = Episode {
             benchmark: Benchmark::Edh,
             id: inst.id.clone(),
             sim,
             task,
             expected: inst.expected.clone(),
-            init: (0, total),
+            init,
             ref_len: inst.ref_len(),
             path_len: 0,
         };

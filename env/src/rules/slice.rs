@@ -98,6 +98,9 @@ pub fn slice(
             pos.z = clamp(pos.z, a.min.z, a.max.z, size.z * 0.5);
         }
         let id = world.add(product, pos, src.yaw, size, src.parent);
+        let slice = world.obj_mut(id);
+        slice.source = Some(target);
+        slice.state.placed = src.state.placed;
         if carry_cooking {
             let s = &mut world.obj_mut(id).state;
             s.cooked = src.state.cooked;

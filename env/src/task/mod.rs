@@ -1,54 +1,34 @@
-//! Tasks: a small task-definition language, the 12 TEACh families written in
-//! it, goal-condition counting (TEACH_FACTS section 5), split metrics and
-//! parameter sampling.
+//! Tasks: the 12 TEACh families, their goal conditions judged exactly as
+//! TEACh's checker judges them, split metrics and parameter sampling.
 //!
-//! # The language
+//! A [`Task`] is a family with TEACh's parameters. Its [`Definition`] is in
+//! TEACh's shape (parts with determiners, nested tasks, placements; see
+//! [`definition`]) and is what [`check`] judges: [`Task::check`] gives the
+//! full progress report (subgoals, steps, satisfied and total goal
+//! conditions), [`Task::goal_conditions`] and [`Task::is_satisfied`] its
+//! numbers. The rules are written out in the repository's docs/teach-rules.md.
 //!
-//! A [`TaskDef`] has named [`Component`]s, [`Relation`]s between them and
-//! nested [`SubTask`]s. A component asks for `count` objects of a [`Class`]
-//! (one type or a class set, matched through [`ObjectType::task_class`], so a
-//! SinkBasin is a Sink) with required [`Prop`]s. A relation says that the
-//! objects of component `x` rest directly (their `parent`) on or in a
-//! [`Target`]: the single chosen instance of another component
-//! ([`Target::Instance`], "all on one plate"), any object that satisfies
-//! another component ([`Target::Any`]) or any object of a class
-//! ([`Target::Class`], "served on a dining table"). A sub-task names a family
-//! with its parameters, a number of copies and optionally a class its root
-//! object must rest on (Breakfast = n Coffees + n Plates Of Toast + ... all on
-//! a serving receptacle). Families are constructors in [`families`].
+//! The planning view [`TaskDef`] (components with a [`Class`], required
+//! [`Prop`]s and a [`Count`], relations onto a [`Target`], served
+//! [`SubTask`]s) is derived from the definition ([`plan`]) for the expert's
+//! solver and the dialog generator.
 //!
-//! # Counting goal conditions (exactly the rule of `eval`)
-//!
-//! Each object in a component slot has `k = 1 + props.len()` conditions: its
-//! class (the object-type condition counts) and each required property. Each
-//! relation adds one condition per object of its `x` component (a sub-task's
-//! serving relation one per copy). A component with `Count::N(n)` contributes
-//! `k * n` conditions, `Count::A` is `N(1)`, and `Count::All` contributes `k`
-//! per live object of the class in the world (all of them are its slot
-//! objects). Slots are filled greedily: candidates are live, not yet used
-//! objects of the class; each is scored by its satisfied conditions (class +
-//! properties + the relation conditions it carries); the `n` best are taken,
-//! ties to the lower object id, and each object fills at most one slot of the
-//! whole task. So satisfied = `k` per fully satisfied object (at most `n`)
-//! plus the satisfied conditions of the best partial candidates, and an empty
-//! slot adds 0. For a component that is the `Target::Instance` of relations,
-//! every candidate instance is tried with the best tails it would get, and the
-//! instance with the highest total wins (ties: lower id). Instances and copies
-//! are evaluated in definition order, so copy 1 takes its objects before copy
-//! 2. A task is satisfied when satisfied == total.
-//!
-//! Worked example, "N Slices Of X In Y" ["2", "Tomato", "on", "Plate"]:
-//! components `slices` (TomatoSliced, no props, n = 2, k = 1) and `container`
-//! (Plate, Clean, n = 1, k = 2), relation slices on Instance(container).
-//! Total = 1*2 + 2*1 + 2 (relation) = 6. A world with one dirty plate and
-//! three tomato slices, one of them on the plate: the plate scores 1 (class)
-//! plus 0 (dirty) plus the best two slices, (1 + 1 on it) + (1 + 0), = 4, so
-//! satisfied = 4 of 6. Cleaning the plate makes it 5; a second slice on it, 6.
+//! Worked example, "N Slices Of X In Y" ["2", "Tomato", "on", "Plate"]: two
+//! Sliced X (a tomato slice, 1 condition each, and a knife, 1) on the plate of
+//! a Clean X (a plate: class and clean, 2; a sink: type and receptacle, 2);
+//! the placement has 2 conditions. With a knife, a sink, one dirty plate and
+//! three tomato slices, one of them on the plate: slices 2 + knife 1 + plate 1
+//! (class only) + sink 2 + placement 0 (only a clean plate can hold them) = 6
+//! of 9. From a start with the whole tomato and the dirty plate (4 of 9), the
+//! goal-condition fraction of that end state is 1 - 3 / 5 = 0.4.
 
-pub mod eval;
+pub mod check;
+pub mod definition;
+pub mod export;
 pub mod families;
 pub mod metrics;
 pub mod params;
+pub mod plan;
 pub mod sample;
 #[cfg(test)]
 mod tests;
@@ -56,9 +36,10 @@ mod tests;
 use crate::catalog::ObjectType;
 use crate::world::{Liquid, Object, World};
 
+pub use check::Report;
+pub use definition::Definition;
 pub use metrics::{InstanceResult, SplitMetrics};
 pub use sample::{families_for, sample_task, sample_task_staged};
-
 /// An object class: one type or a named class set.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Class {
@@ -272,6 +253,7 @@ pub enum TaskError {
 pub struct Task {
     family: &'static str,
     params: Vec<String>,
+    definition: Definition,
     def: TaskDef,
     description: String,
 }
@@ -279,11 +261,12 @@ pub struct Task {
 impl Task {
     /// Builds a task of a TEACh family from TEACh's parameter strings.
     pub fn new(family: &str, params: &[String]) -> Result<Task, TaskError> {
-        let (family, def, description) = families::build(family, params)?;
-        eval::validate(&def)?;
+        let (family, definition, description) = families::build(family, params)?;
+        let def = plan::plan_of(&definition);
         Ok(Task {
             family,
             params: params.to_vec(),
+            definition,
             def,
             description,
         })
@@ -296,7 +279,11 @@ impl Task {
     pub fn params(&self) -> &[String] {
         &self.params
     }
-    /// The definition.
+    /// The definition the checker judges.
+    pub fn definition(&self) -> &Definition {
+        &self.definition
+    }
+    /// The planning view (derived from the definition).
     pub fn def(&self) -> &TaskDef {
         &self.def
     }
@@ -304,13 +291,18 @@ impl Task {
     pub fn description(&self) -> &str {
         &self.description
     }
-    /// (satisfied, total) goal conditions in `world`.
-    pub fn goal_conditions(&self, world: &World) -> (u32, u32) {
-        eval::goal_conditions(&self.def, world)
+    /// The full check of the task in `world`: subgoals, steps and counts.
+    pub fn check(&self, world: &World) -> Report {
+        check::check(&self.definition, world, 1)
     }
-    /// Whether every goal condition holds.
+    /// (satisfied, total) goal conditions in `world`, as TEACh counts them:
+    /// satisfied may exceed total (metrics cap it).
+    pub fn goal_conditions(&self, world: &World) -> (u32, u32) {
+        let r = self.check(world);
+        (r.satisfied, r.total)
+    }
+    /// Whether the task is done: every subgoal of [`Task::check`] is met.
     pub fn is_satisfied(&self, world: &World) -> bool {
-        let (s, t) = self.goal_conditions(world);
-        s == t
+        self.check(world).success
     }
 }

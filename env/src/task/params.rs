@@ -90,22 +90,26 @@ impl P<'_> {
             _ => Err(self.err(i, &format!("must be a whole number in {min}..=20"))),
         }
     }
-    /// A sliceable type; returns its slice product.
-    pub fn sliceable(&self, i: usize, cooked: bool) -> Result<ObjectType, TaskError> {
+    /// A type whose slices a task can ask for: returns it and its slice type
+    /// (`<X>Sliced`; with `cooked`, only types whose slices cook). Eggs crack
+    /// rather than slice, so there is no EggSliced to ask for.
+    pub fn sliceable(&self, i: usize, cooked: bool) -> Result<(ObjectType, ObjectType), TaskError> {
         let c = self.class(i)?;
-        let product = match c {
-            Class::Type(t) => t.info().slices_into.map(|(p, _)| p),
+        let pair = match c {
+            Class::Type(t) => ObjectType::from_name(&format!("{}Sliced", t.name()))
+                .filter(|p| p.slice_source() == Some(t))
+                .map(|p| (t, p)),
             Class::Set(..) => None,
         };
-        match product {
-            Some(p) if !cooked || p.has(Affordances::COOKABLE) => Ok(p),
+        match pair {
+            Some((t, p)) if !cooked || p.has(Affordances::COOKABLE) => Ok((t, p)),
             _ if cooked => Err(self.err(
                 i,
-                "must be a sliceable type whose slices cook (Bread, Potato, Egg)",
+                "must be a sliceable type whose slices cook (Bread, Potato)",
             )),
             _ => Err(self.err(
                 i,
-                "must be a sliceable type (Apple, Bread, Egg, Lettuce, Potato, Tomato)",
+                "must be a sliceable type (Apple, Bread, Lettuce, Potato, Tomato)",
             )),
         }
     }

@@ -28,8 +28,8 @@ fn the_reference_segment_solves_its_edh_instance_and_scores_one() {
         assert_eq!((ep.sim().steps(), ep.sim().failures()), (0, 0));
         assert!(!ep.success(), "{} solved before it starts", inst.id);
         let (sat, total) = ep.conditions();
-        assert_eq!(sat, 0);
-        assert!(total >= 1);
+        assert!(sat < total, "{}: {sat} of {total}", inst.id);
+        assert_eq!((sat, total), inst.expected_init);
         replay_into(&mut ep, &g.game, inst.start as usize, inst.end as usize);
         assert!(ep.success(), "{}", inst.id);
         let r = ep.result();

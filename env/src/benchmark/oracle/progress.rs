@@ -1,14 +1,17 @@
 //! ProgressCheck: the task's subgoals and steps with their status and a
 //! human-readable failure description per unmet condition.
 //!
-//! Invariants: built only from [`eval::slots`], so `success` agrees with
-//! [`Task::is_satisfied`] and a step is done exactly when its goal condition
-//! holds for the slot's chosen object; the output depends only on the world.
+//! Invariants: built only from the checker's report ([`Task::check`]), so
+//! `success` agrees with [`Task::is_satisfied`], the subgoals are the
+//! checker's and a step is done exactly when the checker reports it done;
+//! the output depends only on the world.
 
 use crate::catalog::ObjectType;
 use crate::sim::Sim;
-use crate::task::{eval, Class, Prop, Target, Task, TaskDef};
-use crate::world::{Liquid, ObjectId, World};
+use crate::task::check::{Need, Step, Subgoal, SubgoalKind};
+use crate::task::definition::{Cond, Determiner, Flag};
+use crate::task::{Class, Definition, Task};
+use crate::world::{ObjectId, World};
 
 /// The result of a progress check.
 #[derive(Clone, Debug, PartialEq)]
@@ -49,62 +52,86 @@ pub struct StepStatus {
 
 /// ProgressCheck on a running episode.
 pub fn progress_check(sim: &Sim, task: &Task) -> Progress {
-    let world = sim.world();
-    let def = task.def();
-    let mut subgoals: Vec<SubgoalStatus> = Vec::new();
-    let mut keys: Vec<(Vec<(usize, u32)>, String)> = Vec::new();
-    for slot in eval::slots(def, world) {
-        let key = (slot.path.clone(), slot.component.clone());
-        let i = match keys.iter().position(|k| *k == key) {
-            Some(i) => i,
-            None => {
-                keys.push(key);
-                subgoals.push(SubgoalStatus {
-                    description: subgoal_text(def, &slot.path, &slot.component),
-                    done: true,
-                    steps: Vec::new(),
-                });
-                subgoals.len() - 1
-            }
-        };
-        let steps = slot_steps(world, sub_def(def, &slot.path), &slot);
-        let g = &mut subgoals[i];
-        g.done &= steps.iter().all(|s| s.done);
-        g.steps.extend(steps);
-    }
+    progress_of(sim.world(), task)
+}
+
+/// ProgressCheck of `task` in `world`: the checker's report in words.
+pub fn progress_of(world: &World, task: &Task) -> Progress {
+    let r = task.check(world);
+    let def = task.definition();
     Progress {
         description: task.description().to_string(),
-        success: task.is_satisfied(world),
-        subgoals,
+        success: r.success,
+        subgoals: r
+            .subgoals
+            .iter()
+            .map(|g| SubgoalStatus {
+                description: subgoal_text(def, g),
+                done: g.success,
+                steps: g.steps.iter().map(|st| step_status(world, st)).collect(),
+            })
+            .collect(),
     }
 }
 
-fn subgoal_text(def: &TaskDef, path: &[(usize, u32)], comp: &str) -> String {
-    let mut parts = vec![def.name.clone()];
-    let mut d = def;
-    for (i, c) in path {
-        match d.subtasks.get(*i) {
-            Some(s) => {
-                parts.push(format!("{} #{}", s.family, c + 1));
-                d = &s.def;
-            }
-            None => break,
+fn subgoal_text(def: &Definition, g: &Subgoal) -> String {
+    let times = match def.part(&g.part).map(|p| p.det) {
+        Some(Determiner::N(n)) => format!("{n} x "),
+        _ => String::new(),
+    };
+    match &g.kind {
+        SubgoalKind::Objects(c) => format!("{}: {times}{} ({})", def.name, g.part, c.name()),
+        SubgoalKind::Task(name, params) if params.is_empty() => {
+            format!("{}: {times}{} ({name})", def.name, g.part)
+        }
+        SubgoalKind::Task(name, params) => {
+            format!(
+                "{}: {times}{} ({name} [{}])",
+                def.name,
+                g.part,
+                params.join(", ")
+            )
+        }
+        SubgoalKind::Placement(prep, c) => {
+            format!("{}: everything {} the {}", def.name, prep.word(), c.name())
         }
     }
-    format!("{}: {comp}", parts.join(" > "))
 }
 
-/// The whole type a slice product comes from (Tomato for TomatoSliced).
-pub(super) fn slice_source(t: ObjectType) -> Option<ObjectType> {
-    ObjectType::ALL
-        .iter()
-        .copied()
-        .find(|s| s.info().slices_into.is_some_and(|(p, _)| p == t))
+fn step_status(world: &World, st: &Step) -> StepStatus {
+    let t = world.obj(st.object).kind;
+    let (description, failure) = match &st.need {
+        Need::Exists(c) => {
+            let src = match c {
+                Class::Type(p) => p.slice_source().unwrap_or(t),
+                Class::Set(..) => t,
+            };
+            (
+                format!("Slice the {}", src.name()),
+                format!("The {} needs to be sliced. Use a knife.", words(src)),
+            )
+        }
+        Need::Cond(c) => cond_text(*c, t),
+        Need::Placed(prep, c) => {
+            let (name, noun) = class_words(c);
+            (
+                format!("Put {} {} {} the {name}", article(t), title(t), prep.word()),
+                format!("The {} is not {} the {noun}.", words(t), prep.word()),
+            )
+        }
+    };
+    StepStatus {
+        description,
+        done: st.done,
+        object_id: Some(st.object),
+        object_type: Some(t),
+        failure: (!st.done).then_some(failure),
+    }
 }
 
 /// Display name with a capital ("Tomato slice", "CoffeeMachine").
 fn title(t: ObjectType) -> String {
-    match slice_source(t) {
+    match t.slice_source() {
         Some(s) => format!("{} slice", s.name()),
         None => t.name().to_string(),
     }
@@ -112,7 +139,7 @@ fn title(t: ObjectType) -> String {
 
 /// Lower-case words ("tomato slice", "coffee machine").
 fn words(t: ObjectType) -> String {
-    let base = slice_source(t).unwrap_or(t).name();
+    let base = t.slice_source().unwrap_or(t).name();
     let mut s = String::new();
     for (i, ch) in base.chars().enumerate() {
         if ch.is_uppercase() && i > 0 {
@@ -120,173 +147,68 @@ fn words(t: ObjectType) -> String {
         }
         s.extend(ch.to_lowercase());
     }
-    if slice_source(t).is_some() {
+    if t.slice_source().is_some() {
         s.push_str(" slice");
     }
     s
 }
 
-fn liquid_word(l: Liquid) -> &'static str {
-    match l {
-        Liquid::Water => "water",
-        Liquid::Coffee => "coffee",
-        Liquid::Wine => "wine",
-    }
-}
-
-/// (instruction, failure) of a property.
-fn prop_text(p: Prop, t: ObjectType) -> (String, String) {
+/// (instruction, failure) of a condition on an object of type `t`.
+fn cond_text(c: Cond, t: ObjectType) -> (String, String) {
     let (n, w) = (title(t), words(t));
     let toast = t == ObjectType::BreadSliced;
-    match p {
-        Prop::Clean => (
+    match c {
+        Cond::Is(Flag::Dirty, false) => (
             format!("Rinse the {n}"),
             format!("The {w} is dirty. Rinse with water."),
         ),
-        Prop::FilledWith(Liquid::Coffee) => (
+        Cond::Is(Flag::FilledWithCoffee, true) => (
             format!("Fill the {n} with coffee"),
             format!(
                 "The {w} is not filled with coffee. Put it in the coffee machine and turn it on."
             ),
         ),
-        Prop::FilledWith(l) => (
-            format!("Fill the {n} with {}", liquid_word(l)),
-            format!("The {w} is not filled with {}.", liquid_word(l)),
+        Cond::Is(Flag::FilledWithLiquid, true) if t == ObjectType::HousePlant => (
+            format!("Water the {n}"),
+            format!("The {w} needs water. Bring water in a container from the sink and pour it."),
         ),
-        Prop::FilledWithLiquid => (
+        Cond::Is(Flag::FilledWithLiquid, true) => (
             format!("Fill the {n} with water"),
             format!("The {w} is empty. Fill it with water at the sink."),
         ),
-        Prop::Cooked if toast => (
+        Cond::Is(Flag::Cooked, true) if toast => (
             format!("Toast the {n}"),
             format!("The {w} is not toasted. Toast it in the toaster."),
         ),
-        Prop::Cooked => (
+        Cond::Is(Flag::Cooked, true) => (
             format!("Cook the {n}"),
             format!("The {w} is not cooked. Cook it on the stove or in the microwave."),
         ),
-        Prop::Boiled => (
+        Cond::Is(Flag::Boiled, true) => (
             format!("Boil the {n}"),
-            format!("The {w} is not boiled. Boil it in a pot of water on the stove."),
+            format!("The {w} is not boiled. Cook it in a pot of water on the stove."),
         ),
-        Prop::Sliced => (
-            format!("Slice the {n}"),
-            format!("The {w} needs to be sliced. Use a knife."),
+        Cond::Is(f, v) => (
+            format!("Make the {n} {}{}", if v { "" } else { "not " }, f.name()),
+            format!("The {w} needs {} to be {v}.", f.name()),
         ),
-        Prop::Watered => (
-            format!("Water the {n}"),
-            format!("The {w} is not watered. Pour water on it."),
+        Cond::LastPlacedOn(Some(r)) => (
+            format!("Put the {n} on the {}", r.name()),
+            format!("The {w} is not on the {}.", words(r)),
         ),
-        Prop::ToggledOn => (
-            format!("Turn on the {n}"),
-            format!("The {w} is off. Turn it on."),
-        ),
-        Prop::Open => (
-            format!("Open the {n}"),
-            format!("The {w} is closed. Open it."),
+        Cond::LastPlacedOn(None) => (
+            format!("Pick up the {n}"),
+            format!("The {w} needs to be picked up."),
         ),
     }
 }
 
-fn adjectives(props: &[Prop]) -> String {
-    props
-        .iter()
-        .map(|p| match p {
-            Prop::Clean => "clean ",
-            Prop::Cooked => "cooked ",
-            Prop::Boiled => "boiled ",
-            Prop::ToggledOn => "switched-on ",
-            Prop::Open => "open ",
-            _ => "",
-        })
-        .collect()
-}
-
-/// (phrase with article, bare lower-case noun) of a relation's target.
-fn target_text(def: &TaskDef, y: &Target) -> (String, String) {
-    let comp = |n: &str| def.components.iter().find(|c| c.name == n);
-    let class_words = |c: &Class| match c {
+/// (class name, lower-case noun) of a class.
+fn class_words(c: &Class) -> (String, String) {
+    match c {
         Class::Type(t) => (t.name().to_string(), words(*t)),
         Class::Set(n, _) => (n.to_string(), n.to_lowercase()),
-    };
-    match y {
-        Target::Instance(n) | Target::Any(n) => match comp(n) {
-            Some(c) => {
-                let (name, w) = class_words(&c.class);
-                let art = if matches!(y, Target::Instance(_)) {
-                    "the"
-                } else {
-                    "a"
-                };
-                (format!("{art} {}{name}", adjectives(&c.props)), w)
-            }
-            None => (format!("the {n}"), n.clone()),
-        },
-        Target::Class(c) => {
-            let (name, w) = class_words(c);
-            (format!("a {name}"), w)
-        }
     }
-}
-
-fn slot_steps(world: &World, def: &TaskDef, slot: &eval::Slot) -> Vec<StepStatus> {
-    let obj = slot.object.map(|id| world.obj(id));
-    let kind = obj.map(|o| o.kind).or(slot.class.types().first().copied());
-    let Some(t) = kind else {
-        return Vec::new();
-    };
-    let mut steps = Vec::new();
-    let step = |description: String, done: bool, failure: String| StepStatus {
-        description,
-        done,
-        object_id: slot.object,
-        object_type: Some(t),
-        failure: (!done).then_some(failure),
-    };
-    // The object must exist: slice products are made by slicing.
-    match (obj, slice_source(t)) {
-        (None, Some(src)) => {
-            let whole = world.live().find(|o| o.kind == src).map(|o| o.id);
-            steps.push(StepStatus {
-                description: format!("Slice the {}", src.name()),
-                done: false,
-                object_id: whole,
-                object_type: Some(src),
-                failure: Some(format!(
-                    "The {} needs to be sliced. Use a knife.",
-                    words(src)
-                )),
-            });
-        }
-        (None, None) => steps.push(step(
-            format!("Find a {}", slot.class.name()),
-            false,
-            format!("There is no {} left to use.", words(t)),
-        )),
-        (Some(_), Some(src)) => steps.push(step(
-            format!("Slice the {}", src.name()),
-            true,
-            String::new(),
-        )),
-        // A bare class condition still gets a (done) step.
-        (Some(_), None) if slot.props.is_empty() && slot.relations.is_empty() => steps.push(step(
-            format!("Find a {}", slot.class.name()),
-            true,
-            String::new(),
-        )),
-        (Some(_), None) => {}
-    }
-    for (p, met) in &slot.props {
-        let (d, f) = prop_text(*p, t);
-        steps.push(step(d, *met, f));
-    }
-    for (r, met) in &slot.relations {
-        let (phrase, noun) = target_text(def, &r.y);
-        let d = format!("Put {} {} {} {phrase}", article(t), title(t), r.prep.word());
-        let f = format!("The {} is not {} the {noun}.", words(t), r.prep.word());
-        steps.push(step(d, *met, f));
-    }
-    steps
 }
 
 fn article(t: ObjectType) -> &'static str {
@@ -294,16 +216,4 @@ fn article(t: ObjectType) -> &'static str {
         Some('a' | 'e' | 'i' | 'o' | 'u') => "an",
         _ => "a",
     }
-}
-
-/// The definition at a sub-task path.
-fn sub_def<'a>(def: &'a TaskDef, path: &[(usize, u32)]) -> &'a TaskDef {
-    let mut d = def;
-    for (i, _) in path {
-        match d.subtasks.get(*i) {
-            Some(s) => d = &s.def,
-            None => break,
-        }
-    }
-    d
 }

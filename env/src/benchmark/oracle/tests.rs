@@ -74,13 +74,15 @@ fn coffee_reports_the_dirty_mug_until_cleaned_and_filled() {
 
 #[test]
 fn slices_on_a_plate_show_partial_progress() {
-    let mut sim = kitchen_with(&[T::Tomato, T::Plate]);
+    let mut sim = kitchen_with(&[T::Tomato, T::Plate, T::Knife, T::SinkBasin]);
     let params: Vec<String> = ["2", "Tomato", "on", "Plate"].map(String::from).to_vec();
     let task = Task::new("N Slices Of X In Y", &params).unwrap();
     let p = progress_check(&sim, &task);
     assert!(!p.success);
+    // While the whole tomato can still be cut, one slicing is asked for.
     let slice = step(&p, "Slice the Tomato");
-    assert_eq!(slice.len(), 2, "{p:#?}");
+    assert_eq!(slice.len(), 1, "{p:#?}");
+    assert!(!slice[0].done);
     assert_eq!(
         slice[0].failure.as_deref(),
         Some("The tomato needs to be sliced. Use a knife.")
@@ -106,28 +108,33 @@ fn slices_on_a_plate_show_partial_progress() {
         w.add(T::TomatoSliced, far, 0, sz, w.obj(tomato).parent);
     });
     let p = progress_check(&sim, &task);
-    let (sat, total) = task.goal_conditions(sim.world());
-    assert_eq!((sat, total), (5, 6));
+    // Slices 2 + knife 1, Clean X 4, the placement 1 of 2.
+    assert_eq!(task.goal_conditions(sim.world()), (8, 9));
     assert!(!p.success);
     assert!(step(&p, "Slice the Tomato").iter().all(|s| s.done));
-    let put = step(&p, "Put a Tomato slice on the clean Plate");
-    assert_eq!(put.len(), 2, "{p:#?}");
-    assert_eq!(put.iter().filter(|s| s.done).count(), 1);
-    let bad = put.iter().find(|s| !s.done).unwrap();
-    assert_eq!(
-        bad.failure.as_deref(),
-        Some("The tomato slice is not on the plate.")
-    );
-    assert_eq!(bad.object_type, Some(T::TomatoSliced));
-    let plate_sub = p
+    let todo: Vec<&StepStatus> = p
         .subgoals
         .iter()
-        .find(|g| g.description.ends_with("container"));
-    assert!(plate_sub.unwrap().done);
-    // Done: two slicings, one placement, the clean plate; not done: one placement.
-    let steps: Vec<&StepStatus> = p.subgoals.iter().flat_map(|g| &g.steps).collect();
-    assert_eq!(steps.iter().filter(|s| s.done).count(), 4);
-    assert_eq!(steps.iter().filter(|s| !s.done).count(), 1);
+        .flat_map(|g| &g.steps)
+        .filter(|s| !s.done)
+        .collect();
+    assert_eq!(todo.len(), 1, "{p:#?}");
+    assert_eq!(todo[0].description, "Put a Tomato slice on the Plate");
+    assert_eq!(
+        todo[0].failure.as_deref(),
+        Some("The tomato slice is not on the plate.")
+    );
+    assert_eq!(todo[0].object_type, Some(T::TomatoSliced));
+    assert_ne!(
+        sim.world().obj(todo[0].object_id.unwrap()).parent,
+        Some(plate)
+    );
+    let container = p
+        .subgoals
+        .iter()
+        .find(|g| g.description.contains("container"))
+        .expect("the container's subgoal");
+    assert!(container.done);
 }
 
 #[test]
@@ -307,7 +314,7 @@ fn map_pixels_follow_the_top_down_convention() {
 }
 
 #[test]
-fn slots_account_for_every_goal_condition_of_sampled_tasks() {
+fn progress_agrees_with_the_checker_on_sampled_tasks() {
     use rand_chacha::rand_core::SeedableRng;
     let mut checked = 0;
     for fp in [1, 7, 203, 305, 402] {
@@ -318,27 +325,20 @@ fn slots_account_for_every_goal_condition_of_sampled_tasks() {
             let Some(task) = crate::task::sample_task(w, fam, &mut rng) else {
                 continue;
             };
-            let slots = crate::task::eval::slots(task.def(), w);
-            let sat: usize = slots
-                .iter()
-                .map(|s| {
-                    usize::from(s.object.is_some())
-                        + s.props.iter().filter(|p| p.1).count()
-                        + s.relations.iter().filter(|r| r.1).count()
-                })
-                .sum();
-            let total: usize = slots
-                .iter()
-                .map(|s| 1 + s.props.len() + s.relations.len())
-                .sum();
-            let (gs, gt) = task.goal_conditions(w);
-            assert_eq!((sat as u32, total as u32), (gs, gt), "{fp} {fam}");
+            let r = task.check(w);
             let p = progress_check(&sim, &task);
             assert_eq!(p.success, task.is_satisfied(w));
-            assert!(
-                p.subgoals.iter().all(|g| !g.steps.is_empty()),
-                "{fam} {p:#?}"
-            );
+            assert_eq!(p.subgoals.len(), r.subgoals.len(), "{fam}");
+            for (g, c) in p.subgoals.iter().zip(&r.subgoals) {
+                assert_eq!(g.done, c.success, "{fam} {}", g.description);
+                assert_eq!(g.steps.len(), c.steps.len());
+                for st in &g.steps {
+                    let id = st.object_id.expect("every step names an object");
+                    assert!(w.obj(id).alive && st.failure.is_some() != st.done);
+                }
+            }
+            // Something is left to do, and the first thing to do is named.
+            assert!(p.subgoals.iter().any(|g| !g.done), "{fam}");
             checked += 1;
         }
     }
@@ -369,14 +369,29 @@ fn breakfast_subgoals_name_their_sub_task_copies() {
     let task = Task::new("Breakfast", &params).unwrap();
     let p = progress_check(&sim, &task);
     let names: Vec<&str> = p.subgoals.iter().map(|g| g.description.as_str()).collect();
-    for want in ["Coffee #1: mug", "Coffee #2: mug", "Plate Of Toast #1"] {
+    for want in [
+        "2 x coffee (Coffee)",
+        "toast (Plate Of Toast)",
+        "on the DiningTable",
+    ] {
         assert!(
             names.iter().any(|n| n.contains(want)),
             "{want} in {names:?}"
         );
     }
-    let serve = step(&p, "Put a Mug on a DiningTable");
-    assert_eq!(serve.len(), 2, "{p:#?}");
+    // Only mugs that hold coffee are dishes to serve.
+    let mut sim = sim;
+    sim.edit(|w| {
+        let m = w.obj(w.find(T::Mug).unwrap()).clone();
+        w.add(T::Mug, m.pos, m.yaw, m.size, m.parent);
+        for o in w.objects.iter_mut().filter(|o| o.kind == T::Mug) {
+            o.state.dirty = false;
+            o.state.liquid = Some(crate::world::Liquid::Coffee);
+        }
+    });
+    let p = progress_check(&sim, &task);
+    let serve = step(&p, "Put a Mug on the DiningTable");
+    assert!(serve.len() >= 2, "{p:#?}");
     assert_eq!(
         serve[0].failure.as_deref(),
         Some("The mug is not on the dining table.")

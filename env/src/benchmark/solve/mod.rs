@@ -158,10 +158,10 @@ impl<'a> Solver<'a> {
             self.used.clear();
             self.chosen.clear();
             let r = self.solve_def(task.def(), None).and_then(|_| {
-                let (s, t) = task.goal_conditions(self.w());
-                if s == t {
+                if task.is_satisfied(self.w()) {
                     Ok(())
                 } else {
+                    let (s, t) = task.goal_conditions(self.w());
                     Err(SolveError::Unsatisfied(s, t))
                 }
             });

@@ -146,7 +146,7 @@ fn plate_of_toast_solved_by_edits_in_every_kitchen() {
         });
         step(&mut w, &|w| w.obj_mut(plate).state.dirty = false);
         step(&mut w, &|w| w.obj_mut(toast).parent = Some(plate));
-        assert_eq!(last, (5, 5), "{id}");
+        assert_eq!(last, (7, 7), "{id}");
         assert!(t.is_satisfied(&w));
     }
 }

@@ -1,7 +1,7 @@
 //! Driving a `Sim` through state edits (the real rules produce the states) and
-//! checking (satisfied, total) after every edit.
+//! checking the outcome after every edit (each the outcome TEACh's checker gives).
 
-use super::{set_on, task};
+use super::{expect, set_on, task};
 use crate::catalog::ObjectType as T;
 use crate::rules::testutil::{counter, kitchen, put, put_in};
 use crate::rules::{self, pour, slice, toggle};
@@ -103,69 +103,66 @@ fn coffee_step_by_step() {
     w.obj_mut(mug).state.dirty = true;
     w.obj_mut(mug).state.liquid = Some(Liquid::Water);
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (1, 3)); // only the class
+    expect(&t, sim.world(), (false, 1, 3)); // only the class
     sim.edit(|w| rinse(w, k, mug));
-    assert_eq!(gc(&sim), (2, 3)); // clean, still water
+    expect(&t, sim.world(), (false, 2, 3)); // clean, still water
     sim.edit(|w| brew(w, k, mug));
-    assert_eq!(gc(&sim), (2, 3)); // water does not turn into coffee
+    expect(&t, sim.world(), (false, 2, 3)); // water does not turn into coffee
     sim.edit(|w| {
         hold(w, mug);
         pour::pour(w, k.basin, &mut Vec::new()).expect("pour out");
         brew(w, k, mug);
     });
-    assert_eq!(gc(&sim), (3, 3));
+    expect(&t, sim.world(), (true, 3, 3));
     assert!(t.is_satisfied(sim.world()));
 }
 
 #[test]
 fn plate_of_toast_step_by_step() {
-    // toast: class + cooked + on the plate = 3; plate: class + clean = 2. Total 5.
+    // Toast (class, cooked) 2; Clean X: plate (class, clean) 2 + sink 2; placement 1. Total 7.
     let t = task("Plate Of Toast", &[]);
     let (mut w, k) = setup();
     let bread = put_in(&mut w, T::Bread, k.counter);
     let plate = put(&mut w, T::Plate, [1.8, 0.9, 2.3], Some(k.counter));
     w.obj_mut(plate).state.dirty = true;
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (1, 5));
+    expect(&t, sim.world(), (false, 3, 7));
     let mut slices = vec![];
     sim.edit(|w| slices = cut(w, k, bread));
     assert_eq!(slices.len(), 6);
-    assert_eq!(gc(&sim), (2, 5)); // a bread slice: its class
+    expect(&t, sim.world(), (false, 4, 7)); // a bread slice: its class
     sim.edit(|w| toast(w, k, &slices[..1]));
-    assert_eq!(gc(&sim), (3, 5));
+    expect(&t, sim.world(), (false, 5, 7));
     sim.edit(|w| rinse(w, k, plate));
-    assert_eq!(gc(&sim), (4, 5));
+    expect(&t, sim.world(), (false, 6, 7));
     sim.edit(|w| place(w, slices[0], plate));
-    assert_eq!(gc(&sim), (5, 5));
+    expect(&t, sim.world(), (true, 7, 7));
 }
 
 #[test]
 fn n_slices_step_by_step() {
-    // 3 slices x (class + relation) = 6, plate class + clean = 2. Total 8.
+    // 3 slices 3 + knife 1; Clean X 4; placement 3. Total 11.
     let t = task("N Slices Of X In Y", &["3", "Tomato", "on", "Plate"]);
     let (mut w, k) = setup();
     let tomato = put_in(&mut w, T::Tomato, k.counter);
     let plate = put(&mut w, T::Plate, [1.8, 0.9, 2.3], Some(k.counter));
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (2, 8));
+    expect(&t, sim.world(), (false, 5, 11));
     let mut s = vec![];
     sim.edit(|w| s = cut(w, k, tomato));
-    assert_eq!(gc(&sim), (5, 8));
+    expect(&t, sim.world(), (false, 8, 11));
     for (i, id) in s.iter().take(3).enumerate() {
         sim.edit(|w| place(w, *id, plate));
-        assert_eq!(gc(&sim), (6 + i as u32, 8));
+        expect(&t, sim.world(), (i == 2, 9 + i as u32, 11));
     }
     // A fourth slice on the plate changes nothing (at most N count).
     sim.edit(|w| place(w, s[3], plate));
-    assert_eq!(gc(&sim), (8, 8));
+    expect(&t, sim.world(), (true, 11, 11));
 }
 
 #[test]
 fn put_all_in_one_step_by_step() {
-    // 2 apples x (class + relation) + bowl class = 5.
+    // Bowl part (class, receptacle) 2; placement of both apples 2. Total 4.
     let t = task("Put All X In One Y", &["Apple", "in", "Bowl"]);
     let (mut w, k) = setup();
     let a1 = put_in(&mut w, T::Apple, k.counter);
@@ -173,19 +170,18 @@ fn put_all_in_one_step_by_step() {
     let b1 = put_in(&mut w, T::Bowl, k.counter);
     let b2 = put_in(&mut w, T::Bowl, k.table);
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (3, 5));
+    expect(&t, sim.world(), (false, 2, 4));
     sim.edit(|w| place(w, a1, b1));
-    assert_eq!(gc(&sim), (4, 5));
+    expect(&t, sim.world(), (false, 3, 4));
     sim.edit(|w| place(w, a2, b2));
-    assert_eq!(gc(&sim), (4, 5)); // two different bowls
+    expect(&t, sim.world(), (false, 3, 4)); // two different bowls
     sim.edit(|w| place(w, a2, b1));
-    assert_eq!(gc(&sim), (5, 5));
+    expect(&t, sim.world(), (true, 4, 4));
     // A third apple appears on the table: "all" grows the total.
     sim.edit(|w| {
         put_in(w, T::Apple, k.table);
     });
-    assert_eq!(gc(&sim), (6, 7));
+    expect(&t, sim.world(), (false, 4, 5));
 }
 
 #[test]
@@ -197,20 +193,19 @@ fn clean_all_step_by_step() {
     w.obj_mut(p1).state.dirty = true;
     w.obj_mut(p2).state.dirty = true;
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (2, 4));
+    expect(&t, sim.world(), (false, 4, 6));
     sim.edit(|w| rinse(w, k, p1));
-    assert_eq!(gc(&sim), (3, 4));
+    expect(&t, sim.world(), (false, 5, 6));
     sim.edit(|w| {
         place(w, p1, k.counter);
         rinse(w, k, p2);
     });
-    assert_eq!(gc(&sim), (4, 4));
+    expect(&t, sim.world(), (true, 6, 6));
 }
 
 #[test]
 fn sandwich_step_by_step() {
-    // bread 2 x (class, cooked, on plate) = 6; lettuce 1 x 2; tomato 1 x 2; plate 2. Total 12.
+    // 2 toasts 4; lettuce 1 + knife 1; tomato 1 + knife 1; Clean X 4; placement 4. Total 16.
     let t = task("Sandwich", &["1", "1"]);
     let (mut w, k) = setup();
     let bread = put_in(&mut w, T::Bread, k.counter);
@@ -218,28 +213,27 @@ fn sandwich_step_by_step() {
     let tomato = put(&mut w, T::Tomato, [0.7, 0.76, 3.3], Some(k.table));
     let plate = put(&mut w, T::Plate, [1.8, 0.9, 2.3], Some(k.counter));
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (2, 12));
+    expect(&t, sim.world(), (false, 6, 16));
     let (mut b, mut l, mut tm) = (vec![], vec![], vec![]);
     sim.edit(|w| b = cut(w, k, bread));
-    assert_eq!(gc(&sim), (4, 12));
+    expect(&t, sim.world(), (false, 8, 16));
     sim.edit(|w| l = cut(w, k, lettuce));
-    assert_eq!(gc(&sim), (5, 12));
+    expect(&t, sim.world(), (false, 9, 16));
     sim.edit(|w| tm = cut(w, k, tomato));
-    assert_eq!(gc(&sim), (6, 12));
+    expect(&t, sim.world(), (false, 10, 16));
     sim.edit(|w| toast(w, k, &b[..2]));
-    assert_eq!(gc(&sim), (8, 12));
+    expect(&t, sim.world(), (false, 12, 16));
     for (i, id) in [b[0], b[1], l[0], tm[0]].into_iter().enumerate() {
         sim.edit(|w| place(w, id, plate));
-        assert_eq!(gc(&sim), (9 + i as u32, 12));
+        expect(&t, sim.world(), (i == 3, 13 + i as u32, 16));
     }
     assert!(t.is_satisfied(sim.world()));
 }
 
 #[test]
 fn breakfast_step_by_step() {
-    // Coffee: mug class + clean + coffee + on the table = 4. Plate of toast:
-    // toast class + cooked + on its plate = 3, plate class + clean + on the table = 3.
+    // Coffee 3; Plate Of Toast: toast 2, Clean X 4, placement 1; serving spot 2;
+    // serving placement 2. Total 14.
     let t = task(
         "Breakfast",
         &[
@@ -264,20 +258,19 @@ fn breakfast_step_by_step() {
     let plate = put(&mut w, T::Plate, [1.8, 0.9, 2.3], Some(k.counter));
     let bread = put(&mut w, T::Bread, [2.0, 0.9, 2.35], Some(k.counter));
     let mut sim = Sim::from_world(w);
-    let gc = |s: &Sim| t.goal_conditions(s.world());
-    assert_eq!(gc(&sim), (4, 10)); // mug 2 (class, clean) + plate 2
+    expect(&t, sim.world(), (false, 8, 14));
     sim.edit(|w| brew(w, k, mug));
-    assert_eq!(gc(&sim), (5, 10));
+    expect(&t, sim.world(), (false, 9, 14));
     sim.edit(|w| place(w, mug, k.table));
-    assert_eq!(gc(&sim), (6, 10));
+    expect(&t, sim.world(), (false, 10, 14));
     let mut b = vec![];
     sim.edit(|w| b = cut(w, k, bread));
-    assert_eq!(gc(&sim), (7, 10));
+    expect(&t, sim.world(), (false, 11, 14));
     sim.edit(|w| toast(w, k, &b[..1]));
-    assert_eq!(gc(&sim), (8, 10));
+    expect(&t, sim.world(), (false, 12, 14));
     sim.edit(|w| place(w, b[0], plate));
-    assert_eq!(gc(&sim), (9, 10));
+    expect(&t, sim.world(), (false, 13, 14));
     sim.edit(|w| place(w, plate, k.table));
-    assert_eq!(gc(&sim), (10, 10));
+    expect(&t, sim.world(), (true, 14, 14));
     assert!(t.is_satisfied(sim.world()));
 }
