@@ -374,9 +374,15 @@ impl ObjectType {
         }
     }
 
-    /// Whether this is a basin that empties poured liquid (sink or bathtub).
+    /// Whether this is the basin of a sink or a bathtub (what a faucet fills).
     pub fn is_basin(self) -> bool {
         matches!(self, ObjectType::SinkBasin | ObjectType::BathtubBasin)
+    }
+
+    /// Whether liquid poured onto it drains away: a sink or a bathtub, or
+    /// either's basin (TEACh accepts all four as Pour targets).
+    pub fn drains(self) -> bool {
+        matches!(self.task_class(), ObjectType::Sink | ObjectType::Bathtub)
     }
 
     /// The whole type a slice product is cut from (Tomato for TomatoSliced,

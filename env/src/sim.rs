@@ -17,7 +17,7 @@ use crate::physics::{NavGrid, Physics};
 use crate::render::{self, Camera, Frame};
 use crate::rules::{self, Event};
 use crate::scene::{self, SceneError};
-use crate::world::{ObjectId, World, REACH};
+use crate::world::{ObjectId, World};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
@@ -542,9 +542,7 @@ impl Sim {
             ActionKind::ToggleOn => t.has(Affordances::TOGGLEABLE) && !s.on,
             ActionKind::ToggleOff => t.has(Affordances::TOGGLEABLE) && s.on,
             ActionKind::Slice => t.has(Affordances::SLICEABLE),
-            ActionKind::Pour => {
-                (t.has(Affordances::FILLABLE) && s.liquid.is_none()) || t.is_basin()
-            }
+            ActionKind::Pour => (t.has(Affordances::FILLABLE) && s.liquid.is_none()) || t.drains(),
             _ => false,
         }
     }
@@ -578,7 +576,7 @@ impl Sim {
         if self.world.is_hidden(target) {
             return Err(Failure::TargetHidden);
         }
-        if self.world.agent.eye().distance(hit) > REACH {
+        if !self.world.agent.reaches(hit) {
             return Err(Failure::TooFar);
         }
         crate::interact::apply(&mut self.world, &self.physics, kind, target, hit, events)
@@ -827,6 +825,36 @@ pub(crate) mod tests {
         // Far from it, nothing pickupable.
         let far = sim.resolve(ActionKind::Pickup, [0.05, 0.95]);
         assert_eq!(far.target, None);
+    }
+
+    #[test]
+    fn reach_is_measured_from_the_body_centre() {
+        // The apple's near face is about 1.41 m ahead at counter height: within
+        // 1.5 m of the body centre (0.9 m up), beyond it from the eye (1.5 m up).
+        let (w, _, apple) = counter_with_apple(1.35);
+        let a = w.agent;
+        let near = Vec3::new(2.0, 0.96, w.obj(apple).aabb().min.z);
+        assert!(a.reaches(near) && a.eye().distance(near) > crate::world::REACH);
+        let mut sim = Sim::from_world(w);
+        let p = project(&sim.camera(300, 300), sim.world().obj(apple).center());
+        let r = sim.step(Action::at(ActionKind::Pickup, p[0], p[1]));
+        assert!(r.success, "{r:?}");
+        // body_distance agrees with the geometry of a camera ray.
+        let cam = sim.camera(300, 300);
+        let (fwd, right, up) = cam.basis();
+        let (o, dir) = cam.ray(0.3, 0.8);
+        let hit = o + dir * 1.2;
+        let rel = hit - o;
+        let d = crate::world::body_distance(
+            rel.dot(fwd),
+            rel.dot(right),
+            rel.dot(up),
+            sim.world().agent.pitch,
+        );
+        assert!(
+            (d - sim.world().agent.body().distance(hit)).abs() < 1e-4,
+            "{d}"
+        );
     }
 
     #[test]

@@ -225,13 +225,41 @@ pub struct Agent {
 pub const GRID: f32 = 0.25;
 /// Camera height above the floor (metres).
 pub const CAMERA_HEIGHT: f32 = 1.5;
-/// Interaction reach (metres, camera to hit point).
+/// Interaction reach (metres, from the agent's body centre to the hit point).
 pub const REACH: f32 = 1.5;
+/// Height of the agent's body centre above the floor (metres): reach is
+/// measured from here, as TEACh measures it from the agent's position (the
+/// simulated body's centre, below the camera).
+pub const BODY_HEIGHT: f32 = 0.9;
+
+/// The agent's body centre when it stands on grid cell (`gx`, `gz`).
+pub fn body_at(gx: i32, gz: i32) -> Vec3 {
+    Vec3::new(gx as f32 * GRID, BODY_HEIGHT, gz as f32 * GRID)
+}
+
+/// Distance from the agent's body centre to a point seen by its camera, given
+/// the point's coordinates in the camera frame (`fwd` along the view axis,
+/// `right`, `up`; metres) and the camera pitch in degrees (positive looks down).
+pub fn body_distance(fwd: f32, right: f32, up: f32, pitch: i16) -> f32 {
+    let (s, c) = f32::from(pitch).to_radians().sin_cos();
+    let ahead = fwd * c + up * s;
+    let above_eye = up * c - fwd * s;
+    let above_body = above_eye + (CAMERA_HEIGHT - BODY_HEIGHT);
+    (ahead * ahead + right * right + above_body * above_body).sqrt()
+}
 
 impl Agent {
     /// Position on the floor (y = 0).
     pub fn position(&self) -> Vec3 {
         Vec3::new(self.gx as f32 * GRID, 0.0, self.gz as f32 * GRID)
+    }
+    /// The body centre, where reach is measured from.
+    pub fn body(&self) -> Vec3 {
+        body_at(self.gx, self.gz)
+    }
+    /// Whether a point is within [`REACH`] of the body centre.
+    pub fn reaches(&self, p: Vec3) -> bool {
+        self.body().distance(p) <= REACH
     }
     /// Camera position.
     pub fn eye(&self) -> Vec3 {

@@ -1,8 +1,9 @@
 //! Choosing the object to act on in the current frame and the image point to click:
 //! pixels of the subgoal's classes are grouped by instance; the click is an interior
 //! pixel of the instance near its pixel centroid, preferring points within reach.
-//! The distance of a click is the eye-to-point distance from the pixel's planar depth
-//! (what the simulator's reach check measures).
+//! The distance of a click is from the agent's body centre to the point, computed
+//! from the pixel's planar depth and the camera pitch (what the simulator's reach
+//! check measures).
 
 use super::REACH;
 use crate::perception::Percept;
@@ -146,7 +147,8 @@ pub fn pick(
     let dist_at = |u: usize, v: usize| -> f32 {
         let sx = (2.0 * (u as f32 + 0.5) / w as f32 - 1.0) * t;
         let sy = (1.0 - 2.0 * (v as f32 + 0.5) / h as f32) * t;
-        p.depth[v * w + u] * (1.0 + sx * sx + sy * sy).sqrt()
+        let d = p.depth[v * w + u];
+        hearth_env::world::body_distance(d, d * sx, d * sy, pose.pitch)
     };
     let mut best: Option<(f32, Candidate)> = None;
     for a in accs.iter().filter(|a| a.n >= 3) {

@@ -16,18 +16,14 @@ use crate::catalog::ObjectType;
 use crate::world::World;
 
 /// Whether any reachable pose and pitch shows `id` with enough usable pixels
-/// (brute force over every pose whose eye is within reach of the object's box).
+/// (brute force over every pose whose body is within reach of the object's box).
 fn oracle_sees(sim: &Sim, id: ObjectId) -> bool {
     let b = sim.world().obj(id).aabb();
     let s = nav::search(sim, &Default::default());
     s.order.iter().any(|q| {
-        let eye = crate::geom::Vec3::new(q.gx as f32 * 0.25, 1.5, q.gz as f32 * 0.25);
-        let near = crate::geom::Vec3::new(
-            eye.x.clamp(b.min.x, b.max.x),
-            eye.y.clamp(b.min.y, b.max.y),
-            eye.z.clamp(b.min.z, b.max.z),
-        );
-        near.distance(eye) <= view::REACH_MARGIN
+        let body = crate::world::body_at(q.gx, q.gz);
+        let near = body.max(b.min).min(b.max);
+        near.distance(body) <= view::REACH_MARGIN
             && view::PITCHES.iter().any(|p| {
                 let w = view::world_at(sim, *q, *p);
                 view::usable_pixels(&w, &w.agent, id).len() >= goto::MIN_PIXELS

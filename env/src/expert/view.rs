@@ -4,7 +4,7 @@
 //! Views are rendered at `sim::TARGET_RES` (the resolution at which `Sim`
 //! resolves points), so a pixel chosen here is the pixel `Sim::resolve` reads.
 //! A pixel is *usable* when it shows the target and its world hit point lies
-//! within [`REACH_MARGIN`] of the eye. A hypothetical pose is rendered from a
+//! within [`REACH_MARGIN`] of the agent's body centre (where reach is measured). A hypothetical pose is rendered from a
 //! copy of the world with the agent (and the held object) moved there; the real
 //! world is never edited.
 
@@ -13,9 +13,9 @@ use crate::catalog::Surface;
 use crate::geom::Vec3;
 use crate::render::{render_region, Camera};
 use crate::sim::{Sim, TARGET_RES};
-use crate::world::{Agent, ObjectId, World, REACH};
+use crate::world::{body_at, Agent, ObjectId, World, REACH};
 
-/// Hit points must be this close to the eye (metres): the reach less a margin.
+/// Hit points must be this close to the body centre (metres): the reach less a margin.
 pub const REACH_MARGIN: f32 = REACH - 0.01;
 /// Candidate pitches, in degrees (positive looks down).
 pub const PITCHES: [i16; 4] = [-30, 0, 30, 60];
@@ -54,12 +54,9 @@ pub fn usable_pixels(world: &World, agent: &Agent, target: ObjectId) -> Vec<Pixe
         let r = TARGET_RES as f32;
         let (o, dir) = cam.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
         let t = f.depth[i] / dir.dot(fwd);
-        if t <= REACH_MARGIN {
-            out.push(Pixel {
-                x,
-                y,
-                hit: o + dir * t,
-            });
+        let hit = o + dir * t;
+        if agent.body().distance(hit) <= REACH_MARGIN {
+            out.push(Pixel { x, y, hit });
         }
     }
     out
@@ -81,20 +78,12 @@ pub fn world_at(sim: &Sim, pose: Pose, pitch: i16) -> World {
 }
 
 /// A necessary condition for `target` to be usable from `pose`: the nearest point
-/// of its box is within reach of the eye, and part of its footprint lies within
-/// the horizontal field of view (sampled on a 7 x 7 grid, with some slack).
+/// of its box is within reach of the body centre, and part of its footprint lies
+/// within the horizontal field of view (sampled on a 7 x 7 grid, with some slack).
 pub fn prefilter(world: &World, pose: Pose, target: ObjectId) -> bool {
     let b = world.obj(target).aabb();
-    let eye = Vec3::new(
-        pose.gx as f32 * crate::world::GRID,
-        crate::world::CAMERA_HEIGHT,
-        pose.gz as f32 * crate::world::GRID,
-    );
-    let near = Vec3::new(
-        eye.x.clamp(b.min.x, b.max.x),
-        eye.y.clamp(b.min.y, b.max.y),
-        eye.z.clamp(b.min.z, b.max.z),
-    );
+    let eye = body_at(pose.gx, pose.gz);
+    let near = eye.max(b.min).min(b.max);
     if near.distance(eye) > REACH_MARGIN {
         return false;
     }

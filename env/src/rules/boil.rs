@@ -1,46 +1,42 @@
-//! Boiling rule: a cookable heated in a container of liquid is boiled.
+//! Boiling rule: an object that becomes cooked in a container of liquid is boiled.
 //!
-//! **What it does.** For every live cookable object (in id order) that is being
-//! heated (see [`cook::heat_source`](super::cook::heat_source): a lit burner
-//! under its pot or pan, or a running microwave around it) while its parent
-//! container holds a liquid: the canonical case is a potato in a pot of water
-//! on a lit burner.
+//! **What it does.** For every object that became cooked during this action
+//! (the cook and toast passes reported [`Event::Cooked`] for it) while some
+//! receptacle it rests in, up its chain of parents, holds a liquid: the
+//! canonical case is a potato in a pot of water on a lit burner, or in a bowl
+//! of water in a running microwave.
 //!
-//! TEACH_FACTS 3 says "boiled when it becomes cooked while its container holds
-//! liquid"; Hearth also boils an object that was cooked before it went into the
-//! water, so a task is never made impossible by cooking too early.
+//! **Preconditions.** It became cooked in this same action, so an object that
+//! was cooked before it went into the water is never boiled (as in TEACh: a
+//! task to boil a potato needs an uncooked one); a container in its chain holds
+//! a liquid.
 //!
-//! **Preconditions.** Not yet boiled; heated; the direct parent holds a liquid.
-//! Without liquid the object is only cooked (by [`cook`](super::cook)).
-//!
-//! **Effects.** The object becomes boiled ([`Event::Boiled`]) and cooked (a
-//! boiled object is always cooked; [`cook`](super::cook) runs first and has
-//! already reported that).
+//! **Effects.** The object becomes boiled ([`Event::Boiled`], after its
+//! `Cooked` event).
 
-use super::cook::heat_source;
 use super::Event;
-use crate::catalog::Affordances;
 use crate::world::World;
 
-/// Runs the boiling rule.
+/// Runs the boiling rule over the events of the current action.
 pub fn run(world: &mut World, events: &mut Vec<Event>) {
-    for i in 0..world.objects.len() {
-        let o = &world.objects[i];
-        if !o.alive || o.state.boiled || !o.kind.has(Affordances::COOKABLE) {
+    let cooked: Vec<_> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Cooked(id) => Some(*id),
+            _ => None,
+        })
+        .collect();
+    for id in cooked {
+        if world.obj(id).state.boiled {
             continue;
         }
-        let Some(parent) = o.parent else { continue };
-        let id = o.id;
-        if world.obj(parent).state.liquid.is_none() || heat_source(world, id).is_none() {
-            continue;
+        let wet = world
+            .ancestors(id)
+            .any(|p| world.obj(p).state.liquid.is_some());
+        if wet {
+            world.obj_mut(id).state.boiled = true;
+            events.push(Event::Boiled(id));
         }
-        let o = &mut world.objects[i];
-        if !o.state.cooked {
-            o.state.cooked = true;
-            events.push(Event::Cooked(id));
-        }
-        o.state.boiled = true;
-        events.push(Event::Boiled(id));
     }
 }
 
@@ -89,25 +85,44 @@ mod tests {
     }
 
     #[test]
-    fn already_cooked_potato_boils_when_the_water_arrives() {
+    fn a_potato_cooked_before_the_water_arrives_never_boils() {
         let (mut w, burner, pot, potato) = stove();
         w.obj_mut(burner).state.on = true;
+        super::super::run(&mut w, &mut Vec::new());
+        w.obj_mut(pot).state.liquid = Some(Liquid::Water);
         let mut ev = Vec::new();
         super::super::run(&mut w, &mut ev);
-        w.obj_mut(pot).state.liquid = Some(Liquid::Water);
-        run(&mut w, &mut ev);
-        assert_eq!(ev, vec![Event::Cooked(potato), Event::Boiled(potato)]);
-        assert!(w.obj(potato).state.boiled);
+        assert!(ev.is_empty(), "{ev:?}");
+        assert!(w.obj(potato).state.cooked && !w.obj(potato).state.boiled);
     }
 
     #[test]
-    fn this_pass_alone_also_sets_cooked() {
-        let (mut w, burner, pot, potato) = stove();
-        w.obj_mut(burner).state.on = true;
+    fn water_anywhere_up_the_chain_counts() {
+        // A potato on a plate in a bowl of water in a running microwave.
+        let mut w = kitchen();
+        let c = counter(&mut w);
+        let mw = put_in(&mut w, ObjectType::Microwave, c);
+        let bowl = put_in(&mut w, ObjectType::Bowl, mw);
+        w.obj_mut(bowl).state.liquid = Some(Liquid::Water);
+        let plate = put_in(&mut w, ObjectType::Plate, bowl);
+        let potato = put_in(&mut w, ObjectType::Potato, plate);
+        w.obj_mut(mw).state.on = true;
+        let mut ev = Vec::new();
+        super::super::run(&mut w, &mut ev);
+        assert_eq!(ev, vec![Event::Cooked(potato), Event::Boiled(potato)]);
+    }
+
+    #[test]
+    fn this_pass_reads_only_this_actions_cooking() {
+        let (mut w, _, pot, potato) = stove();
         w.obj_mut(pot).state.liquid = Some(Liquid::Water);
+        w.obj_mut(potato).state.cooked = true;
         let mut ev = Vec::new();
         run(&mut w, &mut ev);
-        assert!(w.obj(potato).state.cooked && w.obj(potato).state.boiled);
+        assert!(ev.is_empty() && !w.obj(potato).state.boiled);
+        let mut ev = vec![Event::Cooked(potato)];
+        run(&mut w, &mut ev);
+        assert!(w.obj(potato).state.boiled);
         assert_eq!(ev, vec![Event::Cooked(potato), Event::Boiled(potato)]);
     }
 }

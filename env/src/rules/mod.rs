@@ -11,7 +11,8 @@
 //! 3. [`cook`]: lit burners (directly or through a pan or pot) and running
 //!    microwaves cook cookables;
 //! 4. [`toast`]: a running toaster cooks bread slices;
-//! 5. [`boil`]: a cookable heated in a container that holds liquid is boiled.
+//! 5. [`boil`]: what became cooked in this action inside a container holding
+//!    liquid is boiled.
 //!
 //! Sink runs first so that water from a faucet is there before anything reads
 //! it; boil runs after cook so a boiling reads "cooked, then boiled" in the
@@ -192,7 +193,7 @@ mod tests {
             A::ToggleOn => t.has(F::TOGGLEABLE) && !s.on,
             A::ToggleOff => t.has(F::TOGGLEABLE) && s.on,
             A::Slice => t.has(F::SLICEABLE),
-            A::Pour => (t.has(F::FILLABLE) && s.liquid.is_none()) || t.is_basin(),
+            A::Pour => (t.has(F::FILLABLE) && s.liquid.is_none()) || t.drains(),
             _ => false,
         }
     }

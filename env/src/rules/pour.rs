@@ -7,10 +7,11 @@
 //! **Preconditions** (checked in this order, before any change):
 //! - the agent holds a fillable object that holds a liquid, else
 //!   [`Failure::PourNotAvailable`];
-//! - the target is a `SinkBasin`/`BathtubBasin`, or a fillable object other
-//!   than the held one that holds no liquid, else [`Failure::InvalidPourTarget`].
+//! - the target is a sink or a bathtub (the fixture or its basin, as TEACh
+//!   accepts both), or a fillable object other than the held one that holds no
+//!   liquid, else [`Failure::InvalidPourTarget`].
 //!
-//! **Effects.** Into a basin: the liquid drains away. Into an empty fillable: it
+//! **Effects.** Into a sink or bathtub: the liquid drains away. Into an empty fillable: it
 //! gets the held liquid ([`Event::Filled`]); a `HousePlant` that gets water
 //! reports [`Event::Watered`] instead (another liquid just fills it, and only
 //! water counts as watering). In every case the held object then holds nothing
@@ -32,7 +33,7 @@ pub fn check(world: &World, target: ObjectId) -> Result<(ObjectId, Liquid), Fail
     };
     let t = world.obj(target);
     let fillable = t.kind.has(Affordances::FILLABLE) && t.state.liquid.is_none();
-    if target == held || !t.alive || !(t.kind.is_basin() || fillable) {
+    if target == held || !t.alive || !(t.kind.drains() || fillable) {
         return Err(Failure::InvalidPourTarget);
     }
     Ok((held, liquid))
@@ -42,7 +43,7 @@ pub fn check(world: &World, target: ObjectId) -> Result<(ObjectId, Liquid), Fail
 pub fn pour(world: &mut World, target: ObjectId, events: &mut Vec<Event>) -> Result<(), Failure> {
     let (held, liquid) = check(world, target)?;
     let t = world.obj_mut(target);
-    if !t.kind.is_basin() {
+    if !t.kind.drains() {
         t.state.liquid = Some(liquid);
         if t.kind == ObjectType::HousePlant && liquid == Liquid::Water {
             events.push(Event::Watered(target));
@@ -93,6 +94,25 @@ mod tests {
         assert_eq!(w.obj(mug).state.liquid, None);
         assert_eq!(w.obj(basin).state.liquid, None);
         assert_eq!(ev, vec![Event::Emptied(mug)]);
+    }
+
+    #[test]
+    fn sinks_and_bathtubs_drain_as_their_basins_do() {
+        for fixture in [
+            ObjectType::Sink,
+            ObjectType::Bathtub,
+            ObjectType::BathtubBasin,
+        ] {
+            let (mut w, _, mug) = holding(Some(Liquid::Water));
+            let t = put(&mut w, fixture, [2.0, 0.0, 2.6], None);
+            let mut ev = Vec::new();
+            pour(&mut w, t, &mut ev).unwrap();
+            assert_eq!(w.obj(mug).state.liquid, None, "{fixture:?}");
+            assert_eq!(ev, vec![Event::Emptied(mug)]);
+        }
+        // A counter top does not take liquid.
+        let (w, c, _) = holding(Some(Liquid::Water));
+        assert_eq!(check(&w, c), Err(Failure::InvalidPourTarget));
     }
 
     #[test]

@@ -39,13 +39,15 @@ impl Episode {
         let cam = self.sim.camera(TARGET_RES, TARGET_RES);
         let f = render::render(self.sim.world(), &cam);
         let n = self.sim.world().objects.len();
-        // Distance from the eye to a pixel's surface point (planar depth times the ray
-        // length of that pixel; the field of view is 90 degrees, so tan(fov / 2) = 1).
+        // Distance from the body centre (where reach is measured) to a pixel's surface
+        // point; the field of view is 90 degrees, so tan(fov / 2) = 1.
         let half = TARGET_RES as f32 * 0.5;
+        let pitch = self.sim.world().agent.pitch;
         let dist = |i: usize| {
             let u = ((i % TARGET_RES) as f32 + 0.5 - half) / half;
             let v = ((i / TARGET_RES) as f32 + 0.5 - half) / half;
-            f.depth[i] * (1.0 + u * u + v * v).sqrt()
+            let d = f.depth[i];
+            hearth_env::world::body_distance(d, d * u, -d * v, pitch)
         };
         // Per object: pixel count, coordinate sums and whether a pixel is within reach.
         let mut acc = vec![(0u32, 0f64, 0f64, false); n];
@@ -71,7 +73,7 @@ impl Episode {
             .filter(|i| {
                 acc[*i].0 > 0
                     && (objs[*i].kind.info().affordances.0 & useful.0 != 0
-                        || objs[*i].kind.is_basin())
+                        || objs[*i].kind.drains())
             })
             .collect();
         // Out of reach everywhere: nothing is plausible (every interaction needs reach).

@@ -2,7 +2,7 @@
 //!
 //! Poses are searched in breadth-first order over the free cells of
 //! [`Sim::nav`] from the agent's cell (neighbours +x, -x, +z, -z), in three
-//! tiers: the object's centre within [`REACH`] of the eye, then its nearest
+//! tiers: the object's centre within [`REACH`] of the body centre, then its nearest
 //! box point within reach, then its centre within [`FAR`]. At each cell the
 //! headings and pitches whose view contains the centre are tried, best aligned
 //! first, and a pose is accepted when the object has pixels in the
@@ -18,7 +18,7 @@ use super::{map_pixel, Located, OracleError, Pose};
 use crate::geom::Vec3;
 use crate::render::{render, render_region, Camera, FOV_DEG};
 use crate::sim::{Sim, TARGET_RES};
-use crate::world::{ObjectId, World, REACH};
+use crate::world::{body_at, ObjectId, World, REACH};
 use std::collections::VecDeque;
 
 /// Most hotspots returned.
@@ -185,18 +185,12 @@ fn find_pose(sim: &Sim, target: ObjectId) -> Option<(Pose, u32)> {
             if tried[k] {
                 continue;
             }
-            let eye = camera_at(Pose {
-                gx: x,
-                gz: z,
-                heading: 0,
-                pitch: 0,
-            })
-            .eye;
-            let near = eye.max(b.min).min(b.max);
+            let body = body_at(x, z);
+            let near = body.max(b.min).min(b.max);
             let ok = match tier {
-                0 => (c - eye).length() <= REACH,
-                1 => (near - eye).length() <= REACH,
-                _ => (c - eye).length() <= FAR,
+                0 => (c - body).length() <= REACH,
+                1 => (near - body).length() <= REACH,
+                _ => (c - body).length() <= FAR,
             };
             if !ok {
                 continue;

@@ -130,7 +130,7 @@ pub fn match_types(name: &str) -> Result<Vec<ObjectType>, Vec<String>> {
 }
 
 /// SearchObject: the nearest live, unheld instance of the best-matching type
-/// (by eye-to-centre distance, ties by id), located as [`super::select_oid`] does;
+/// (by distance from the agent's body centre to the object's, ties by id), located as [`super::select_oid`] does;
 /// if it has no reachable pose, the next nearest.
 pub fn search_object(sim: &Sim, name: &str) -> Result<Located, OracleError> {
     let types = match_types(name).map_err(|suggestions| OracleError::NoMatch {
@@ -138,7 +138,7 @@ pub fn search_object(sim: &Sim, name: &str) -> Result<Located, OracleError> {
         suggestions,
     })?;
     let w = sim.world();
-    let eye = w.agent.eye();
+    let eye = w.agent.body();
     let mut cands: Vec<(f32, crate::world::ObjectId)> = w
         .live()
         .filter(|o| types.contains(&o.kind) && w.agent.held != Some(o.id))

@@ -162,7 +162,7 @@ fn selected_poses_see_their_objects_in_every_room_type() {
                 );
                 let c = w.obj(l.located).aabb().center();
                 assert_eq!(l.world_xz, [c.x, c.z]);
-                let eye = Vec3::new(l.pose.gx as f32 * 0.25, 1.5, l.pose.gz as f32 * 0.25);
+                let eye = crate::world::body_at(l.pose.gx, l.pose.gz);
                 near += usize::from((c - eye).length() <= crate::world::REACH);
             }
         }
@@ -240,7 +240,7 @@ fn search_finds_the_nearest_unheld_instance() {
     let p = search_object(&sim, "plates").unwrap();
     assert_eq!(sim.world().obj(p.requested).kind, T::Plate);
     // The nearest plate wins.
-    let eye = sim.world().agent.eye();
+    let eye = sim.world().agent.body();
     let d = |id: ObjectId| (sim.world().obj(id).center() - eye).length();
     assert!(sim
         .world()
