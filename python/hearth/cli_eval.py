@@ -64,12 +64,12 @@ def report(folders: list[str]) -> str:
     """Markdown comparing several evaluation summaries."""
     runs = [_load_summary(f) for f in folders]
     pct = evaluate._pct
-    out = ["| run | n | SR [TLW] | GC [TLW] |", "|---|---:|---|---|"]
+    out = ["| run | n | crashed | SR [TLW] | GC [TLW] |", "|---|---:|---:|---|---|"]
     for s in runs:
         o = s["overall"]
         out.append(
-            f"| {_label(s)} | {o['n']} | {pct(o['sr'])} [{pct(o['tlw_sr'])}] "
-            f"| {pct(o['gc'])} [{pct(o['tlw_gc'])}] |"
+            f"| {_label(s)} | {o['n']} | {s.get('crashed', 0)} "
+            f"| {pct(o['sr'])} [{pct(o['tlw_sr'])}] | {pct(o['gc'])} [{pct(o['tlw_gc'])}] |"
         )
     families = sorted({f for s in runs for f in s["by_family"]})
     out += ["", "SR per task family", ""]

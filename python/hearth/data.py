@@ -219,6 +219,7 @@ class EdhInstance:
     history_subgoals: tuple[Subgoal, ...]
     future_subgoals: tuple[Subgoal, ...]
     expected: tuple[dict[str, Any], ...]
+    expected_init: tuple[int, int]
     init_gc: tuple[int, int]
     final_gc: tuple[int, int]
     raw: str = field(repr=False, compare=False)
@@ -244,6 +245,7 @@ class EdhInstance:
             _subgoals(d["history_subgoals"]),
             _subgoals(d["future_subgoals"]),
             tuple(d["expected"]),
+            tuple(d["expected_init"]),
             tuple(d["init_gc"]),
             tuple(d["final_gc"]),
             line,

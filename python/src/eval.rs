@@ -209,7 +209,7 @@ fn planner_quality<'py>(
     Ok(d)
 }
 
-/// SR, GC, TLW-SR, TLW-GC and n of a list of JSON records (TEACH_FACTS 5).
+/// SR, GC, TLW-SR, TLW-GC, n and crashed of a list of JSON records (docs/teach-rules.md section 6).
 #[pyfunction]
 fn split_metrics<'py>(py: Python<'py>, records: Vec<String>) -> PyResult<Bound<'py, PyDict>> {
     let rs = records
@@ -223,6 +223,7 @@ fn split_metrics<'py>(py: Python<'py>, records: Vec<String>) -> PyResult<Bound<'
     d.set_item("tlw_sr", m.tlw_sr)?;
     d.set_item("tlw_gc", m.tlw_gc)?;
     d.set_item("n", m.n)?;
+    d.set_item("crashed", m.crashed)?;
     Ok(d)
 }
 

@@ -14,7 +14,7 @@ use crate::world::{ObjectId, World};
 use serde::{Deserialize, Serialize};
 
 /// Version of the game record format; bumped on any incompatible change.
-pub const GAME_FORMAT_VERSION: u32 = 1;
+pub const GAME_FORMAT_VERSION: u32 = 2;
 
 /// Who spoke.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
