@@ -54,7 +54,7 @@ def test_edh_starts_where_the_history_ends_and_the_reference_segment_solves_it()
     assert len(hist["actions"]) == len(hist["frames"]) == inst.start
     assert [a[0] for a in hist["actions"]] == [a.action for a in game.actions[: inst.start]]
     assert hist["subgoals"] == [[s.verb, s.object] for s in inst.history_subgoals]
-    assert info["steps"] == 0 and info["goal_satisfied"] == 0
+    assert info["steps"] == 0 and info["goal_satisfied"] == inst.expected_init[0]
     assert info["dialog"] == [[u.speaker, u.text] for u in inst.dialog]
     # The first observation is the recorded game's view after its history.
     sim = hearth.Sim(game.floorplan, game.seed)

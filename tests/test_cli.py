@@ -89,7 +89,7 @@ def test_cli_demo_evaluates_the_agents_on_edh(
     assert main(["demo", "--out", str(out), "--limit", "3", "--data", str(dataset)]) == 0
     text = capsys.readouterr().out
     assert "| expert edh valid_unseen | 3 |" in text
-    assert "| random edh valid_unseen | 3 | 0.0 [0.0] |" in text
+    assert "| random edh valid_unseen | 3 | 0 | 0.0 [0.0] |" in text
     assert (out / "eval_expert_edh_valid_unseen_3" / "summary.md").exists()
 
 

@@ -49,7 +49,9 @@ def test_every_split_has_its_games_and_instances(dataset: Path) -> None:
             len(tfd),
             len(tatc),
         )
-        assert len(edh) >= n  # every game gives at least one EDH instance here
+        # Segments the task gains nothing from, or that are met where they start,
+        # are no instances: most games, not all, give one.
+        assert len({e.game for e in edh}) * 2 >= n
         ids = {g.id for g in games}
         allowed = set(hearth.split_floorplans(name))
         for g in games:
@@ -62,13 +64,16 @@ def test_every_split_has_its_games_and_instances(dataset: Path) -> None:
             assert e.game in ids and e.id.startswith(e.game + ".edh")
             assert 0 <= e.start < e.end and e.ref_len == e.end - e.start
             assert e.future_subgoals and e.expected
+            assert all(set(x) == {"object_type", "property", "value", "count"} for x in e.expected)
+            assert e.expected_init[0] < e.expected_init[1]  # not met at its start
             assert all(u.at <= e.start for u in e.dialog)
             assert e.init_gc[0] <= e.final_gc[0]
         by_game = {g.id: g for g in games}
         for t in tfd:
             g = by_game[t.game]
             assert t.ref_len == len(g.actions) and t.dialog == g.dialog
-            assert t.task == g.task and t.final_gc[0] == t.final_gc[1]
+            # The reference completes the task (satisfied may exceed the total).
+            assert t.task == g.task and t.final_gc[0] >= t.final_gc[1]
         for t in tatc:
             assert t.id == t.game + ".tatc" and t.dialog == ()
             assert t.init_gc[0] < t.init_gc[1]

@@ -103,8 +103,8 @@ def test_the_cli_evaluates_and_reports(
     for png in ("sr_per_family.png", "failure_reasons.png"):
         assert (tmp_path / "r" / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rep = rep[: rep.index("wrote ")]
-    assert "| expert tfd valid_unseen | 4 | 100.0 [" in rep
-    assert "| random tfd valid_unseen | 4 | 0.0 [0.0] |" in rep
+    assert "| expert tfd valid_unseen | 4 | 0 | 100.0 [" in rep
+    assert "| random tfd valid_unseen | 4 | 0 | 0.0 [0.0] |" in rep
     assert (tmp_path / "r" / "report.md").read_text().strip() == rep.strip()
     assert cli.main(["report", str(tmp_path / "nothing")]) == 2
 

@@ -27,47 +27,34 @@ use crate::world::{Object, ObjectId, World};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
 
-/// What changed about an object in a reference segment, named as TEACh's
-/// state changes name it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(tag = "property", content = "value")]
+/// What changed about an object in a reference segment (records name each
+/// property as TEACh's state changes do: `objectType`, `isDirty`, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Change {
     /// `objectType`: the object is new, cut from another (a slice).
-    #[serde(rename = "objectType")]
     Cut,
     /// `isDirty`.
-    #[serde(rename = "isDirty")]
     Dirty(bool),
     /// `isCooked`.
-    #[serde(rename = "isCooked")]
     Cooked(bool),
     /// `simbotIsBoiled`.
-    #[serde(rename = "simbotIsBoiled")]
     Boiled(bool),
     /// `isFilledWithLiquid`.
-    #[serde(rename = "isFilledWithLiquid")]
     FilledWithLiquid(bool),
     /// `simbotIsFilledWithCoffee`.
-    #[serde(rename = "simbotIsFilledWithCoffee")]
     FilledWithCoffee(bool),
     /// `isToggled`.
-    #[serde(rename = "isToggled")]
     Toggled(bool),
     /// `isOpen`.
-    #[serde(rename = "isOpen")]
     Open(bool),
     /// `isPickedUp`.
-    #[serde(rename = "isPickedUp")]
     PickedUp(bool),
     /// `isBroken`.
-    #[serde(rename = "isBroken")]
     Broken(bool),
     /// `isUsedUp`.
-    #[serde(rename = "isUsedUp")]
     UsedUp(bool),
     /// `simbotLastParentReceptacle`: the type of the receptacle the agent last
     /// placed it on or in (`None`: picked up since).
-    #[serde(rename = "simbotLastParentReceptacle")]
     LastPlacedOn(Option<ObjectType>),
 }
 
@@ -86,6 +73,49 @@ const FLAGS: [Flag; 10] = [
 ];
 
 impl Change {
+    /// TEACh's name of the property.
+    pub fn property(self) -> &'static str {
+        match self {
+            Change::Cut => "objectType",
+            Change::LastPlacedOn(_) => "simbotLastParentReceptacle",
+            c => c.flag().map_or("?", Flag::name),
+        }
+    }
+
+    /// The new value of a boolean change.
+    pub fn bool_value(self) -> Option<bool> {
+        match self {
+            Change::Dirty(v)
+            | Change::Cooked(v)
+            | Change::Boiled(v)
+            | Change::FilledWithLiquid(v)
+            | Change::FilledWithCoffee(v)
+            | Change::Toggled(v)
+            | Change::Open(v)
+            | Change::PickedUp(v)
+            | Change::Broken(v)
+            | Change::UsedUp(v) => Some(v),
+            Change::Cut | Change::LastPlacedOn(_) => None,
+        }
+    }
+
+    /// The flag of a boolean change.
+    fn flag(self) -> Option<Flag> {
+        Some(match self {
+            Change::Dirty(_) => Flag::Dirty,
+            Change::Cooked(_) => Flag::Cooked,
+            Change::Boiled(_) => Flag::Boiled,
+            Change::FilledWithLiquid(_) => Flag::FilledWithLiquid,
+            Change::FilledWithCoffee(_) => Flag::FilledWithCoffee,
+            Change::Toggled(_) => Flag::Toggled,
+            Change::Open(_) => Flag::Open,
+            Change::PickedUp(_) => Flag::PickedUp,
+            Change::Broken(_) => Flag::Broken,
+            Change::UsedUp(_) => Flag::UsedUp,
+            Change::Cut | Change::LastPlacedOn(_) => return None,
+        })
+    }
+
     fn of_flag(f: Flag, v: bool) -> Change {
         match f {
             Flag::Dirty => Change::Dirty(v),
@@ -123,15 +153,82 @@ impl Change {
 }
 
 /// "At least `count` live objects of `object_type` show `change` at the end."
+///
+/// Records hold it as `{"object_type", "property", "value", "count"}`, with
+/// TEACh's property names; the value of `objectType` is the slice type, of
+/// `simbotLastParentReceptacle` a receptacle type or null.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "ExpectationRecord", into = "ExpectationRecord")]
 pub struct Expectation {
     /// The object type (SinkBasin reads as Sink).
     pub object_type: ObjectType,
     /// The property and its value.
-    #[serde(flatten)]
     pub change: Change,
     /// How many objects of the type changed that way in the reference.
     pub count: u32,
+}
+
+/// The record form of an [`Expectation`].
+#[derive(Serialize, Deserialize)]
+struct ExpectationRecord {
+    object_type: ObjectType,
+    property: String,
+    value: serde_json::Value,
+    count: u32,
+}
+
+impl From<Expectation> for ExpectationRecord {
+    fn from(e: Expectation) -> Self {
+        use serde_json::Value;
+        let value = match e.change {
+            Change::Cut => Value::from(e.object_type.name()),
+            Change::LastPlacedOn(t) => t.map_or(Value::Null, |t| Value::from(t.name())),
+            c => c.bool_value().map_or(Value::Null, Value::from),
+        };
+        ExpectationRecord {
+            object_type: e.object_type,
+            property: e.change.property().to_string(),
+            value,
+            count: e.count,
+        }
+    }
+}
+
+impl TryFrom<ExpectationRecord> for Expectation {
+    type Error = String;
+    fn try_from(r: ExpectationRecord) -> Result<Self, String> {
+        let change = match r.property.as_str() {
+            "objectType" => Change::Cut,
+            "simbotLastParentReceptacle" => Change::LastPlacedOn(match &r.value {
+                serde_json::Value::Null => None,
+                serde_json::Value::String(s) => Some(
+                    ObjectType::from_name(s).ok_or_else(|| format!("unknown object type {s:?}"))?,
+                ),
+                v => {
+                    return Err(format!(
+                        "simbotLastParentReceptacle: expected a type, got {v}"
+                    ))
+                }
+            }),
+            p => {
+                let f = FLAGS
+                    .iter()
+                    .copied()
+                    .find(|f| f.name() == p)
+                    .ok_or_else(|| format!("unknown property {p:?}"))?;
+                let v = r
+                    .value
+                    .as_bool()
+                    .ok_or_else(|| format!("{p}: expected true or false, got {}", r.value))?;
+                Change::of_flag(f, v)
+            }
+        };
+        Ok(Expectation {
+            object_type: r.object_type,
+            change,
+            count: r.count,
+        })
+    }
 }
 
 /// The checker's definition of a segment's expectations: one part per
@@ -775,6 +872,29 @@ mod tests {
         let back: Expectation = serde_json::from_value(j).unwrap();
         assert_eq!(back, e);
         let cut = serde_json::to_value(ex(ObjectType::AppleSliced, Change::Cut, 1)).unwrap();
-        assert_eq!(cut["property"], "objectType");
+        assert_eq!(
+            (&cut["property"], &cut["value"]),
+            (&"objectType".into(), &"AppleSliced".into())
+        );
+        let on = ex(
+            ObjectType::Mug,
+            Change::LastPlacedOn(Some(ObjectType::Sink)),
+            1,
+        );
+        let j = serde_json::to_value(on).unwrap();
+        assert_eq!(j["value"], "Sink");
+        assert_eq!(serde_json::from_value::<Expectation>(j).unwrap(), on);
+        let off = ex(ObjectType::Fridge, Change::Open(false), 1);
+        let j = serde_json::to_value(off).unwrap();
+        assert_eq!(
+            (&j["property"], &j["value"]),
+            (&"isOpen".into(), &false.into())
+        );
+        assert_eq!(serde_json::from_value::<Expectation>(j).unwrap(), off);
+        let bad = serde_json::json!({"object_type": "Mug", "property": "isShiny", "value": true, "count": 1});
+        let e = serde_json::from_value::<Expectation>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown property \"isShiny\""), "{e}");
     }
 }

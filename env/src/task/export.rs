@@ -136,13 +136,10 @@ pub fn teach_state_changes(expected: &[Expectation]) -> Value {
                     "simbotLastParentReceptacle".to_string(),
                     r.map_or(Value::Null, |r| json!(format!("{}|r|0|0", r.name()))),
                 ),
-                c => {
-                    let v = serde_json::to_value(c).unwrap_or(Value::Null);
-                    (
-                        v["property"].as_str().unwrap_or("?").to_string(),
-                        v["value"].clone(),
-                    )
-                }
+                c => (
+                    c.property().to_string(),
+                    c.bool_value().map_or(Value::Null, Value::from),
+                ),
             };
             let mut m = Map::new();
             m.insert(prop, value);
