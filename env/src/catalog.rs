@@ -388,10 +388,17 @@ impl ObjectType {
     /// The whole type a slice product is cut from (Tomato for TomatoSliced,
     /// Egg for EggCracked); `None` for everything that is not a slice product.
     pub fn slice_source(self) -> Option<ObjectType> {
-        ObjectType::ALL
-            .iter()
-            .copied()
-            .find(|s| s.info().slices_into.is_some_and(|(p, _)| p == self))
+        static SOURCES: std::sync::OnceLock<Vec<Option<ObjectType>>> = std::sync::OnceLock::new();
+        let table = SOURCES.get_or_init(|| {
+            let mut v = vec![None; ObjectType::ALL.len()];
+            for s in ObjectType::ALL {
+                if let Some((p, _)) = s.info().slices_into {
+                    v[p.id() as usize] = Some(*s);
+                }
+            }
+            v
+        });
+        table[self.id() as usize]
     }
 
     /// Whether the type is a knife that can slice.

@@ -177,12 +177,28 @@ fn is_sliced_product(part: &ObjectsPart) -> bool {
     matches!(part.class, Class::Type(t) if t.name().ends_with("Sliced"))
 }
 
-/// Met conditions of `o` in `part`: the primary one first, then `conds`.
-fn met(world: &World, part: &ObjectsPart, o: &Object) -> Vec<bool> {
-    let mut v = Vec::with_capacity(1 + part.conds.len());
-    v.push(primary(part, o));
-    v.extend(part.conds.iter().map(|c| cond_holds(world, o, *c)));
-    v
+/// Met conditions of `o` in `part` as a bit set: bit 0 the primary condition,
+/// bit `i + 1` condition `conds[i]`.
+type Met = u32;
+
+fn met(world: &World, part: &ObjectsPart, o: &Object, primary_met: bool) -> Met {
+    let mut m = Met::from(primary_met);
+    for (i, c) in part.conds.iter().enumerate() {
+        if cond_holds(world, o, *c) {
+            m |= 1 << (i + 1);
+        }
+    }
+    m
+}
+
+/// Every condition of `part` met.
+fn all(part: &ObjectsPart, m: Met) -> bool {
+    m == (1 << (part.conds.len() + 1)) - 1
+}
+
+/// Every condition of `part` but the primary one met.
+fn all_but_primary(part: &ObjectsPart, m: Met) -> bool {
+    m | 1 == (1 << (part.conds.len() + 1)) - 1
 }
 
 /// What one objects part yields.
@@ -192,16 +208,12 @@ struct PartOut {
     candidates: Vec<ObjectId>,
 }
 
-fn count(v: &[bool]) -> u32 {
-    v.iter().filter(|b| **b).count() as u32
-}
-
 /// Steps of an objects part: for every described condition, a step per
 /// candidate that misses it, else one done step on the first satisfied object
 /// (or the first candidate).
 fn part_steps(
     part: &ObjectsPart,
-    problems: &[(ObjectId, Vec<bool>)],
+    problems: &[(ObjectId, Met)],
     representative: Option<ObjectId>,
 ) -> Vec<Step> {
     let mut keys: Vec<(usize, Need)> = Vec::new();
@@ -220,7 +232,7 @@ fn part_steps(
     for (i, need) in keys {
         let missing: Vec<ObjectId> = problems
             .iter()
-            .filter(|(_, m)| !m[i])
+            .filter(|(_, m)| m & (1 << i) == 0)
             .map(|(id, _)| *id)
             .collect();
         if missing.is_empty() {
@@ -247,35 +259,41 @@ fn check_n(world: &World, name: &str, part: &ObjectsPart, n: u32) -> PartOut {
     let n = if part.shareable { 1 } else { n };
     let mut satisfied: Vec<ObjectId> = Vec::new();
     // (id, met conditions), best first; equal scores keep id order.
-    let mut cands: Vec<(ObjectId, Vec<bool>)> = Vec::new();
+    let mut cands: Vec<(ObjectId, Met)> = Vec::new();
     let mut done = false;
     let mut places = n;
     for o in world.live() {
-        let m = met(world, part, o);
-        if m.iter().all(|b| *b) {
+        let p = primary(part, o);
+        // Only objects that meet the primary condition, or whole objects a
+        // missing slice could come from, are satisfied objects or candidates.
+        if !p && (done || !uncut_source(part, o)) {
+            continue;
+        }
+        let m = met(world, part, o, p);
+        if all(part, m) {
             satisfied.push(o.id);
             done |= satisfied.len() as u32 >= n;
             continue;
         }
-        if done || !(m[0] || uncut_source(part, o)) {
+        if done {
             continue;
         }
-        if m[1..].iter().all(|b| *b) && is_sliced_product(part) {
+        if all_but_primary(part, m) && is_sliced_product(part) {
             // One whole object still yields many slices.
             places = 1;
         }
-        let score = count(&m);
+        let score = m.count_ones();
         let at = cands
             .iter()
-            .position(|(_, c)| score > count(c))
+            .position(|(_, c)| score > c.count_ones())
             .unwrap_or(cands.len());
         cands.insert(at, (o.id, m));
     }
     let k = 1 + part.conds.len() as u32;
     let missing = (places as usize).saturating_sub(satisfied.len());
     let problems = &cands[..missing.min(cands.len())];
-    let sat =
-        k * n.min(satisfied.len() as u32) + problems.iter().map(|(_, m)| count(m)).sum::<u32>();
+    let sat = k * n.min(satisfied.len() as u32)
+        + problems.iter().map(|(_, m)| m.count_ones()).sum::<u32>();
     let representative = satisfied.first().or(cands.first().map(|c| &c.0)).copied();
     let sub = Subgoal {
         part: name.to_string(),
@@ -295,20 +313,21 @@ fn check_n(world: &World, name: &str, part: &ObjectsPart, n: u32) -> PartOut {
 /// A part asking for every object of its class.
 fn check_all(world: &World, name: &str, part: &ObjectsPart) -> PartOut {
     let mut satisfied = Vec::new();
-    let mut problems: Vec<(ObjectId, Vec<bool>)> = Vec::new();
+    let mut problems: Vec<(ObjectId, Met)> = Vec::new();
     for o in world.live() {
-        let m = met(world, part, o);
-        if !m[0] {
+        if !primary(part, o) {
             continue;
         }
-        if m.iter().all(|b| *b) {
+        let m = met(world, part, o, true);
+        if all(part, m) {
             satisfied.push(o.id);
         } else {
             problems.push((o.id, m));
         }
     }
     let k = 1 + part.conds.len() as u32;
-    let sat = k * satisfied.len() as u32 + problems.iter().map(|(_, m)| count(m)).sum::<u32>();
+    let sat =
+        k * satisfied.len() as u32 + problems.iter().map(|(_, m)| m.count_ones()).sum::<u32>();
     let sub = Subgoal {
         part: name.to_string(),
         kind: SubgoalKind::Objects(part.class.clone()),
