@@ -19,7 +19,7 @@
 use crate::explore::Explorer;
 use crate::fmm::DistanceField;
 use crate::perception::Percept;
-use crate::semantic_map::{heading_dir, Pose, SemanticMap, STEP_CELLS};
+use crate::semantic_map::{Pose, SemanticMap, STEP_CELLS};
 use crate::success;
 use crate::Observation;
 use hearth_env::catalog::ObjectType as T;
@@ -173,7 +173,7 @@ impl Executor {
         held: Option<T>,
     ) -> Executor {
         let mut map = SemanticMap::new(cfg.map_size);
-        let pose = Pose::start(pitch);
+        let pose = Pose::origin(pitch);
         map.mark_visited(&pose);
         Executor {
             cfg,
@@ -358,14 +358,11 @@ impl Executor {
     }
 
     fn move_dir(&self, k: ActionKind) -> Option<(i32, i32)> {
-        let (fx, fz) = heading_dir(self.pose.heading);
-        Some(match k {
-            ActionKind::Forward => (fx, fz),
-            ActionKind::Backward => (-fx, -fz),
-            ActionKind::PanLeft => (-fz, fx),
-            ActionKind::PanRight => (fz, -fx),
-            _ => return None,
-        })
+        matches!(
+            k,
+            ActionKind::Forward | ActionKind::Backward | ActionKind::PanLeft | ActionKind::PanRight
+        )
+        .then(|| hearth_env::geom::grid_delta(self.pose.heading, k))
     }
 
     fn act(&mut self, kind: ActionKind, point: [f32; 2], c: Option<&Candidate>) -> Decision {

@@ -93,7 +93,7 @@ mod tests {
     fn frontier_goals_are_explored_floor_next_to_unknown_and_away_from_the_agent() {
         let mut m = SemanticMap::new(60);
         // Nothing explored: no frontier.
-        let p = Pose::start(30);
+        let p = Pose::origin(30);
         assert!(Frontier::default().goals(&m, &p).is_empty());
         // Visit a line of lattice points: their cells are explored floor with unknown around.
         let mut q = p;
@@ -112,7 +112,7 @@ mod tests {
     #[test]
     fn random_goals_are_seeded_and_kept_until_reached() {
         let m = SemanticMap::new(60);
-        let p = Pose::start(30);
+        let p = Pose::origin(30);
         let mut a = RandomGoal::new(1);
         a.range = 20;
         let g1 = a.goals(&m, &p);

@@ -13,8 +13,8 @@ use crate::explore::{Explorer, Frontier, RandomGoal};
 use crate::perception::{Oracle, Perception};
 use crate::planner::{GroundTruth, Lexicon, Planner};
 use crate::{Observation, Policy};
-use hearth_env::benchmark::game::Utterance;
 use hearth_env::catalog::ObjectType;
+use hearth_env::dialog::Utterance;
 use hearth_env::subgoal::{extract, ActionRecord, Subgoal, Verb};
 use hearth_env::{Action, ActionKind};
 

@@ -11,7 +11,7 @@
 pub mod lexicon;
 pub mod recipes;
 
-use hearth_env::benchmark::game::{Speaker, Utterance};
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};
 use lexicon::{instruction, Task};
 

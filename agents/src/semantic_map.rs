@@ -15,7 +15,6 @@
 //! changes exactly when some cell's traversability may have changed.
 
 use hearth_env::catalog::{Affordances, ObjectType};
-use hearth_env::ActionKind;
 
 /// Default map side in cells (JARVIS: 240).
 pub const MAP_SIZE: usize = 240;
@@ -41,71 +40,30 @@ const MAX_DEPTH: f32 = 6.0;
 
 /// The agent's pose in the map frame: lattice offsets from the start (0.25 m
 /// steps), heading in degrees relative to the start heading (0 = map +z, 90 = map
-/// +x) and camera pitch in degrees (positive looks down).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Pose {
-    /// Lattice x offset.
-    pub gx: i32,
-    /// Lattice z offset.
-    pub gz: i32,
-    /// Heading (0, 90, 180, 270).
-    pub heading: u16,
-    /// Camera pitch.
-    pub pitch: i16,
-}
+/// +x) and camera pitch in degrees (positive looks down). The core's one pose
+/// type; JARVIS integrates its own actions with [`Pose::after`].
+pub use hearth_env::geom::Pose;
 
 /// (dx, dz) of a heading in lattice steps.
 pub fn heading_dir(h: u16) -> (i32, i32) {
     hearth_env::geom::heading_dir(h)
 }
 
-impl Pose {
-    /// The start pose: origin, heading 0, pitch `pitch`.
-    pub fn start(pitch: i16) -> Pose {
-        Pose {
-            gx: 0,
-            gz: 0,
-            heading: 0,
-            pitch,
-        }
-    }
-    /// The pose after `kind` succeeded (interactions and Stop leave it unchanged).
-    pub fn after(self, kind: ActionKind) -> Pose {
-        let mut p = self;
-        let (fx, fz) = heading_dir(self.heading);
-        let mv = |p: &mut Pose, (dx, dz): (i32, i32)| {
-            p.gx += dx;
-            p.gz += dz;
-        };
-        match kind {
-            ActionKind::Forward => mv(&mut p, (fx, fz)),
-            ActionKind::Backward => mv(&mut p, (-fx, -fz)),
-            ActionKind::PanLeft => mv(&mut p, (-fz, fx)),
-            ActionKind::PanRight => mv(&mut p, (fz, -fx)),
-            ActionKind::TurnLeft => p.heading = (p.heading + 270) % 360,
-            ActionKind::TurnRight => p.heading = (p.heading + 90) % 360,
-            ActionKind::LookUp => p.pitch -= 30,
-            ActionKind::LookDown => p.pitch += 30,
-            _ => {}
-        }
-        p
-    }
-    /// Camera basis (forward, right, up) in the map frame.
-    pub fn basis(&self) -> ([f32; 3], [f32; 3], [f32; 3]) {
-        let (y, p) = (
-            (self.heading as f32).to_radians(),
-            (self.pitch as f32).to_radians(),
-        );
-        let f = [y.sin() * p.cos(), -p.sin(), y.cos() * p.cos()];
-        let r = [y.cos(), 0.0, -y.sin()];
-        // up = f x r
-        let u = [
-            f[1] * r[2] - f[2] * r[1],
-            f[2] * r[0] - f[0] * r[2],
-            f[0] * r[1] - f[1] * r[0],
-        ];
-        (f, r, u)
-    }
+/// Camera basis (forward, right, up) of a pose in the map frame.
+pub fn basis(pose: &Pose) -> ([f32; 3], [f32; 3], [f32; 3]) {
+    let (y, p) = (
+        (pose.heading as f32).to_radians(),
+        (pose.pitch as f32).to_radians(),
+    );
+    let f = [y.sin() * p.cos(), -p.sin(), y.cos() * p.cos()];
+    let r = [y.cos(), 0.0, -y.sin()];
+    // up = f x r
+    let u = [
+        f[1] * r[2] - f[2] * r[1],
+        f[2] * r[0] - f[0] * r[2],
+        f[0] * r[1] - f[1] * r[0],
+    ];
+    (f, r, u)
 }
 
 /// The map. Cells are indexed `z * size + x`.
@@ -374,7 +332,7 @@ impl SemanticMap {
         stride: usize,
         skip: &dyn Fn(usize) -> bool,
     ) {
-        let (f, r, u) = p.basis();
+        let (f, r, u) = basis(p);
         let t = (FOV_DEG.to_radians() * 0.5).tan();
         let aspect = width as f32 / height as f32;
         let ex = p.gx as f32 * STEP_CELLS as f32 * CELL;
@@ -440,6 +398,7 @@ impl SemanticMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use hearth_env::ActionKind;
 
     /// A synthetic 40 x 40 frame looking level (pitch 0) at a wall 2 m ahead whose
     /// lower half is a counter (class CounterTop) and whose floor rows are floor.
@@ -473,7 +432,7 @@ mod tests {
     #[test]
     fn a_known_depth_frame_lands_in_the_right_cells() {
         let mut m = SemanticMap::new(MAP_SIZE);
-        let p = Pose::start(0);
+        let p = Pose::origin(0);
         let (d, s) = synthetic(&p);
         m.project(&p, &d, &s, (40, 40), 1, &|_| false);
         let o = m.origin();
@@ -495,7 +454,7 @@ mod tests {
         assert!(m.traversable_at(o, o + 35));
         // Turned right (heading 90), the same frame lands along +x.
         let mut m2 = SemanticMap::new(MAP_SIZE);
-        let q = Pose::start(0).after(ActionKind::TurnRight);
+        let q = Pose::origin(0).after(ActionKind::TurnRight);
         m2.project(&q, &d, &s, (40, 40), 1, &|_| false);
         assert!(m2.has_class(ObjectType::CounterTop, m2.idx(o + 40, o - 1).unwrap()));
         assert_eq!(m2.class_cells(&[ObjectType::Mug]), Vec::<usize>::new());
@@ -503,7 +462,7 @@ mod tests {
 
     #[test]
     fn pose_integration_follows_the_simulator_motions() {
-        let p = Pose::start(30)
+        let p = Pose::origin(30)
             .after(ActionKind::TurnRight)
             .after(ActionKind::Forward)
             .after(ActionKind::PanLeft)
@@ -523,7 +482,7 @@ mod tests {
     #[test]
     fn collisions_and_false_marks() {
         let mut m = SemanticMap::new(60);
-        let p = Pose::start(30);
+        let p = Pose::origin(30);
         let v0 = m.version();
         m.mark_collision(&p, (0, 1));
         assert!(m.version() > v0);

@@ -112,7 +112,7 @@ pub enum Texture {
     Metal,
 }
 
-/// Which rooms a type appears in (bit per [`RoomType`](crate::scene::RoomType)).
+/// Which rooms a type appears in (bit per [`RoomType`](crate::world::RoomType)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Rooms(pub u8);
 

@@ -5,6 +5,7 @@
 //! These types are plain data (no rapier or nalgebra types leak out of
 //! `physics`).
 
+use crate::action::ActionKind;
 use serde::{Deserialize, Serialize};
 use std::ops::{Add, Mul, Neg, Sub};
 
@@ -165,6 +166,70 @@ pub fn heading_dir(heading_deg: u16) -> (i32, i32) {
         90 => (1, 0),
         180 => (0, -1),
         _ => (-1, 0),
+    }
+}
+
+/// The grid step `(dx, dz)` of a translation (Forward, Backward, Pan Left, Pan
+/// Right) at a heading; `(0, 0)` for every other action. The one definition of
+/// where the motions go: the simulator, the expert's search and JARVIS's pose
+/// integration all use it.
+pub fn grid_delta(heading_deg: u16, kind: ActionKind) -> (i32, i32) {
+    let (fx, fz) = heading_dir(heading_deg);
+    match kind {
+        ActionKind::Forward => (fx, fz),
+        ActionKind::Backward => (-fx, -fz),
+        ActionKind::PanLeft => (-fz, fx),
+        ActionKind::PanRight => (fz, -fx),
+        _ => (0, 0),
+    }
+}
+
+/// Where an agent stands and looks on the 0.25 m grid: cell, heading (0, 90,
+/// 180, 270; 0 looks along +z) and camera pitch (degrees, positive looks down).
+/// The world's agent, the expert's search states (pitch 0: its motions never
+/// change it), the oracle's answers and JARVIS's map frame (offsets from its
+/// start) all speak in it.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
+pub struct Pose {
+    /// Grid cell x.
+    pub gx: i32,
+    /// Grid cell z.
+    pub gz: i32,
+    /// Heading in degrees (0, 90, 180, 270).
+    pub heading: u16,
+    /// Camera pitch in degrees.
+    pub pitch: i16,
+}
+
+impl Pose {
+    /// The pose at cell (0, 0), heading 0, pitched `pitch` (a map frame's start).
+    pub fn origin(pitch: i16) -> Pose {
+        Pose {
+            pitch,
+            ..Pose::default()
+        }
+    }
+
+    /// The pose after `kind` went through (moves, turns and looks; interactions,
+    /// Stop and Text leave it unchanged). Whether the motion is allowed is not
+    /// checked here.
+    pub fn after(self, kind: ActionKind) -> Pose {
+        let (dx, dz) = grid_delta(self.heading, kind);
+        let mut p = Pose {
+            gx: self.gx + dx,
+            gz: self.gz + dz,
+            ..self
+        };
+        match kind {
+            ActionKind::TurnLeft => p.heading = (p.heading + 270) % 360,
+            ActionKind::TurnRight => p.heading = (p.heading + 90) % 360,
+            ActionKind::LookUp => p.pitch -= 30,
+            ActionKind::LookDown => p.pitch += 30,
+            _ => {}
+        }
+        p
     }
 }
 

@@ -316,14 +316,8 @@ impl Sim {
     }
 
     fn do_move(&mut self, kind: ActionKind) -> Result<(), Failure> {
-        let (fx, fz) = crate::geom::heading_dir(self.world.agent.heading);
-        let (dx, dz) = match kind {
-            ActionKind::Forward => (fx, fz),
-            ActionKind::Backward => (-fx, -fz),
-            ActionKind::PanLeft => (-fz, fx),
-            _ => (fz, -fx),
-        };
         let a = self.world.agent;
+        let (dx, dz) = crate::geom::grid_delta(a.heading, kind);
         let (nx, nz) = (a.gx + dx, a.gz + dz);
         if !self.nav.is_free(nx, nz) {
             return Err(Failure::BlockedMove);
@@ -610,7 +604,7 @@ impl Sim {
 pub(crate) mod tests {
     use super::*;
     use crate::catalog::ObjectType;
-    use crate::scene::RoomType;
+    use crate::world::RoomType;
     use crate::world::World;
 
     /// A 4 m x 4 m kitchen with a floor, the agent at (2, 1) facing +z, looking straight.

@@ -8,9 +8,53 @@
 //! their slices. State holds no hash maps, so its bytes are deterministic.
 
 use crate::catalog::{Affordances, ObjectType, Surface};
-use crate::geom::{Aabb, Vec3};
-use crate::scene::RoomType;
+use crate::geom::{Aabb, Pose, Vec3};
 use serde::{Deserialize, Serialize};
+
+/// The four room types of TEACh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum RoomType {
+    /// Kitchen (floorplans 1-30).
+    Kitchen,
+    /// Living room (201-230).
+    LivingRoom,
+    /// Bedroom (301-330).
+    Bedroom,
+    /// Bathroom (401-430).
+    Bathroom,
+}
+
+impl RoomType {
+    /// All room types.
+    pub const ALL: [RoomType; 4] = [
+        RoomType::Kitchen,
+        RoomType::LivingRoom,
+        RoomType::Bedroom,
+        RoomType::Bathroom,
+    ];
+    /// The first floorplan id of this room type.
+    pub fn base_id(self) -> u32 {
+        match self {
+            RoomType::Kitchen => 0,
+            RoomType::LivingRoom => 200,
+            RoomType::Bedroom => 300,
+            RoomType::Bathroom => 400,
+        }
+    }
+    /// The catalog room bit.
+    pub fn rooms_bit(self) -> u8 {
+        1 << (self as u8)
+    }
+    /// A readable name.
+    pub fn name(self) -> &'static str {
+        match self {
+            RoomType::Kitchen => "kitchen",
+            RoomType::LivingRoom => "living_room",
+            RoomType::Bedroom => "bedroom",
+            RoomType::Bathroom => "bathroom",
+        }
+    }
+}
 
 /// Index of an object in [`World::objects`]. Ids are never reused in an episode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -222,6 +266,24 @@ pub const CAMERA_HEIGHT: f32 = 1.5;
 pub const REACH: f32 = 1.5;
 
 impl Agent {
+    /// Where it stands and looks.
+    pub fn pose(&self) -> Pose {
+        Pose {
+            gx: self.gx,
+            gz: self.gz,
+            heading: self.heading,
+            pitch: self.pitch,
+        }
+    }
+    /// The agent moved and turned to `p`'s cell and heading (pitch and hand kept).
+    pub fn moved_to(self, p: Pose) -> Agent {
+        Agent {
+            gx: p.gx,
+            gz: p.gz,
+            heading: p.heading,
+            ..self
+        }
+    }
     /// Position on the floor (y = 0).
     pub fn position(&self) -> Vec3 {
         Vec3::new(self.gx as f32 * GRID, 0.0, self.gz as f32 * GRID)

@@ -7,7 +7,7 @@ use crate::errors::{self, Kind};
 use hearth_agents::executor::SuccessMode;
 use hearth_agents::jarvis::{ExplorerKind, Jarvis, JarvisConfig};
 use hearth_agents::Observation;
-use hearth_env::benchmark::game::{Speaker, Utterance};
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::catalog::ObjectType;
 use hearth_env::subgoal::ActionRecord;
 use hearth_env::ActionKind;
@@ -26,14 +26,12 @@ pub struct JarvisCore {
 }
 
 fn speaker(s: &str) -> PyResult<Speaker> {
-    match s {
-        "Commander" => Ok(Speaker::Commander),
-        "Follower" => Ok(Speaker::Follower),
-        other => Err(errors::err(
+    Speaker::from_name(s).ok_or_else(|| {
+        errors::err(
             Kind::InvalidOption,
-            format!("unknown speaker {other:?} in info['dialog']: 'Commander' or 'Follower'"),
-        )),
-    }
+            format!("unknown speaker {s:?} in info['dialog']: 'Commander' or 'Follower'"),
+        )
+    })
 }
 
 #[pymethods]

@@ -6,8 +6,8 @@
 //! dialog is replaced by the hand-written one. Deterministic.
 
 use hearth_env::benchmark::edh::TfdInstance;
-use hearth_env::benchmark::game::{Speaker, Utterance};
 use hearth_env::benchmark::generate::{play_task, split_floorplans, Split};
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::expert::Mode;
 use hearth_env::task::Task;
 use serde::Deserialize;

@@ -8,8 +8,8 @@
 //! in a copy of the episode and then played action by action, ending with Stop.
 
 use super::{EpisodeStart, EvalAgent, View};
-use hearth_env::benchmark::game::Utterance;
 use hearth_env::catalog::Affordances;
+use hearth_env::dialog::Utterance;
 use hearth_env::expert::{Expert, Mode, Step};
 use hearth_env::sim::Sim;
 use hearth_env::subgoal::{Subgoal, Verb};

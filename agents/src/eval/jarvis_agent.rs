@@ -7,8 +7,8 @@ use super::{EpisodeStart, EvalAgent, Message, View};
 use crate::executor::SuccessMode;
 use crate::jarvis::{ExplorerKind, Jarvis, JarvisConfig, PlannerKind};
 use crate::Observation;
-use hearth_env::benchmark::game::{Speaker, Utterance};
 use hearth_env::catalog::ObjectType;
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{extract, ActionRecord};
 use hearth_env::{Action, ActionKind};
 

@@ -211,7 +211,7 @@ fn hit_cell(
     h: usize,
     d: f32,
 ) -> (i32, i32) {
-    let (f, r, up) = pose.basis();
+    let (f, r, up) = crate::semantic_map::basis(pose);
     let t = (FOV_DEG.to_radians() * 0.5).tan();
     let sx = (2.0 * (u as f32 + 0.5) / w as f32 - 1.0) * t;
     let sy = (1.0 - 2.0 * (v as f32 + 0.5) / h as f32) * t;
@@ -261,7 +261,7 @@ mod tests {
         };
         let p = Oracle.perceive(&obs);
         let map = SemanticMap::new(60);
-        let pose = Pose::start(0);
+        let pose = Pose::origin(0);
         let none = BTreeSet::new();
         let c = pick(
             &obs,

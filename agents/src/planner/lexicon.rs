@@ -2,8 +2,8 @@
 //! edit distance (typos), singular/plural folded, lower case; task-family cues;
 //! counts; and the (verb, object) of a step instruction.
 
-use hearth_env::benchmark::game::{Speaker, Utterance};
 use hearth_env::catalog::ObjectType as T;
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::Verb;
 
 /// A detected task: TEACh family name and parameters (as strings, TEACh's order).

@@ -5,8 +5,8 @@
 //! follow what the commander mentions anywhere in the dialog.
 
 use super::lexicon::{all_mentions, count_word, mentions, words, Task};
-use hearth_env::benchmark::game::Utterance;
 use hearth_env::catalog::{classes, Affordances, ObjectType as T};
+use hearth_env::dialog::Utterance;
 use hearth_env::subgoal::{Subgoal, Verb};
 
 fn sg(verb: Verb, class: T) -> Subgoal {
@@ -362,7 +362,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hearth_env::benchmark::game::Speaker;
+    use hearth_env::dialog::Speaker;
 
     fn say(text: &str) -> Utterance {
         Utterance {

@@ -13,28 +13,10 @@ use crate::sim::{Sim, SimError, StepResult};
 use crate::world::{ObjectId, World};
 use serde::{Deserialize, Serialize};
 
+pub use crate::dialog::{Speaker, Utterance};
+
 /// Version of the game record format; bumped on any incompatible change.
 pub const GAME_FORMAT_VERSION: u32 = 1;
-
-/// Who spoke.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Speaker {
-    /// The commander (knows the task, has oracle access).
-    Commander,
-    /// The follower (acts in the home).
-    Follower,
-}
-
-/// One utterance and when it was said: before follower action number `at`.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Utterance {
-    /// The speaker.
-    pub speaker: Speaker,
-    /// What was said.
-    pub text: String,
-    /// Index of the first follower action after it (= number of actions before it).
-    pub at: u32,
-}
 
 /// One follower action and its recorded outcome.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -23,8 +23,10 @@ pub mod statement;
 pub mod templates;
 #[cfg(test)]
 mod tests;
+mod utterance;
 
-use crate::benchmark::game::{Speaker, Utterance};
+pub use utterance::{Speaker, Utterance};
+
 use crate::catalog::ObjectType as T;
 use crate::subgoal::{Subgoal, Verb};
 use crate::task::Task;

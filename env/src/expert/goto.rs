@@ -7,10 +7,11 @@
 //! scan stops once no farther pose can be cheaper than the best found. Renders are
 //! capped at [`MAX_RENDERS`] per choice (after a pose has been found).
 
-use super::nav::{search, Pose};
+use super::nav::{grid_pose, search};
 use super::view::{prefilter, usable_pixels, world_at, Pixel, PITCHES};
 use super::{human, step, Expert, Reason};
 use crate::action::{Action, ActionKind};
+use crate::geom::Pose;
 use crate::sim::Sim;
 use crate::world::ObjectId;
 use std::collections::BTreeSet;
@@ -50,7 +51,7 @@ pub fn nearest_view(sim: &Sim, target: ObjectId, lift: bool) -> Option<Choice> {
 /// `interact::pickup` makes).
 fn lift_collides(sim: &Sim, pose: Pose, target: ObjectId) -> bool {
     let w = sim.world();
-    let c = pose.apply(&w.agent).carry_point();
+    let c = w.agent.moved_to(pose).carry_point();
     let s = w.obj(target).size;
     let b = crate::geom::Aabb {
         min: crate::geom::Vec3::new(c.x - s.x * 0.5, c.y, c.z - s.z * 0.5),
@@ -157,7 +158,7 @@ impl Expert {
                     (ok, detours, replans) = (false, detours + 1, replans - 1);
                     break;
                 }
-                let from = Pose::of(&sim.world().agent);
+                let from = grid_pose(&sim.world().agent);
                 let r = step(sim, Action::motion(*m), log)?;
                 if !r.success {
                     forbidden.insert((from, *m));
@@ -168,7 +169,7 @@ impl Expert {
             if !ok {
                 continue;
             }
-            debug_assert_eq!(Pose::of(&sim.world().agent), choice.pose);
+            debug_assert_eq!(grid_pose(&sim.world().agent), choice.pose);
             while sim.world().agent.pitch != choice.pitch {
                 let down = sim.world().agent.pitch < choice.pitch;
                 let kind = if down {
@@ -188,7 +189,7 @@ impl Expert {
             if !px.is_empty() {
                 return Ok(px);
             }
-            bad.insert((Pose::of(&a), a.pitch));
+            bad.insert((grid_pose(&a), a.pitch));
         }
         Err(Reason::Unreachable)
     }

@@ -13,7 +13,7 @@
 //! injected only while the episode's failure count is below [`FAILURE_CAP`], so a
 //! plan never comes near TEACh's 30-failure limit through perturbations.
 
-use super::nav::{allowed, Pose, MOTIONS};
+use super::nav::{allowed, grid_pose, MOTIONS};
 use super::view::Pixel;
 use super::{step, Expert, Reason};
 use crate::action::{Action, ActionKind};
@@ -51,7 +51,7 @@ fn walk(e: &mut Expert, sim: &mut Sim, log: &mut Vec<StepResult>) -> Result<(), 
     // Keep walking roughly one way: prefer repeating the last motion.
     let mut last: Option<ActionKind> = None;
     for _ in 0..n {
-        let from = Pose::of(&sim.world().agent);
+        let from = grid_pose(&sim.world().agent);
         let options: Vec<ActionKind> = MOTIONS
             .iter()
             .copied()
@@ -84,7 +84,7 @@ pub fn fidget(
         walk(e, sim, log)?;
         return Ok(true);
     }
-    let from = Pose::of(&sim.world().agent);
+    let from = grid_pose(&sim.world().agent);
     if e.rng.random_bool(P_FIDGET) {
         let (there, back) = if e.rng.random_bool(0.5) {
             (ActionKind::TurnLeft, ActionKind::TurnRight)

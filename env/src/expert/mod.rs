@@ -36,9 +36,10 @@ pub use plan::{
 };
 
 use crate::action::{Action, ActionKind, Failure};
+use crate::geom::Pose;
 use crate::sim::{Sim, StepResult};
 use crate::world::ObjectId;
-use nav::Pose;
+use nav::grid_pose;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeSet;
@@ -269,7 +270,7 @@ impl Expert {
                     None => return Err(Reason::GaveUp(None)),
                 }
             }
-            bad.insert((Pose::of(&a), a.pitch));
+            bad.insert((grid_pose(&a), a.pitch));
         }
         Err(Reason::GaveUp(last))
     }

@@ -13,7 +13,7 @@
 //! paths are deterministic.
 
 use crate::action::ActionKind;
-use crate::geom::heading_dir;
+use crate::geom::Pose;
 use crate::sim::Sim;
 use crate::world::Agent;
 use std::collections::{BTreeSet, VecDeque};
@@ -28,52 +28,12 @@ pub const MOTIONS: [ActionKind; 6] = [
     ActionKind::Backward,
 ];
 
-/// An agent pose on the grid (pitch excluded).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Pose {
-    /// Grid cell x.
-    pub gx: i32,
-    /// Grid cell z.
-    pub gz: i32,
-    /// Heading in degrees (0, 90, 180, 270).
-    pub heading: u16,
-}
-
-impl Pose {
-    /// The pose of an agent.
-    pub fn of(a: &Agent) -> Pose {
-        Pose {
-            gx: a.gx,
-            gz: a.gz,
-            heading: a.heading,
-        }
-    }
-    /// The pose after a motion (ignoring whether it is allowed).
-    pub fn after(self, m: ActionKind) -> Pose {
-        let (fx, fz) = heading_dir(self.heading);
-        let (dx, dz, turn) = match m {
-            ActionKind::Forward => (fx, fz, 0),
-            ActionKind::Backward => (-fx, -fz, 0),
-            ActionKind::PanLeft => (-fz, fx, 0),
-            ActionKind::PanRight => (fz, -fx, 0),
-            ActionKind::TurnLeft => (0, 0, 270),
-            ActionKind::TurnRight => (0, 0, 90),
-            _ => (0, 0, 0),
-        };
-        Pose {
-            gx: self.gx + dx,
-            gz: self.gz + dz,
-            heading: (self.heading + turn) % 360,
-        }
-    }
-    /// The agent `a` moved to this pose (pitch and hand kept).
-    pub fn apply(self, a: &Agent) -> Agent {
-        Agent {
-            gx: self.gx,
-            gz: self.gz,
-            heading: self.heading,
-            ..*a
-        }
+/// The search state of an agent: its pose with pitch 0 (no motion the planner
+/// uses changes the pitch, so states that differ only in pitch are one).
+pub fn grid_pose(a: &Agent) -> Pose {
+    Pose {
+        pitch: 0,
+        ..a.pose()
     }
 }
 
@@ -83,7 +43,7 @@ pub fn allowed(sim: &Sim, from: Pose, m: ActionKind) -> bool {
     if !sim.nav().is_free(to.gx, to.gz) {
         return false;
     }
-    let a = to.apply(&sim.world().agent);
+    let a = sim.world().agent.moved_to(to);
     match (a.held, sim.held_box(&a)) {
         (Some(h), Some(b)) => {
             let r = &sim.world().room;
@@ -115,6 +75,7 @@ impl Search {
             gx: cell % self.nx,
             gz: cell / self.nx,
             heading: (i % 4) as u16 * 90,
+            pitch: 0,
         }
     }
     /// Distance of a reached pose.
@@ -147,7 +108,7 @@ pub fn search(sim: &Sim, forbidden: &BTreeSet<(Pose, ActionKind)>) -> Search {
         prev: vec![None; n],
         order: Vec::new(),
     };
-    let start = Pose::of(&sim.world().agent);
+    let start = grid_pose(&sim.world().agent);
     if !nav.is_free(start.gx, start.gz) {
         return s;
     }
@@ -191,7 +152,7 @@ mod tests {
         for m in path {
             assert!(sim.step(Action::motion(m)).success);
         }
-        assert_eq!(Pose::of(&sim.world().agent), goal);
+        assert_eq!(grid_pose(&sim.world().agent), goal);
         // Distances never decrease along the visiting order.
         assert!(s.order.windows(2).all(|w| s.dist(w[0]) <= s.dist(w[1])));
     }
@@ -199,7 +160,7 @@ mod tests {
     #[test]
     fn forbidden_transitions_are_not_used() {
         let sim = Sim::new(2, 0).unwrap();
-        let start = Pose::of(&sim.world().agent);
+        let start = grid_pose(&sim.world().agent);
         let all: BTreeSet<_> = MOTIONS.iter().map(|m| (start, *m)).collect();
         let s = search(&sim, &all);
         assert_eq!(s.order, vec![start]);

@@ -290,7 +290,7 @@ fn nearest_view_is_where_goto_goes() {
         .run(&mut sim, &[Step::Goto(apple)])
         .unwrap();
     let a = sim.world().agent;
-    assert_eq!((nav::Pose::of(&a), a.pitch), (v.pose, v.pitch));
+    assert_eq!((nav::grid_pose(&a), a.pitch), (v.pose, v.pitch));
     let looks = (v.pitch - start_pitch).unsigned_abs() as usize / 30;
     assert_eq!(r.len(), v.path.len() + looks);
     let json = serde_json::to_string(&Step::Goto(apple)).unwrap();

@@ -8,8 +8,8 @@
 //! copy of the world with the agent (and the held object) moved there; the real
 //! world is never edited.
 
-use super::nav::Pose;
 use crate::catalog::Surface;
+use crate::geom::Pose;
 use crate::geom::Vec3;
 use crate::render::{render_region, Camera};
 use crate::sim::{Sim, TARGET_RES};
@@ -69,7 +69,7 @@ pub fn usable_pixels(world: &World, agent: &Agent, target: ObjectId) -> Vec<Pixe
 /// agent moved and the held object carried along (translated to the new carry point).
 pub fn world_at(sim: &Sim, pose: Pose, pitch: i16) -> World {
     let mut w = sim.world().clone();
-    let mut a = pose.apply(&w.agent);
+    let mut a = w.agent.moved_to(pose);
     a.pitch = pitch;
     if let (Some(h), Some(b)) = (a.held, sim.held_box(&a)) {
         let to = Vec3::new(b.center().x, b.min.y, b.center().z);

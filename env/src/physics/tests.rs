@@ -1,7 +1,7 @@
 //! Tests of the rapier mirror on hand-built worlds.
 
 use super::*;
-use crate::scene::RoomType;
+use crate::world::RoomType;
 use crate::ObjectType;
 
 fn empty_world() -> World {

@@ -10,7 +10,7 @@ use super::raster::{Mat, Target};
 use super::texture::{self, UNIT};
 use crate::catalog::{ObjectType, Shape};
 use crate::geom::{yaw_front as front, Aabb, Vec3};
-use crate::scene::RoomType;
+use crate::world::RoomType;
 use crate::world::{Liquid, Object};
 
 /// Direction of the light (unit, pointing towards the light).

@@ -3,7 +3,7 @@
 use super::*;
 use crate::catalog::ObjectType as T;
 use crate::geom::Aabb;
-use crate::scene::RoomType;
+use crate::world::RoomType;
 use crate::world::{Liquid, ObjectId};
 
 fn empty() -> World {

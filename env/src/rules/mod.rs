@@ -73,7 +73,7 @@ pub fn run(world: &mut World, events: &mut Vec<Event>) {
 pub(crate) mod testutil {
     use crate::catalog::ObjectType;
     use crate::geom::Vec3;
-    use crate::scene::RoomType;
+    use crate::world::RoomType;
     use crate::world::{ObjectId, World};
 
     /// An empty 4 x 4 m kitchen; the agent stands at (2.0, 1.0) looking along +z.

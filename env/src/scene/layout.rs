@@ -10,7 +10,7 @@
 use crate::catalog::{Affordances, ObjectType};
 use crate::geom::{Aabb, Vec3};
 use crate::physics::NavGrid;
-use crate::scene::RoomType;
+use crate::world::RoomType;
 use crate::world::{Agent, ObjectId, Room, World, GRID};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;

@@ -45,53 +45,9 @@ use crate::physics::Physics;
 use crate::world::World;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
-/// The four room types of TEACh.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum RoomType {
-    /// Kitchen (floorplans 1-30).
-    Kitchen,
-    /// Living room (201-230).
-    LivingRoom,
-    /// Bedroom (301-330).
-    Bedroom,
-    /// Bathroom (401-430).
-    Bathroom,
-}
-
-impl RoomType {
-    /// All room types.
-    pub const ALL: [RoomType; 4] = [
-        RoomType::Kitchen,
-        RoomType::LivingRoom,
-        RoomType::Bedroom,
-        RoomType::Bathroom,
-    ];
-    /// The first floorplan id of this room type.
-    pub fn base_id(self) -> u32 {
-        match self {
-            RoomType::Kitchen => 0,
-            RoomType::LivingRoom => 200,
-            RoomType::Bedroom => 300,
-            RoomType::Bathroom => 400,
-        }
-    }
-    /// The catalog room bit.
-    pub fn rooms_bit(self) -> u8 {
-        1 << (self as u8)
-    }
-    /// A readable name.
-    pub fn name(self) -> &'static str {
-        match self {
-            RoomType::Kitchen => "kitchen",
-            RoomType::LivingRoom => "living_room",
-            RoomType::Bedroom => "bedroom",
-            RoomType::Bathroom => "bathroom",
-        }
-    }
-}
+pub use crate::world::RoomType;
 
 /// Floorplans per room type.
 pub const FLOORPLANS_PER_ROOM: u32 = 30;

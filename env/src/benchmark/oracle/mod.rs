@@ -25,25 +25,13 @@ mod tests;
 use crate::catalog::ObjectType;
 use crate::world::{ObjectId, World};
 
+pub use crate::geom::Pose;
 pub use locate::{select_oid, select_oid_at, MAX_HOTSPOTS};
 pub use progress::{progress_check, Progress, StepStatus, SubgoalStatus};
 pub use search::{match_types, search_object};
 
 /// Default top-down map scale of [`Located::map_px`].
 pub const MAP_PX_PER_METRE: f32 = 50.0;
-
-/// An agent pose on the navigation grid.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Pose {
-    /// Grid cell x.
-    pub gx: i32,
-    /// Grid cell z.
-    pub gz: i32,
-    /// Heading in degrees (0, 90, 180, 270).
-    pub heading: u16,
-    /// Camera pitch in degrees (-30..=60, positive looks down).
-    pub pitch: i16,
-}
 
 /// What SelectOid (and SearchObject) return.
 #[derive(Clone, Debug, PartialEq)]
