@@ -1,11 +1,12 @@
 //! Per-step cost of JARVIS alone versus the simulator (step + 300 x 300 render +
 //! semantic image), on a few generated TfD instances with the lexicon planner.
 //! `cargo run --release -p hearth-agents --example jarvis_speed`
-use hearth_agents::eval::jarvis_run::{semantic_image, RES};
+use hearth_agents::eval::jarvis_run::RES;
 use hearth_agents::jarvis::{Jarvis, JarvisConfig};
 use hearth_agents::Observation;
 use hearth_env::benchmark::generate::generate_game;
 use hearth_env::expert::Mode;
+use hearth_env::render::semantic_image;
 use hearth_env::Sim;
 use std::time::{Duration, Instant};
 
@@ -27,7 +28,7 @@ fn main() {
         while !sim.done() {
             let t0 = Instant::now();
             let f = sim.render(RES, RES).expect("render");
-            let sem = semantic_image(sim.world(), &f);
+            let sem = semantic_image(sim.world(), &f.instance);
             let t1 = Instant::now();
             let obs = Observation {
                 rgb: &f.rgb,

@@ -1,11 +1,10 @@
 //! Per-step trace of JARVIS on one generated TfD instance:
 //! `cargo run --release -p hearth-agents --example jarvis_trace -- <family> <floorplan> <seed> [gt|lex]`
-use hearth_agents::eval::jarvis_run::{semantic_image, RES};
+use hearth_agents::eval::jarvis_run;
 use hearth_agents::jarvis::{Jarvis, JarvisConfig, PlannerKind};
-use hearth_agents::Observation;
 use hearth_env::benchmark::generate::generate_game;
+use hearth_env::episode::{Episode, Instance};
 use hearth_env::expert::Mode;
-use hearth_env::Sim;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -32,39 +31,26 @@ fn main() {
             .map(|s| format!("{:?}:{:?}", s.verb, s.class))
             .collect::<Vec<_>>()
     );
-    let mut sim = Sim::new(fp, g.tfd.seed).unwrap();
+    let tfd = Instance::Tfd(Box::new(g.tfd.clone()));
+    let (mut ep, _) = Episode::of_instance(jarvis_run::config(), &tfd, false).unwrap();
     let mut last = None;
-    while !sim.done() {
-        let f = sim.render(RES, RES).unwrap();
-        let sem = semantic_image(sim.world(), &f);
-        let obs = Observation {
-            rgb: &f.rgb,
-            depth: &f.depth,
-            semantic: &sem,
-            instance: &f.instance,
-            width: RES,
-            height: RES,
-            last_success: last,
-        };
-        let (kd, x, y) = j.act(&obs);
-        let r = sim.step(hearth_env::Action::at(
-            kd,
-            x.clamp(0.0, 0.999),
-            y.clamp(0.0, 0.999),
-        ));
+    while let Some(r) = jarvis_run::step(&mut ep, &mut j, last) {
         last = Some(r.success);
+        let sim = ep.sim();
+        let [x, y] = r.action.point;
         let sg = j
             .plan()
             .get(j.progress())
             .map(|s| format!("{:?}:{:?}", s.verb, s.class));
         let ag = sim.world().agent;
-        println!("{:4} {:?} ({x:.2},{y:.2}) ok={} {:?} tgt={:?} | sg#{} {:?} pose={:?} real=({},{},{},{})", sim.steps(), kd, r.success, r.failure, r.target.map(|t| sim.world().obj(t).kind), j.progress(), sg, j.executor_state().pose(), ag.gx, ag.gz, ag.heading, ag.pitch);
+        println!("{:4} {:?} ({x:.2},{y:.2}) ok={} {:?} tgt={:?} | sg#{} {:?} pose={:?} real=({},{},{},{})", sim.steps(), r.action.kind, r.success, r.failure, r.target.map(|t| sim.world().obj(t).kind), j.progress(), sg, j.executor_state().pose(), ag.gx, ag.gz, ag.heading, ag.pitch);
         println!(
             "      {} [{}]",
             j.executor_state().debug,
             j.executor_state().observed
         );
     }
+    let sim = ep.sim();
     let task = hearth_env::task::Task::new(&g.tfd.task.family, &g.tfd.task.params).unwrap();
     println!(
         "satisfied={} gc={:?} task={:?}",

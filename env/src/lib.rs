@@ -10,7 +10,16 @@
 //!                   -> interact (preconditions, then effects)  -> rules pipeline
 //!                   -> physics sync -> StepResult
 //! render::render(world, camera) -> RGB + depth + instance ids
+//! episode::Episode = Sim + goal (task | Pickup | EDH segment) + dialog:
+//!                    progress reward, end rules, path length, flat slots
 //! ```
+//!
+//! Modules form floors (`env/tests/layers.rs` checks it): the vocabulary
+//! (`geom`, `action`, `catalog`) imports nothing above it; `world` and
+//! `subgoal`; `physics` and `render`; `scene` and `rules`; `interact`; `sim`
+//! and `task`; `expert` and `dialog`; `benchmark`; `episode`, the one episode
+//! every driver (Gymnasium envs, vector envs, evaluator, JARVIS diagnostics)
+//! runs.
 //!
 //! Determinism: no wall-clock time, no hash-map iteration in state, randomness
 //! only from seeded generators. The same floorplan, seed and actions give the
@@ -21,6 +30,7 @@ pub mod action;
 pub mod benchmark;
 pub mod catalog;
 pub mod dialog;
+pub mod episode;
 pub mod expert;
 pub mod geom;
 pub mod interact;
@@ -35,5 +45,8 @@ pub mod world;
 
 pub use action::{Action, ActionKind, Failure};
 pub use catalog::ObjectType;
+pub use dialog::{Speaker, Utterance};
+pub use episode::{EnvConfig, Episode};
+pub use geom::Pose;
 pub use sim::{Sim, SimError, StepResult};
-pub use world::{ObjectId, World};
+pub use world::{ObjectId, RoomType, World};

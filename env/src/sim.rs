@@ -195,6 +195,25 @@ impl Sim {
             done: self.done,
         }
     }
+    /// An episode continuing from a saved state (its home rebuilt from the world).
+    pub fn from_snapshot(s: &Snapshot) -> Sim {
+        let world = s.world.clone();
+        let physics = Physics::new(&world);
+        let nav = if world.floorplan == 0 {
+            Arc::new(physics.nav_grid(&world))
+        } else {
+            cached_nav(world.floorplan, || physics.nav_grid(&world))
+        };
+        Sim {
+            world,
+            physics,
+            nav,
+            steps: s.steps,
+            failures: s.failures,
+            done: s.done,
+        }
+    }
+
     /// Restores a saved state (of this home or any other: the world carries its floorplan).
     pub fn restore(&mut self, s: &Snapshot) {
         let same_home =

@@ -67,16 +67,18 @@ impl EvalAgent for ExpertAgent {
     fn start(&mut self, start: &EpisodeStart<'_>) {
         self.plan.clear();
         let ep = start.episode;
+        let Some(task) = ep.goal().task() else {
+            return;
+        };
         let mut copy = ep.clone();
         let mut sim = ep.sim().clone();
         let mut expert = Expert::new(Mode::Shortest);
         // No plan: the expert says Stop at once (a failure, counted as such).
-        let steps = solve::solve(ep.task(), &mut sim, &mut expert).unwrap_or_default();
+        let steps = solve::solve(task, &mut sim, &mut expert).unwrap_or_default();
         for r in steps {
-            if copy.done() {
+            if copy.step(r.action).is_err() {
                 break;
             }
-            copy.step(r.action);
             let solved = copy.success();
             self.plan.push_back(r.action);
             if solved {

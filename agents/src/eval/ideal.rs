@@ -187,7 +187,7 @@ mod tests {
             // An empty plan does nothing and fails.
             let none = |_: &[Utterance], _: &[Subgoal]| Vec::new();
             let r = evaluate(i, &mut IdealExecutor::new("ideal", &none));
-            assert!(!r.success && r.path_len == 0);
+            assert!(!r.success && r.path_len == 1, "the Stop counts: {r:?}");
         }
     }
 }

@@ -1,32 +1,21 @@
-//! Running JARVIS on TfD and EDH instances (the environment side of the loop):
-//! a fresh [`Sim`] of the instance's home, 300 x 300 frames with the ground-truth
-//! semantic image (instance ids mapped to classes here, by the environment), the
-//! agent's actions stepped until Stop or a limit, and the instance's judge.
+//! JARVIS's own diagnostics on TfD and EDH instances (the environment side of
+//! the loop): the instance played as the core's [`Episode`] (an EDH history is
+//! replayed and checked first, then the agent's counters start at zero), 300 x
+//! 300 frames with the ground-truth semantic image, the agent's actions stepped
+//! until Stop or a limit, and the instance's judge.
 
 use crate::jarvis::{Jarvis, JarvisConfig, PlannerKind};
 use crate::Observation;
-use hearth_env::benchmark::edh::{judge, EdhInstance, TfdInstance};
+use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::game::Game;
-use hearth_env::render::Frame;
-use hearth_env::subgoal::{ActionRecord, Subgoal};
-use hearth_env::task::Task;
-use hearth_env::{ObjectId, Sim, World};
+use hearth_env::episode::{EnvConfig, Episode, Instance};
+use hearth_env::render;
+use hearth_env::sim::{StepResult, MAX_FAILURES};
+use hearth_env::subgoal::Subgoal;
+use hearth_env::{Action, ActionKind};
 
 /// Observation resolution.
 pub const RES: usize = 300;
-
-/// The ground-truth semantic image of a frame: `ObjectType::id() + 1` per pixel.
-pub fn semantic_image(world: &World, frame: &Frame) -> Vec<u16> {
-    frame
-        .instance
-        .iter()
-        .map(|&v| {
-            ObjectId::from_instance(v)
-                .and_then(|id| world.objects.get(id.index()))
-                .map_or(0, |o| o.kind.id() + 1)
-        })
-        .collect()
-}
 
 /// How one episode went.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,46 +36,57 @@ pub struct Outcome {
     pub ended: &'static str,
 }
 
-/// Steps JARVIS in `sim` until Stop or a limit.
-pub fn run_episode(sim: &mut Sim, agent: &mut Jarvis) -> (u32, u32, &'static str) {
-    let (s0, f0) = (sim.steps(), sim.failures());
+/// The episode settings of the diagnostics: TEACh's evaluation at [`RES`].
+pub fn config() -> EnvConfig {
+    EnvConfig {
+        width: RES,
+        height: RES,
+        ..EnvConfig::evaluation(true)
+    }
+}
+
+/// One JARVIS step on `ep`: the frame and its semantic image, the agent's
+/// action (its point kept inside the image), the step. `None` once the episode
+/// is over.
+pub fn step(ep: &mut Episode, agent: &mut Jarvis, last: Option<bool>) -> Option<StepResult> {
+    let frame = ep.frame()?;
+    let sem = render::semantic_image(ep.world(), &frame.instance);
+    let obs = Observation {
+        rgb: &frame.rgb,
+        depth: &frame.depth,
+        semantic: &sem,
+        instance: &frame.instance,
+        width: frame.width,
+        height: frame.height,
+        last_success: last,
+    };
+    let (k, x, y) = agent.act(&obs);
+    let action = Action::at(k, x.clamp(0.0, 0.999), y.clamp(0.0, 0.999));
+    ep.step(action).ok().map(|o| o.result)
+}
+
+/// Steps JARVIS in `ep` until Stop or a limit: (steps, failures, how it ended).
+pub fn run_episode(ep: &mut Episode, agent: &mut Jarvis) -> (u32, u32, &'static str) {
     let mut last = None;
     let mut ended = "steps";
-    while !sim.done() {
-        let frame = match sim.render(RES, RES) {
-            Ok(f) => f,
-            Err(_) => break,
+    while !ep.is_over() {
+        let Some(r) = step(ep, agent, last) else {
+            break;
         };
-        let sem = semantic_image(sim.world(), &frame);
-        let obs = Observation {
-            rgb: &frame.rgb,
-            depth: &frame.depth,
-            semantic: &sem,
-            instance: &frame.instance,
-            width: RES,
-            height: RES,
-            last_success: last,
-        };
-        let (k, x, y) = agent.act(&obs);
-        let r = sim.step(hearth_env::Action::at(
-            k,
-            x.clamp(0.0, 0.999),
-            y.clamp(0.0, 0.999),
-        ));
         last = Some(r.success);
-        if k == hearth_env::ActionKind::Stop {
+        if r.action.kind == ActionKind::Stop {
             ended = "stop";
         }
     }
-    if ended != "stop" && sim.failures() >= hearth_env::sim::MAX_FAILURES {
+    if ended != "stop" && ep.sim().failures() >= MAX_FAILURES {
         ended = "failures";
     }
-    (sim.steps() - s0, sim.failures() - f0, ended)
+    (ep.sim().steps(), ep.sim().failures(), ended)
 }
 
-fn outcome(success: bool, agent: &Jarvis, r: (u32, u32, &'static str)) -> Outcome {
+fn outcome(ep: &Episode, agent: &Jarvis, r: (u32, u32, &'static str)) -> Outcome {
     Outcome {
-        success,
+        success: ep.success(),
         steps: r.0,
         failures: r.1,
         plan: agent.plan().to_vec(),
@@ -98,48 +98,34 @@ fn outcome(success: bool, agent: &Jarvis, r: (u32, u32, &'static str)) -> Outcom
 
 /// Runs a TfD instance; with `ground_truth` the planner gets the reference subgoals.
 pub fn run_tfd(inst: &TfdInstance, mut cfg: JarvisConfig, ground_truth: bool) -> Option<Outcome> {
-    let task = Task::new(&inst.task.family, &inst.task.params).ok()?;
-    let mut sim = Sim::new(inst.floorplan, inst.seed).ok()?;
+    let (mut ep, _) =
+        Episode::of_instance(config(), &Instance::Tfd(Box::new(inst.clone())), false).ok()?;
     if ground_truth {
         cfg.planner = PlannerKind::GroundTruth(inst.future_subgoals.clone());
     }
     let mut agent = Jarvis::new(cfg);
     agent.reset(&inst.dialog, &[]);
-    let r = run_episode(&mut sim, &mut agent);
-    Some(outcome(task.is_satisfied(sim.world()), &agent, r))
+    let r = run_episode(&mut ep, &mut agent);
+    Some(outcome(&ep, &agent, r))
 }
 
-/// Runs an EDH instance of `game`: replays the history actions, then JARVIS acts.
+/// Runs an EDH instance of `game`: its history is replayed (and checked), then
+/// JARVIS acts from there with the history as its past actions.
 pub fn run_edh(
     inst: &EdhInstance,
     game: &Game,
     mut cfg: JarvisConfig,
     ground_truth: bool,
 ) -> Option<Outcome> {
-    let mut sim = Sim::new(inst.floorplan, inst.seed).ok()?;
-    let mut history = Vec::new();
-    for a in game.actions.iter().take(inst.start as usize) {
-        let action = Sim::decode_action(a.action as i64, a.x, a.y).ok()?;
-        let target = a.target.map(|t| sim.world().obj(t).kind);
-        let r = sim.step(action);
-        history.push(ActionRecord {
-            kind: action.kind,
-            success: r.success,
-            target,
-        });
-    }
+    let instance = Instance::Edh(Box::new(inst.clone()), Box::new(game.clone()));
+    let (mut ep, history) = Episode::of_instance(config(), &instance, false).ok()?;
     if ground_truth {
         cfg.planner = PlannerKind::GroundTruth(inst.future_subgoals.clone());
     }
     let mut agent = Jarvis::new(cfg);
-    agent.reset(&inst.dialog_history, &history);
-    // The agent's own episode: fresh step and failure counters, the history's world
-    // (the home's cached navigation grid is reused).
-    let mut fresh = Sim::new(inst.floorplan, inst.seed).ok()?;
-    let world = sim.world().clone();
-    fresh.edit(|w| *w = world);
-    let r = run_episode(&mut fresh, &mut agent);
-    Some(outcome(judge(fresh.world(), &inst.expected), &agent, r))
+    agent.reset(&inst.dialog_history, &history.records(ep.world()));
+    let r = run_episode(&mut ep, &mut agent);
+    Some(outcome(&ep, &agent, r))
 }
 
 #[cfg(test)]
@@ -150,20 +136,6 @@ mod tests {
 
     fn game(family: &str, floorplan: u32, k: u64) -> GeneratedGame {
         generate_game("t", floorplan, k, family, Mode::HumanLike { seed: k }).expect("a game")
-    }
-
-    #[test]
-    fn semantic_image_maps_instances_to_classes() {
-        let sim = Sim::new(29, 2).unwrap();
-        let f = sim.render(40, 40).unwrap();
-        let sem = semantic_image(sim.world(), &f);
-        for (s, i) in sem.iter().zip(&f.instance) {
-            match ObjectId::from_instance(*i) {
-                Some(id) => assert_eq!(*s, sim.world().obj(id).kind.id() + 1),
-                None => assert_eq!(*s, 0),
-            }
-        }
-        assert!(sem.iter().any(|&s| s > 0));
     }
 
     #[test]
@@ -194,5 +166,17 @@ mod tests {
             let o = run_edh(inst, &g.game, JarvisConfig::default(), true).unwrap();
             assert!(o.success, "{}: {o:?}", inst.id);
         }
+        // A damaged history is refused, not played.
+        let mut bad = g.game.clone();
+        let inst = g
+            .edh
+            .iter()
+            .find(|e| e.start > 0)
+            .expect("an EDH with a history");
+        let i = (0..inst.start as usize)
+            .find(|&i| bad.actions[i].success)
+            .unwrap();
+        bad.actions[i].success = false;
+        assert_eq!(run_edh(inst, &bad, JarvisConfig::default(), true), None);
     }
 }

@@ -2,12 +2,17 @@
 //! records, per instance, what TEACh's tables need (success, goal conditions,
 //! path lengths, failures by reason, how the episode ended).
 //!
-//! An [`EvalAgent`] is started with an [`EpisodeStart`] (the dialog and the
-//! history a TEACh agent gets) and then asked for one action at a time, given
-//! the egocentric frame when it wants one and the previous step's result. The
-//! episode ends at Stop, 1000 actions or 30 failures (the simulator's limits,
-//! counted from the start of prediction). Privileged agents (the expert) may
-//! read [`EpisodeStart::episode`]; agents that play by TEACh's rules must not.
+//! Every instance is played as the core's [`Episode`] (the one the Gymnasium envs
+//! run too) under [`EnvConfig::evaluation`]: an EDH history is replayed and
+//! checked first, then the agent's episode counts its own limits. An
+//! [`EvalAgent`] is started with an [`EpisodeStart`] (the dialog and the history
+//! a TEACh agent gets) and then asked for one action at a time, given the
+//! egocentric frame when it wants one and the previous step's result. The
+//! episode ends at Stop, 1000 actions or 30 failures (counted from the start of
+//! prediction); meeting the goal does not end it. Path length L counts every
+//! action but Text, Stop and failed actions included. Privileged agents (the
+//! expert) may read [`EpisodeStart::episode`]; agents that play by TEACh's rules
+//! must not.
 //!
 //! Invariant: a record depends only on the instance and the agent (seeded),
 //! never on the worker count or timing (`wall_ms` aside); [`evaluate_many`]
@@ -28,15 +33,13 @@ pub use baselines::{ExpertAgent, RandomAgent};
 pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
 pub use ideal::{IdealExecutor, PlanFn};
 pub use jarvis_agent::{JarvisAgent, ABLATIONS};
-pub use jarvis_run::semantic_image;
 
 use crate::commander::Commander;
-use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
-use hearth_env::benchmark::episode::{Benchmark, Episode, EpisodeError};
-use hearth_env::benchmark::game::{Game, Utterance};
 pub use hearth_env::benchmark::generate::par_map;
-use hearth_env::benchmark::tatc::TatcInstance;
-use hearth_env::render::Frame;
+use hearth_env::dialog::Utterance;
+pub use hearth_env::episode::{Benchmark, Instance};
+use hearth_env::episode::{EnvConfig, Episode};
+use hearth_env::render::{self, Frame};
 use hearth_env::sim::{StepResult, MAX_FAILURES, MAX_STEPS};
 use hearth_env::subgoal::{ActionRecord, Subgoal};
 use hearth_env::task::InstanceResult;
@@ -48,43 +51,6 @@ use std::time::Instant;
 
 /// Frame size agents see (TEACh's 300 x 300).
 pub const FRAME_SIZE: usize = 300;
-
-/// A benchmark instance to evaluate.
-#[derive(Clone, Debug)]
-pub enum Instance {
-    /// An EDH instance with the game it was cut from (its history is replayed).
-    Edh(Box<EdhInstance>, Box<Game>),
-    /// A TfD instance.
-    Tfd(Box<TfdInstance>),
-    /// A TATC instance.
-    Tatc(Box<TatcInstance>),
-}
-
-impl Instance {
-    /// Its id.
-    pub fn id(&self) -> &str {
-        match self {
-            Instance::Edh(i, _) => &i.id,
-            Instance::Tfd(i) => &i.id,
-            Instance::Tatc(i) => &i.id,
-        }
-    }
-    /// Its task family.
-    pub fn family(&self) -> &str {
-        match self {
-            Instance::Edh(i, _) => &i.task.family,
-            Instance::Tfd(i) => &i.task.family,
-            Instance::Tatc(i) => &i.task.family,
-        }
-    }
-    fn benchmark(&self) -> Benchmark {
-        match self {
-            Instance::Edh(..) => Benchmark::Edh,
-            Instance::Tfd(_) => Benchmark::Tfd,
-            Instance::Tatc(_) => Benchmark::Tatc,
-        }
-    }
-}
 
 /// What an agent gets at the start of an episode.
 pub struct EpisodeStart<'a> {
@@ -213,19 +179,12 @@ impl EvalRecord {
     }
 }
 
-fn bench_name(b: Benchmark) -> &'static str {
-    match b {
-        Benchmark::Edh => "edh",
-        Benchmark::Tfd => "tfd",
-        Benchmark::Tatc => "tatc",
-    }
-}
-
-fn crashed(inst: &Instance, agent: String, ref_len: u32, why: String, t0: Instant) -> EvalRecord {
+fn crashed(inst: &Instance, agent: String, why: String, t0: Instant) -> EvalRecord {
+    let ref_len = inst.ref_len();
     EvalRecord {
         id: inst.id().to_string(),
-        benchmark: bench_name(inst.benchmark()).into(),
-        family: inst.family().to_string(),
+        benchmark: inst.benchmark().name().into(),
+        family: inst.task().family.clone(),
         agent,
         success: false,
         init_sat: 0,
@@ -247,22 +206,6 @@ fn crashed(inst: &Instance, agent: String, ref_len: u32, why: String, t0: Instan
     }
 }
 
-fn start_episode(inst: &Instance) -> Result<(Episode, Vec<StepResult>), EpisodeError> {
-    match inst {
-        Instance::Edh(i, g) => Episode::edh(i, g),
-        Instance::Tfd(i) => Episode::tfd(i).map(|e| (e, Vec::new())),
-        Instance::Tatc(i) => Episode::tatc(i).map(|e| (e, Vec::new())),
-    }
-}
-
-fn ref_len(inst: &Instance) -> u32 {
-    match inst {
-        Instance::Edh(i, _) => i.ref_len(),
-        Instance::Tfd(i) => i.ref_len,
-        Instance::Tatc(i) => i.ref_len,
-    }
-}
-
 /// Runs `agent` on one instance (TATC with a full-information commander).
 pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
     evaluate_with(inst, agent, InfoLevel::Full)
@@ -272,59 +215,44 @@ pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
 pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLevel) -> EvalRecord {
     let t0 = Instant::now();
     let name = agent.name();
-    let (mut ep, history) = match start_episode(inst) {
+    let cfg = EnvConfig {
+        width: FRAME_SIZE,
+        height: FRAME_SIZE,
+        ..EnvConfig::evaluation(agent.wants_frames() || agent.wants_semantic())
+    };
+    let (mut ep, history) = match Episode::of_instance(cfg, inst, false) {
         Ok(x) => x,
-        Err(e) => return crashed(inst, name, ref_len(inst), e.to_string(), t0),
+        Err(e) => return crashed(inst, name, e.to_string(), t0),
     };
     let run = catch_unwind(AssertUnwindSafe(|| {
-        let (dialog, subgoals, future): (&[Utterance], &[Subgoal], &[Subgoal]) = match inst {
-            Instance::Edh(i, _) => (&i.dialog_history, &i.history_subgoals, &i.future_subgoals),
-            Instance::Tfd(i) => (&i.dialog, &[], &i.future_subgoals),
-            Instance::Tatc(_) => (&[], &[], &[]),
-        };
-        let world = ep.sim().world();
-        let records: Vec<ActionRecord> = history
-            .iter()
-            .map(|r| ActionRecord {
-                kind: r.action.kind,
-                success: r.success,
-                target: r
-                    .target
-                    .and_then(|t| world.objects.get(t.index()))
-                    .map(|o| o.kind),
-            })
-            .collect();
+        let records = history.records(ep.world());
         agent.start(&EpisodeStart {
-            benchmark: ep.benchmark,
-            dialog,
-            history: &history,
+            benchmark: inst.benchmark(),
+            dialog: inst.dialog(),
+            history: &history.results,
             history_records: &records,
-            history_subgoals: subgoals,
-            future_subgoals: future,
+            history_subgoals: inst.history_subgoals(),
+            future_subgoals: inst.future_subgoals(),
             episode: &ep,
         });
         let mut by_reason: BTreeMap<String, u32> = BTreeMap::new();
         let mut last: Option<StepResult> = None;
         let mut stopped = false;
-        let mut commander = match inst {
-            Instance::Tatc(_) => Some(Commander::new(ep.task().clone(), level)),
+        let mut commander = match (inst, ep.goal().task()) {
+            (Instance::Tatc(_), Some(task)) => Some(Commander::new(task.clone(), level)),
             _ => None,
         };
         let mut said = 0u32;
-        while !ep.done() {
+        while !ep.is_over() {
             if let Some(c) = commander.as_mut() {
                 if let Some(m) = c.act(ep.sim()) {
                     agent.hear(&m);
                     said += 1;
                 }
             }
-            let frame = if agent.wants_frames() || agent.wants_semantic() {
-                ep.sim().render(FRAME_SIZE, FRAME_SIZE).ok()
-            } else {
-                None
-            };
+            let frame = ep.frame();
             let semantic = match (&frame, agent.wants_semantic()) {
-                (Some(f), true) => Some(semantic_image(ep.sim().world(), f)),
+                (Some(f), true) => Some(render::semantic_image(ep.world(), &f.instance)),
                 _ => None,
             };
             let action = agent.act(&View {
@@ -332,29 +260,33 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
                 semantic: semantic.as_deref(),
                 last: last.as_ref(),
             });
-            let r = ep.step(action);
+            let r = ep.step(action)?.result;
             if let Some(f) = r.failure {
                 *by_reason.entry(f.code().to_string()).or_default() += 1;
             }
             stopped |= action.kind == ActionKind::Stop;
             last = Some(r);
         }
-        (
+        Ok((
             by_reason,
             stopped,
             commander.map(|c| c.level().name().to_string()),
             said,
-        )
+        ))
     }));
     let (by_reason, stopped, commander, utterances) = match run {
-        Ok(x) => x,
+        Ok(Ok(x)) => x,
+        Ok(Err(e)) => {
+            let e: hearth_env::episode::EpisodeError = e;
+            return crashed(inst, name, e.to_string(), t0);
+        }
         Err(p) => {
             let why = p
                 .downcast_ref::<&str>()
                 .map(|s| s.to_string())
                 .or_else(|| p.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "panic".into());
-            return crashed(inst, name, ep.ref_len(), format!("panic: {why}"), t0);
+            return crashed(inst, name, format!("panic: {why}"), t0);
         }
     };
     let r = ep.result();
@@ -369,8 +301,8 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
     };
     EvalRecord {
         id: inst.id().to_string(),
-        benchmark: bench_name(ep.benchmark).into(),
-        family: inst.family().to_string(),
+        benchmark: inst.benchmark().name().into(),
+        family: inst.task().family.clone(),
         agent: name,
         success: r.succeeded(),
         init_sat: r.init_sat,

@@ -1,5 +1,6 @@
 use super::*;
 use hearth_env::benchmark::generate::{generate_slot, GeneratedGame, Split, SplitConfig};
+use hearth_env::benchmark::tatc::TatcInstance;
 
 fn games() -> Vec<GeneratedGame> {
     games_for(&["Coffee", "Water Plant", "N Slices Of X In Y"])
@@ -68,9 +69,8 @@ fn the_expert_solves_every_instance_and_stops() {
         assert_eq!(r.gc, 1.0);
         assert!(r.path_len >= 1 && r.weight > 0.0 && r.weight <= 1.0);
         assert_eq!(
-            r.steps,
-            r.path_len + 1,
-            "every action but the final Stop counts"
+            r.steps, r.path_len,
+            "every action counts, the final Stop too"
         );
     }
     // The shortest-path expert needs fewer actions than the human-like

@@ -1,10 +1,10 @@
 //! The TEACh benchmark on top of the simulator: game records and their replay
 //! (`game`), the TATC commander's oracle calls (`oracle`), the expert's task
 //! solver (`solve`), EDH/TfD instances (`edh`), TATC instances (`tatc`) and
-//! deterministic dataset generation (`generate`).
+//! deterministic dataset generation (`generate`). Instances are played by
+//! [`crate::episode::Episode`].
 
 pub mod edh;
-pub mod episode;
 pub mod game;
 pub mod generate;
 pub mod oracle;

@@ -38,7 +38,7 @@ pub use crate::geom::yaw_front as front;
 pub use topdown::{side_by_side, top_down, write_png};
 
 use crate::geom::Vec3;
-use crate::world::{Agent, World};
+use crate::world::{Agent, ObjectId, World};
 use raster::{Mat, Target, NEAR};
 use std::cell::RefCell;
 
@@ -46,6 +46,19 @@ use std::cell::RefCell;
 pub const DEFAULT_RES: usize = 300;
 /// Horizontal and vertical field of view (degrees).
 pub const FOV_DEG: f32 = 90.0;
+
+/// The ground-truth semantic image of an instance buffer: `ObjectType::id() + 1`
+/// per pixel, 0 where nothing (the one definition observations and agents use).
+pub fn semantic_image(world: &World, instance: &[u32]) -> Vec<u16> {
+    instance
+        .iter()
+        .map(|&v| {
+            ObjectId::from_instance(v)
+                .and_then(|id| world.objects.get(id.index()))
+                .map_or(0, |o| o.kind.id() + 1)
+        })
+        .collect()
+}
 
 /// A pinhole camera.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,0 +1,270 @@
+//! The start of a Household or Pickup episode from a seed and a [`ResetSpec`]:
+//! the floorplan, the task and the dialog.
+//!
+//! Invariant: the choice depends only on (config, seed, spec): floorplans,
+//! families and Pickup objects are drawn with a `ChaCha8Rng` seeded from the
+//! seed; a task given with a floorplan is refused (not replaced) when it is
+//! already satisfied or infeasible there.
+
+use super::{EpisodeError, Goal};
+use crate::benchmark::generate::{mix, play_task};
+use crate::benchmark::solve::plan_task;
+use crate::catalog::Affordances;
+use crate::dialog::{Speaker, Utterance};
+use crate::expert::{Expert, Mode, Step};
+use crate::scene;
+use crate::sim::Sim;
+use crate::task::families::FAMILIES;
+use crate::task::{sample_task, Task};
+use crate::world::ObjectId;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::config::{EnvConfig, Kind};
+
+/// Tasks tried per scene when a reset names no task (the expert must complete one).
+const TASKS_PER_SCENE: usize = 3;
+/// Scenes tried when a reset names neither task nor floorplan, before the fallback.
+const MAX_SCENES: usize = 4;
+
+/// What a reset asks for (every field optional).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ResetSpec {
+    /// A floorplan id.
+    pub floorplan: Option<u32>,
+    /// A task: family and parameters.
+    pub task: Option<(String, Vec<String>)>,
+    /// A dialog that replaces the generated one.
+    pub dialog: Option<Vec<Utterance>>,
+}
+
+/// A chosen start: the home, the goal and the dialog.
+pub(super) struct Start {
+    pub sim: Sim,
+    pub goal: Goal,
+    pub dialog: Vec<Utterance>,
+    /// Whether the dialog came from an expert run.
+    pub generated: bool,
+}
+
+pub(super) fn unknown_floorplan(fp: u32) -> EpisodeError {
+    EpisodeError::Floorplan(scene::SceneError::UnknownFloorplan(fp).to_string())
+}
+
+fn new_sim(fp: u32, seed: u64) -> Result<Sim, EpisodeError> {
+    Sim::new(fp, seed).map_err(|_| unknown_floorplan(fp))
+}
+
+/// The commander's one utterance: the goal's statement.
+pub(super) fn statement(text: String) -> Vec<Utterance> {
+    vec![Utterance {
+        speaker: Speaker::Commander,
+        text,
+        at: 0,
+    }]
+}
+
+/// `pool` in a seeded random order.
+fn shuffled(pool: &[u32], rng: &mut ChaCha8Rng) -> Vec<u32> {
+    let mut v = pool.to_vec();
+    for i in (1..v.len()).rev() {
+        let j = rng.random_range(0..=i);
+        v.swap(i, j);
+    }
+    v
+}
+
+/// Chooses the start of a plain reset.
+pub(super) fn choose(cfg: &EnvConfig, seed: u64, spec: &ResetSpec) -> Result<Start, EpisodeError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0x4e57));
+    if let Some(fp) = spec.floorplan {
+        if scene::room_type_of(fp).is_none() {
+            return Err(unknown_floorplan(fp));
+        }
+    }
+    match cfg.kind {
+        Kind::Pickup => choose_pickup(cfg, seed, spec, &mut rng),
+        Kind::Household => choose_household(cfg, seed, spec, &mut rng),
+    }
+}
+
+fn choose_pickup(
+    cfg: &EnvConfig,
+    seed: u64,
+    spec: &ResetSpec,
+    rng: &mut ChaCha8Rng,
+) -> Result<Start, EpisodeError> {
+    if spec.task.is_some() {
+        return Err(EpisodeError::Option(
+            "Pickup-v0 takes no task option (its goal is always to pick up an object); \
+             allowed options: floorplan, dialog"
+                .into(),
+        ));
+    }
+    let pool = match spec.floorplan {
+        Some(fp) => vec![fp],
+        None => shuffled(&cfg.floorplans, rng),
+    };
+    for fp in pool {
+        if let Some((sim, id)) = pickup_start(fp, seed, rng) {
+            let goal = Goal::Pickup(sim.world().obj(id).kind);
+            let (dialog, generated) = match &spec.dialog {
+                Some(d) => (d.clone(), false),
+                None => (statement(goal.description()), true),
+            };
+            return Ok(Start {
+                sim,
+                goal,
+                dialog,
+                generated,
+            });
+        }
+    }
+    Err(EpisodeError::Option(format!(
+        "no pickupable object can be reached in floorplan(s) {:?} with seed {seed}",
+        spec.floorplan
+            .map(|f| vec![f])
+            .unwrap_or_else(|| cfg.floorplans.clone())
+    )))
+}
+
+fn choose_household(
+    cfg: &EnvConfig,
+    seed: u64,
+    spec: &ResetSpec,
+    rng: &mut ChaCha8Rng,
+) -> Result<Start, EpisodeError> {
+    let task = match &spec.task {
+        Some((f, p)) => Some(Task::new(f, p).map_err(|e| EpisodeError::Task(e.to_string()))?),
+        None => None,
+    };
+    let want_dialog = spec.dialog.is_none() && cfg.dialog;
+    let pool = match spec.floorplan {
+        Some(fp) => vec![fp],
+        None => shuffled(&cfg.floorplans, rng),
+    };
+    // The first feasible (scene, task) is the fallback when no expert run succeeds.
+    let mut fallback: Option<(Sim, Task)> = None;
+    for (n, &fp) in pool.iter().enumerate() {
+        let sim = new_sim(fp, seed)?;
+        let tasks: Vec<Task> = match &task {
+            Some(t) => {
+                if t.is_satisfied(sim.world()) {
+                    if spec.floorplan.is_some() {
+                        return Err(EpisodeError::Task(format!(
+                            "task {:?} {:?} is already satisfied in floorplan {fp} with \
+                             seed {seed}; choose another task, floorplan or seed",
+                            t.family(),
+                            t.params()
+                        )));
+                    }
+                    continue;
+                }
+                // Skip (or, with a floorplan given, refuse) scenes where the family is
+                // infeasible: what it needs is missing.
+                if sample_task(sim.world(), t.family(), &mut rng.clone()).is_none() {
+                    if spec.floorplan.is_some() {
+                        return Err(EpisodeError::Task(format!(
+                            "family {:?} is not feasible in floorplan {fp} ({}) with seed \
+                             {seed}: the scene lacks what it needs; omit the floorplan to \
+                             draw one where it is feasible",
+                            t.family(),
+                            scene::room_type_of(fp).map_or("?", |r| r.name())
+                        )));
+                    }
+                    continue;
+                }
+                vec![t.clone()]
+            }
+            None => {
+                // Families in a seeded random order; the first feasible ones are
+                // uniform over the feasible families (cheaper than `families_for`).
+                let mut fams = FAMILIES.to_vec();
+                let mut picked = Vec::new();
+                while !fams.is_empty() && picked.len() < TASKS_PER_SCENE {
+                    let f = fams.swap_remove(rng.random_range(0..fams.len()));
+                    if let Some(t) = sample_task(sim.world(), f, rng) {
+                        picked.push(t);
+                    }
+                }
+                picked
+            }
+        };
+        for t in tasks {
+            if !want_dialog {
+                if task.is_none()
+                    || spec.floorplan.is_some()
+                    || plan_task(&t, sim.world()).is_some()
+                {
+                    return Ok(with_dialog(sim, t, spec.dialog.clone(), false));
+                }
+                continue;
+            }
+            let mode = Mode::HumanLike { seed: mix(seed) };
+            if let Ok(g) = play_task("env", fp, seed, t.clone(), mode) {
+                return Ok(with_dialog(sim, t, Some(g.game.dialog), true));
+            }
+            if fallback.is_none() {
+                fallback = Some((sim.clone(), t));
+            }
+        }
+        if task.is_none() && fallback.is_some() && n + 1 >= MAX_SCENES {
+            break;
+        }
+    }
+    match fallback {
+        Some((sim, t)) if spec.floorplan.is_some() || task.is_none() => {
+            Ok(with_dialog(sim, t, None, false))
+        }
+        _ => Err(EpisodeError::Task(match task {
+            Some(t) => format!(
+                "task {:?} {:?} is not feasible (or the expert cannot complete it) in any \
+                 of the {} floorplans tried with seed {seed}",
+                t.family(),
+                t.params(),
+                pool.len()
+            ),
+            None => {
+                format!("no task family is feasible in floorplan(s) {pool:?} with seed {seed}")
+            }
+        })),
+    }
+}
+
+/// The chosen scene and task with a dialog (the task statement when `None`).
+fn with_dialog(sim: Sim, task: Task, dialog: Option<Vec<Utterance>>, generated: bool) -> Start {
+    let dialog = dialog.unwrap_or_else(|| statement(task.description().to_string()));
+    Start {
+        sim,
+        goal: Goal::Task(task),
+        dialog,
+        generated,
+    }
+}
+
+/// Builds `fp` and walks the agent (shortest expert) up to a pickupable object.
+fn pickup_start(fp: u32, seed: u64, rng: &mut ChaCha8Rng) -> Option<(Sim, ObjectId)> {
+    let base = Sim::new(fp, seed).ok()?;
+    let w = base.world();
+    let mut ids: Vec<ObjectId> = w
+        .live()
+        .filter(|o| o.kind.has(Affordances::PICKUPABLE) && !w.is_hidden(o.id))
+        .map(|o| o.id)
+        .collect();
+    for _ in 0..4 {
+        if ids.is_empty() {
+            return None;
+        }
+        let id = ids.swap_remove(rng.random_range(0..ids.len()));
+        let mut sim = base.clone();
+        let mut expert = Expert::new(Mode::Shortest);
+        if expert.run(&mut sim, &[Step::Goto(id)]).is_err() || sim.done() {
+            continue;
+        }
+        if sim.visible_objects().iter().any(|(v, _)| *v == id) {
+            sim.restart_counters();
+            return Some((sim, id));
+        }
+    }
+    None
+}
