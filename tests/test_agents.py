@@ -56,8 +56,10 @@ def test_jarvis_from_python_matches_the_rust_evaluator(dataset: Path, tmp_path: 
     for inst, rec in zip(edh, recs, strict=True):
         info, actions = _episode(env, Jarvis(seed=_fnv(inst.id)), inst.id)
         m = info["metrics"]
-        # The env ends at success; the evaluator waits for JARVIS's Stop (one more step).
-        assert (m["success"], m["path_len"]) == (rec["success"], rec["path_len"]), inst.id
+        # The env ends at success; the evaluator waits for JARVIS's Stop, one more action
+        # of the path.
+        assert m["success"] == rec["success"], inst.id
+        assert rec["path_len"] == m["path_len"] + m["success"], inst.id
         solved += m["success"]
         # Same seed, same actions.
         again = _episode(env, Jarvis(seed=_fnv(inst.id)), inst.id)[1]

@@ -78,7 +78,7 @@ def test_edh_stop_at_once_fails_and_options_are_checked() -> None:
     _obs, info = env.reset(seed=3)
     *_, terminated, _truncated, info = env.step({"action": 0, "point": np.zeros(2, np.float32)})
     assert terminated and not info["metrics"]["success"] and info["metrics"]["gc"] == 0.0
-    assert info["metrics"]["path_len"] == 0
+    assert info["metrics"]["path_len"] == 1, "the Stop is an action of the path"
     with pytest.raises(hearth.InvalidOptionError, match="unknown instance"):
         env.reset(options={"instance": "nope"})
     with pytest.raises(hearth.InvalidOptionError, match="allowed are"):

@@ -32,9 +32,11 @@ holds the result of its last call, stripped to its information level:
 Rewards: both agents receive the increase of the task's goal-condition progress.
 The episode ends (both agents terminated) on success, the follower's Stop, or 30 failures
 of either agent; it is truncated after ``max_cycles`` cycles (default 1000) or the
-follower's 1000 actions. The last infos carry ``metrics``: success, goal conditions,
-TATC GC = (final satisfied - initial satisfied) / (total - initial satisfied), path length
-and the recorded game's length.
+follower's 1000 actions. The last infos carry ``metrics``: the core's TEACh metrics of the
+follower's episode (success, goal conditions, gc = 1 - (F_tot - F_sat) / (I_tot - I_sat),
+path length L = the follower's actions, Stop included and utterances not, the recorded
+game's length L* and the weight L* / max(L, L*)), the commander's failures and the
+number of utterances.
 """
 
 from __future__ import annotations
@@ -51,7 +53,6 @@ from pettingzoo.utils.conversions import parallel_to_aec
 
 from hearth import _core, data
 from hearth._core import InvalidOptionError, OracleError
-from hearth.envs._common import check_observations
 from hearth.envs.household import HouseholdEnv
 
 #: The agents.
@@ -93,9 +94,9 @@ class TatcParallelEnv(ParallelEnv):
         commander_info: str = "full",
         data_path: str | os.PathLike[str] | None = None,
         render_mode: str | None = None,
-        width: int = 300,
-        height: int = 300,
-        observations: Sequence[str] = ("rgb",),
+        width: int | None = None,
+        height: int | None = None,
+        observations: Sequence[str] | None = None,
         max_cycles: int = 1000,
     ) -> None:
         if commander_info not in COMMANDER_INFO:
@@ -113,7 +114,7 @@ class TatcParallelEnv(ParallelEnv):
             render_mode=render_mode,
             width=width,
             height=height,
-            observations=check_observations(observations),
+            observations=observations,
             generate_dialog=False,
         )
         self._instances = data.load(split, data_path).instances("tatc")
@@ -176,7 +177,7 @@ class TatcParallelEnv(ParallelEnv):
         else:
             inst = self._instances[int(self._rng.integers(len(self._instances)))]
         self._instance = inst
-        obs, info = self._env.reset_to(inst.floorplan, inst.seed, inst.task.to_dict(), [])
+        obs, info, _ = self._env.reset_instance("tatc", inst.raw)
         self.agents = list(AGENTS)
         self._cycles = 0
         self._commander_failures = 0
@@ -299,24 +300,11 @@ class TatcParallelEnv(ParallelEnv):
         )
 
     def metrics(self) -> dict[str, Any]:
-        """TATC metrics of the episode as it stands."""
-        f = self._follower_info
-        init = self._instance.init_gc
-        open_ = init[1] - init[0]
-        gc = 1.0 if open_ <= 0 else (int(f["goal_satisfied"]) - init[0]) / open_
-        path = int(f["steps"]) - int(f.get("action") == 0)
-        longest = max(path, self._instance.ref_len)
-        return {
-            "success": bool(f["success"]),
-            "goal_satisfied": int(f["goal_satisfied"]),
-            "goal_total": int(f["goal_total"]),
-            "gc": float(min(max(gc, 0.0), 1.0)),
-            "path_len": path,
-            "ref_len": int(self._instance.ref_len),
-            "weight": float(self._instance.ref_len / longest) if longest else 1.0,
-            "commander_failures": self._commander_failures,
-            "utterances": len(self._dialog),
-        }
+        """TATC metrics of the episode as it stands (see the module docstring)."""
+        m = self._env.core.metrics()
+        m["commander_failures"] = self._commander_failures
+        m["utterances"] = len(self._dialog)
+        return m
 
     def render(self) -> np.ndarray | str | None:
         """The follower's view (or a text description, with the dialog)."""

@@ -14,6 +14,14 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use serde_json::Value;
 
+/// The type name of a Python object, for error messages.
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".to_string())
+}
+
 /// Affordance names in the order of their bits.
 pub const AFFORDANCES: &[(&str, Affordances)] = &[
     ("pickupable", Affordances::PICKUPABLE),

@@ -1,21 +1,20 @@
-//! `hearth._core.EnvCore`: the Rust side of one Gymnasium environment
-//! (`hearth.envs`). It owns an [`Episode`] and turns it into observation dicts,
-//! info dicts, masks and pickled state; Python adds spaces and Gymnasium's API.
+//! `hearth._core.EnvCore`: one Gymnasium environment's core, a wrapper of the
+//! core's `Episode` (all episode logic lives there). This file turns episodes
+//! into observation dicts, info dicts, masks and pickled state.
 //!
 //! Invariants: every call into the episode runs under [`guard`] (a panic is
-//! `InternalError`, never an abort) with the GIL released for resets, steps and
-//! renders; arrays are fresh per call; argument errors raise the `HearthError`
-//! tree (see [`env_error`]).
+//! `InternalError`, never an abort) with the GIL released for starts, steps and
+//! renders; arrays are fresh per call; errors raise the `HearthError` tree.
 
+use crate::config::{config_arg, PyEnvConfig};
 use crate::convert;
-use crate::episode::{Config, EnvError, Episode, Kind as EpKind, ResetSpec, StepOut};
-use crate::errors::{err, guard, sim_error, Kind};
+use crate::errors::{episode_error, err, guard, sim_error, Kind};
+use crate::eval::instance_of;
 use crate::obs;
 use crate::sim::{coord_arg, int_arg};
-use hearth_env::benchmark::game::Speaker;
-use hearth_env::render;
-use hearth_env::sim::MAX_STEPS;
-use hearth_env::{Action, Sim};
+use hearth_env::dialog::{Speaker, Utterance};
+use hearth_env::episode::{EnvConfig, Episode, History, ResetSpec, State, StepOut};
+use hearth_env::{render, Action, Sim};
 use numpy::ndarray::{Array1, Array3};
 use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
@@ -24,88 +23,27 @@ use pyo3::types::{PyBytes, PyDict, PyList};
 /// What `step` returns: `(obs, reward, terminated, truncated, info)`.
 type StepTuple<'py> = (Bound<'py, PyDict>, f64, bool, bool, Bound<'py, PyDict>);
 
-/// Maps an episode error to the Python tree.
-pub fn env_error(e: EnvError) -> PyErr {
-    match e {
-        EnvError::Floorplan(m) => err(Kind::UnknownFloorplan, m),
-        EnvError::Task(m) => err(Kind::InvalidTask, m),
-        EnvError::Option(m) => err(Kind::InvalidOption, m),
-        EnvError::Action(e) => sim_error(e),
-        EnvError::Finished(m) => err(Kind::EpisodeFinished, m),
-    }
-}
-
-/// Builds a config from constructor arguments.
-#[allow(clippy::too_many_arguments)]
-pub fn config(
-    kind: &str,
-    width: i64,
-    height: i64,
-    observations: Vec<String>,
-    max_steps: i64,
-    floorplans: Option<Vec<i64>>,
-    flat_k: i64,
-    generate_dialog: bool,
-) -> PyResult<Config> {
-    let kind = match kind {
-        "household" => EpKind::Household,
-        "pickup" => EpKind::Pickup,
-        k => {
-            return Err(err(
-                Kind::InvalidOption,
-                format!("unknown env kind {k:?}: allowed are \"household\", \"pickup\""),
-            ))
-        }
-    };
-    if !(1..=4096).contains(&width) || !(1..=4096).contains(&height) {
-        return Err(err(
-            Kind::InvalidResolution,
-            format!("invalid resolution {width}x{height}: width and height must be in 1..=4096"),
-        ));
-    }
-    if !(1..=i64::from(MAX_STEPS)).contains(&max_steps) {
-        return Err(err(
-            Kind::InvalidOption,
-            format!("max_steps must be in 1..={MAX_STEPS}, got {max_steps}"),
-        ));
-    }
-    if !(0..=64).contains(&flat_k) {
-        return Err(err(
-            Kind::InvalidOption,
-            format!("the number of target slots must be in 0..=64, got {flat_k}"),
-        ));
-    }
-    let obs = obs::keys_of(&observations).map_err(|m| err(Kind::InvalidOption, m))?;
-    let floorplans = match floorplans {
-        None => hearth_env::scene::floorplan_ids(),
-        Some(v) if v.is_empty() => {
-            return Err(err(Kind::InvalidOption, "floorplans must not be empty"));
-        }
-        Some(v) => v
-            .into_iter()
-            .map(|f| {
-                u32::try_from(f)
-                    .ok()
-                    .filter(|f| hearth_env::scene::room_type_of(*f).is_some())
-                    .ok_or_else(|| {
-                        err(
-                            Kind::UnknownFloorplan,
-                            format!("unknown floorplan {f}: valid ids are 1-30, 201-230, 301-330 and 401-430"),
-                        )
-                    })
+/// A dialog of `(speaker, text)` pairs (speakers checked by name).
+pub fn dialog_arg(d: Vec<(String, String)>) -> PyResult<Vec<Utterance>> {
+    d.into_iter()
+        .enumerate()
+        .map(|(i, (s, text))| {
+            let speaker = Speaker::from_name(&s).ok_or_else(|| {
+                err(
+                    Kind::InvalidOption,
+                    format!(
+                        "dialog[{i}]: unknown speaker {s:?}; speakers are \"Commander\" and \
+                         \"Follower\""
+                    ),
+                )
+            })?;
+            Ok(Utterance {
+                speaker,
+                text,
+                at: 0,
             })
-            .collect::<PyResult<Vec<u32>>>()?,
-    };
-    Ok(Config {
-        kind,
-        width: width as usize,
-        height: height as usize,
-        obs,
-        max_steps: max_steps as u32,
-        floorplans,
-        flat_k: flat_k as usize,
-        generate_dialog,
-    })
+        })
+        .collect()
 }
 
 /// Parses reset options that Python has already type-checked.
@@ -123,51 +61,26 @@ pub fn spec(
         })?),
         None => None,
     };
-    let dialog = match dialog {
-        Some(d) => Some(
-            d.into_iter()
-                .enumerate()
-                .map(|(i, (s, t))| match s.as_str() {
-                    "Commander" => Ok((Speaker::Commander, t)),
-                    "Follower" => Ok((Speaker::Follower, t)),
-                    _ => Err(err(
-                        Kind::InvalidOption,
-                        format!(
-                            "dialog[{i}]: unknown speaker {s:?}; speakers are \"Commander\" and \
-                             \"Follower\""
-                        ),
-                    )),
-                })
-                .collect::<PyResult<Vec<_>>>()?,
-        ),
-        None => None,
-    };
     Ok(ResetSpec {
         floorplan,
         task,
-        dialog,
+        dialog: dialog.map(dialog_arg).transpose()?,
     })
-}
-
-fn speaker(s: Speaker) -> &'static str {
-    match s {
-        Speaker::Commander => "Commander",
-        Speaker::Follower => "Follower",
-    }
 }
 
 /// The info dict of an episode.
 pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let w = ep.sim().world();
+    let w = ep.world();
+    let goal = ep.goal();
     d.set_item("floorplan", w.floorplan)?;
     d.set_item("seed", w.seed)?;
-    d.set_item("task_family", ep.family())?;
-    d.set_item("task_params", ep.params().to_vec())?;
-    d.set_item("task_description", ep.description())?;
+    d.set_item("task_family", goal.family())?;
+    d.set_item("task_params", goal.params())?;
+    d.set_item("task_description", goal.description())?;
     let dialog = PyList::empty(py);
-    for (s, t) in ep.dialog() {
-        dialog.append(PyList::new(py, [speaker(*s), t.as_str()])?)?;
+    for u in ep.dialog() {
+        dialog.append(PyList::new(py, [u.speaker.name(), u.text.as_str()])?)?;
     }
     d.set_item("dialog", dialog)?;
     d.set_item("dialog_generated", ep.dialog_generated())?;
@@ -177,7 +90,7 @@ pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> 
     d.set_item("goal_satisfied", sat)?;
     d.set_item("goal_total", tot)?;
     d.set_item("progress", ep.progress())?;
-    d.set_item("success", sat == tot)?;
+    d.set_item("success", ep.success())?;
     match ep.last() {
         Some(r) => {
             d.set_item("action", i64::from(r.action.kind.id()))?;
@@ -195,7 +108,7 @@ pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> 
             d.set_item("target", -1)?;
         }
     }
-    if ep.config().flat_k > 0 {
+    if ep.config().slots > 0 {
         let vis = PyList::empty(py);
         for s in ep.slots() {
             let o = PyDict::new(py);
@@ -210,67 +123,77 @@ pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> 
     Ok(d)
 }
 
-/// A text description of the episode state (render mode "ansi").
-pub fn describe(ep: &Episode) -> String {
-    let w = ep.sim().world();
-    let a = &w.agent;
-    let p = a.position();
-    let (sat, tot) = ep.goal_conditions();
-    let mut s = format!(
-        "floorplan {} ({}) seed {} | step {} failures {}\ntask: {} [{}]\ngoal conditions {sat}/{tot}\n\
-         agent at ({:.2}, {:.2}) heading {} pitch {} holding {}\n",
-        w.floorplan,
-        w.room.kind.name(),
-        w.seed,
-        ep.sim().steps(),
-        ep.sim().failures(),
-        ep.description(),
-        ep.family(),
-        p.x,
-        p.z,
-        a.heading,
-        a.pitch,
-        a.held.map_or("nothing".to_string(), |h| format!("{} #{}", w.obj(h).kind.name(), h.0)),
-    );
-    if let Some(r) = ep.last() {
-        let outcome = match r.failure {
-            None => "ok".to_string(),
-            Some(f) => format!("failed: {} ({})", f.code(), f.message()),
-        };
-        s.push_str(&format!(
-            "last action: {} {outcome}\n",
-            r.action.kind.name()
-        ));
-    }
-    if let Some((sp, t)) = ep.dialog().first() {
-        s.push_str(&format!(
-            "dialog: {} utterances, first {}: {t}\n",
-            ep.dialog().len(),
-            speaker(*sp)
-        ));
-    }
-    s
+/// TEACh's metrics of an episode as it stands (the core's `InstanceResult`).
+pub fn metrics<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> {
+    let r = ep.result();
+    let d = PyDict::new(py);
+    d.set_item("success", r.succeeded())?;
+    d.set_item("init_satisfied", r.init_sat)?;
+    d.set_item("init_total", r.init_total)?;
+    d.set_item("goal_satisfied", r.final_sat)?;
+    d.set_item("goal_total", r.final_total)?;
+    d.set_item("gc", r.gc())?;
+    d.set_item("path_len", r.path_len)?;
+    d.set_item("ref_len", r.ref_len)?;
+    d.set_item("weight", r.weight())?;
+    Ok(d)
 }
 
-/// One Gymnasium environment's Rust core.
+/// `{"actions": [[id, x, y, success, failure, target type], ...], "frames": [rgb, ...]}`.
+fn history<'py>(py: Python<'py>, ep: &Episode, h: History) -> PyResult<Bound<'py, PyDict>> {
+    let actions = PyList::empty(py);
+    let world = ep.world();
+    for r in &h.results {
+        actions.append((
+            r.action.kind.id(),
+            r.action.point[0],
+            r.action.point[1],
+            r.success,
+            r.failure.map(|f| f.code()),
+            r.target
+                .and_then(|t| world.objects.get(t.index()))
+                .map(|o| o.kind.name()),
+        ))?;
+    }
+    let imgs = PyList::empty(py);
+    for f in h.frames {
+        let a = Array3::from_shape_vec((f.height, f.width, 3), f.rgb)
+            .map_err(|_| err(Kind::Internal, "renderer returned a bad rgb buffer"))?;
+        imgs.append(PyArray3::from_owned_array(py, a))?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("actions", actions)?;
+    d.set_item("frames", imgs)?;
+    Ok(d)
+}
+
+/// One Gymnasium environment's core.
 #[pyclass(name = "EnvCore", module = "hearth._core")]
 pub struct EnvCore {
-    cfg: Config,
+    cfg: EnvConfig,
     ep: Option<Episode>,
 }
 
 impl EnvCore {
     /// The running episode's simulator (for the commander's oracle calls).
-    pub(crate) fn sim(&self) -> PyResult<&hearth_env::Sim> {
+    pub(crate) fn sim(&self) -> PyResult<&Sim> {
         Ok(self.ep()?.sim())
     }
-
     fn ep(&self) -> PyResult<&Episode> {
         self.ep
             .as_ref()
             .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before step()"))
     }
-    fn out<'py>(&self, py: Python<'py>, o: obs::Obs, s: StepOut) -> PyResult<StepTuple<'py>> {
+    fn ep_mut(&mut self) -> PyResult<&mut Episode> {
+        self.ep
+            .as_mut()
+            .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before step()"))
+    }
+    fn do_step<'py>(&mut self, py: Python<'py>, a: Action) -> PyResult<StepTuple<'py>> {
+        let ep = self.ep_mut()?;
+        let (s, o): (StepOut, _) = py
+            .detach(|| guard("step", || ep.step(a).map(|s| (s, ep.observe()))))?
+            .map_err(episode_error)?;
         let ep = self.ep()?;
         Ok((
             obs::single(py, &self.cfg, o)?,
@@ -280,46 +203,35 @@ impl EnvCore {
             info(py, ep)?,
         ))
     }
-    fn do_step<'py>(&mut self, py: Python<'py>, a: Action) -> PyResult<StepTuple<'py>> {
-        let ep = self
-            .ep
-            .as_mut()
-            .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before step()"))?;
-        let (s, o) = py
-            .detach(|| guard("step", || ep.step(a).map(|s| (s, obs::observe(ep)))))?
-            .map_err(env_error)?;
-        self.out(py, o, s)
+    fn flat(&self, a: &Bound<'_, PyAny>) -> PyResult<Action> {
+        let n = self.cfg.flat_actions();
+        let id = int_arg(a, Kind::InvalidAction, "flat action", &format!("in 0..{n}"))?;
+        self.ep()?.decode_flat(id).ok_or_else(|| {
+            err(
+                Kind::InvalidAction,
+                format!("unknown flat action {id}: valid are 0..{n}"),
+            )
+        })
     }
 }
 
 #[pymethods]
 impl EnvCore {
-    /// `EnvCore(kind, width, height, observations, max_steps, floorplans, flat_k, generate_dialog)`.
+    /// `EnvCore(config)`: an environment with no episode yet.
     #[new]
-    #[pyo3(signature = (kind, width = 300, height = 300, observations = vec!["rgb".to_string()],
-        max_steps = 1000, floorplans = None, flat_k = 0, generate_dialog = true))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        kind: &str,
-        width: i64,
-        height: i64,
-        observations: Vec<String>,
-        max_steps: i64,
-        floorplans: Option<Vec<i64>>,
-        flat_k: i64,
-        generate_dialog: bool,
-    ) -> PyResult<Self> {
-        let cfg = config(
-            kind,
-            width,
-            height,
-            observations,
-            max_steps,
-            floorplans,
-            flat_k,
-            generate_dialog,
-        )?;
-        Ok(EnvCore { cfg, ep: None })
+    fn new(config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(EnvCore {
+            cfg: config_arg(config)?,
+            ep: None,
+        })
+    }
+
+    /// The config.
+    #[getter]
+    fn config(&self) -> PyEnvConfig {
+        PyEnvConfig {
+            inner: self.cfg.clone(),
+        }
     }
 
     /// `{key: (shape, dtype, low, high)}` of the observation.
@@ -327,10 +239,10 @@ impl EnvCore {
         obs::layout(py, &self.cfg)
     }
 
-    /// Number of flat actions (17 + 8 * flat_k).
+    /// Number of flat actions (17 + 8 * target_slots).
     #[getter]
     fn flat_n(&self) -> usize {
-        crate::episode::FLAT_FIXED + 8 * self.cfg.flat_k
+        self.cfg.flat_actions()
     }
 
     /// Starts an episode from `seed` (u64) and optional floorplan, task
@@ -350,15 +262,54 @@ impl EnvCore {
             .detach(|| {
                 guard("reset", || {
                     Episode::new(cfg, seed, spec).map(|ep| {
-                        let o = obs::observe(&ep);
+                        let o = ep.observe();
                         (ep, o)
                     })
                 })
             })?
-            .map_err(env_error)?;
-        self.ep = Some(ep);
-        let ep = self.ep()?;
+            .map_err(episode_error)?;
+        let ep = self.ep.insert(ep);
         Ok((obs::single(py, &self.cfg, o)?, info(py, ep)?))
+    }
+
+    /// Starts the episode of a benchmark instance: `benchmark` ("edh", "tfd",
+    /// "tatc"), its JSON record, for EDH its game's JSON record (the history is
+    /// replayed and checked), an optional dialog replacing the instance's, and
+    /// `frames` (EDH: keep the frame before each history action). Returns
+    /// `(obs, info, history)`, history = `{"actions": [[id, x, y, success,
+    /// failure, target type], ...], "frames": [rgb, ...]}`.
+    #[pyo3(signature = (benchmark, instance, game = None, dialog = None, frames = false))]
+    fn reset_instance<'py>(
+        &mut self,
+        py: Python<'py>,
+        benchmark: &str,
+        instance: &str,
+        game: Option<&str>,
+        dialog: Option<Vec<(String, String)>>,
+        frames: bool,
+    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        let inst = instance_of(benchmark, instance, |_| game)?;
+        let dialog = dialog.map(dialog_arg).transpose()?;
+        let cfg = self.cfg.clone();
+        let (ep, h, o) = py
+            .detach(|| {
+                guard("reset_instance", || {
+                    Episode::of_instance(cfg, &inst, frames).map(|(mut ep, h)| {
+                        if let Some(d) = dialog {
+                            ep.set_dialog(d);
+                        }
+                        let o = ep.observe();
+                        (ep, h, o)
+                    })
+                })
+            })?
+            .map_err(episode_error)?;
+        let ep = self.ep.insert(ep);
+        Ok((
+            obs::single(py, &self.cfg, o)?,
+            info(py, ep)?,
+            history(py, ep, h)?,
+        ))
     }
 
     /// Takes action id `action` (0..=16) at image point (x, y); returns
@@ -389,54 +340,45 @@ impl EnvCore {
         py: Python<'py>,
         a: &Bound<'py, PyAny>,
     ) -> PyResult<StepTuple<'py>> {
-        let n = self.flat_n();
-        let id = int_arg(a, Kind::InvalidAction, "flat action", &format!("in 0..{n}"))?;
-        let act = self.ep()?.decode_flat(id).ok_or_else(|| {
-            err(
-                Kind::InvalidAction,
-                format!("unknown flat action {id}: valid are 0..{n}"),
-            )
-        })?;
+        let act = self.flat(a)?;
         self.do_step(py, act)
     }
 
     /// The `(action id, x, y)` a flat action stands for now.
     fn decode_flat(&self, a: &Bound<'_, PyAny>) -> PyResult<(u8, f32, f32)> {
-        let n = self.flat_n();
-        let id = int_arg(a, Kind::InvalidAction, "flat action", &format!("in 0..{n}"))?;
-        let act = self.ep()?.decode_flat(id).ok_or_else(|| {
-            err(
-                Kind::InvalidAction,
-                format!("unknown flat action {id}: valid are 0..{n}"),
-            )
-        })?;
+        let act = self.flat(a)?;
         Ok((act.kind.id(), act.point[0], act.point[1]))
     }
 
     /// Whether the episode has ended (terminated or truncated); false before a reset.
     #[getter]
     fn ended(&self) -> bool {
-        self.ep.as_ref().is_some_and(|e| e.is_over())
+        self.ep.as_ref().is_some_and(Episode::is_over)
     }
 
     /// The flat action mask (bool array of flat_n).
     fn action_mask<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        Ok(PyArray1::from_owned_array(
-            py,
-            Array1::from_vec(self.ep()?.flat_mask()),
-        ))
+        let m = Array1::from_vec(self.ep()?.flat_mask());
+        Ok(PyArray1::from_owned_array(py, m))
     }
 
     /// The current observation (fresh arrays).
     fn observe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let ep = self.ep()?;
-        let o = py.detach(|| guard("observe", || obs::observe(ep)))?;
+        let o = py.detach(|| guard("observe", || ep.observe()))?;
         obs::single(py, &self.cfg, o)
     }
 
     /// The info dict now.
     fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         info(py, self.ep()?)
+    }
+
+    /// TEACh's metrics of the episode as it stands: success, initial and final
+    /// goal conditions, gc, path length L (every action, Stop included), the
+    /// reference length L* and the path-length weight.
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        metrics(py, self.ep()?)
     }
 
     /// The egocentric RGB view (HxWx3 uint8) at `width` x `height`.
@@ -461,7 +403,7 @@ impl EnvCore {
         py: Python<'py>,
         px_per_metre: f32,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
-        let world = self.ep()?.sim().world();
+        let world = self.ep()?.world();
         if !(px_per_metre.is_finite() && px_per_metre > 0.0 && px_per_metre <= 200.0) {
             return Err(err(
                 Kind::InvalidResolution,
@@ -477,7 +419,7 @@ impl EnvCore {
 
     /// A text description of the state (render mode "ansi").
     fn describe(&self) -> PyResult<String> {
-        Ok(describe(self.ep()?))
+        Ok(self.ep()?.describe())
     }
 
     /// The symbolic state (as `Sim.state()`).
@@ -486,60 +428,8 @@ impl EnvCore {
         convert::state(py, s.world(), s.steps(), s.failures(), s.done())
     }
 
-    /// Turns the episode just reset into an EDH episode: replays the history of
-    /// `instance` (EDH JSON) from `game` (game JSON), then restarts the counters
-    /// with the segment's expected state changes as the goal. Returns
-    /// `{"actions": [[id, x, y, success, failure, target type], ...], "frames": [rgb, ...]}`.
-    #[pyo3(signature = (instance, game, frames = false))]
-    fn start_edh<'py>(
-        &mut self,
-        py: Python<'py>,
-        instance: &str,
-        game: &str,
-        frames: bool,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let bad = |what: &str, e: serde_json::Error| {
-            err(Kind::Dataset, format!("not an {what} record: {e}"))
-        };
-        let inst: hearth_env::benchmark::edh::EdhInstance =
-            serde_json::from_str(instance).map_err(|e| bad("EDH", e))?;
-        let game: hearth_env::benchmark::game::Game =
-            serde_json::from_str(game).map_err(|e| bad("game", e))?;
-        let ep = self
-            .ep
-            .as_mut()
-            .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before start_edh()"))?;
-        let (results, seen) = py
-            .detach(|| guard("start_edh", || ep.start_edh(&inst, &game, frames)))?
-            .map_err(env_error)?;
-        let actions = PyList::empty(py);
-        let world = ep.sim().world();
-        for r in &results {
-            actions.append((
-                r.action.kind.id(),
-                r.action.point[0],
-                r.action.point[1],
-                r.success,
-                r.failure.map(|f| f.code()),
-                r.target
-                    .and_then(|t| world.objects.get(t.index()))
-                    .map(|o| o.kind.name()),
-            ))?;
-        }
-        let d = PyDict::new(py);
-        d.set_item("actions", actions)?;
-        let imgs = PyList::empty(py);
-        for f in seen {
-            let a = numpy::ndarray::Array3::from_shape_vec((f.height, f.width, 3), f.rgb)
-                .map_err(|_| err(Kind::Internal, "renderer returned a bad rgb buffer"))?;
-            imgs.append(numpy::PyArray3::from_owned_array(py, a))?;
-        }
-        d.set_item("frames", imgs)?;
-        Ok(d)
-    }
-
-    /// Steps recorded actions `[(id, x, y)]` without observations (e.g. an EDH
-    /// history); returns their step results.
+    /// Steps recorded actions `[(id, x, y)]` without observations (up to the end
+    /// of the episode); returns their step results.
     fn replay<'py>(
         &mut self,
         py: Python<'py>,
@@ -549,13 +439,10 @@ impl EnvCore {
             .into_iter()
             .map(|(a, x, y)| Sim::decode_action(a, x, y).map_err(sim_error))
             .collect::<PyResult<Vec<Action>>>()?;
-        let ep = self
-            .ep
-            .as_mut()
-            .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before replay()"))?;
+        let ep = self.ep_mut()?;
         let rs = py
             .detach(|| guard("replay", || ep.replay(&acts)))?
-            .map_err(env_error)?;
+            .map_err(episode_error)?;
         let items = rs
             .iter()
             .map(|r| convert::step_result(py, r))
@@ -571,32 +458,14 @@ impl EnvCore {
         Ok(PyBytes::new(py, &bytes))
     }
 
-    /// Restores bytes from `get_state` (this core must have been reset once, or
-    /// is reset on floorplan 1 first).
+    /// Restores bytes from `get_state` (of an env with this config).
     fn set_state(&mut self, py: Python<'_>, state: &[u8]) -> PyResult<()> {
-        let s: crate::episode::State = serde_json::from_slice(state)
+        let s: State = serde_json::from_slice(state)
             .map_err(|e| err(Kind::InvalidSnapshot, format!("not an episode state: {e}")))?;
         let cfg = self.cfg.clone();
-        let ep = self.ep.take();
         let ep = py
-            .detach(|| {
-                guard("set_state", || {
-                    let mut ep = match ep {
-                        Some(ep) => ep,
-                        None => Episode::new(
-                            cfg,
-                            0,
-                            ResetSpec {
-                                floorplan: Some(1),
-                                task: None,
-                                dialog: Some(vec![]),
-                            },
-                        )?,
-                    };
-                    ep.set_state(s).map(|_| ep)
-                })
-            })?
-            .map_err(env_error)?;
+            .detach(|| guard("set_state", || Episode::from_state(cfg, s)))?
+            .map_err(episode_error)?;
         self.ep = Some(ep);
         Ok(())
     }

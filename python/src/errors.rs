@@ -24,6 +24,7 @@
 //! `type(name, bases, dict)` and cached. Invariant: every error raised by this
 //! crate is an instance of `HearthError` (argument-parsing `TypeError`s aside).
 
+use hearth_env::episode::{ConfigError, EpisodeError};
 use hearth_env::scene::SceneError;
 use hearth_env::SimError;
 use pyo3::exceptions::{PyException, PyLookupError, PyRuntimeError, PyValueError};
@@ -250,6 +251,32 @@ pub fn sim_error(e: SimError) -> PyErr {
         SimError::InvalidResolution(..) => Kind::InvalidResolution,
     };
     err(kind, e.to_string())
+}
+
+/// Maps a refused environment config.
+pub fn config_error(e: ConfigError) -> PyErr {
+    let kind = match &e {
+        ConfigError::Resolution(..) => Kind::InvalidResolution,
+        ConfigError::Floorplan(_) => Kind::UnknownFloorplan,
+        _ => Kind::InvalidOption,
+    };
+    err(kind, e.to_string())
+}
+
+/// Maps an episode error.
+pub fn episode_error(e: EpisodeError) -> PyErr {
+    match e {
+        EpisodeError::Config(c) => config_error(c),
+        EpisodeError::Action(a) => sim_error(a),
+        EpisodeError::Floorplan(m) => err(Kind::UnknownFloorplan, m),
+        EpisodeError::Task(m) => err(Kind::InvalidTask, m),
+        EpisodeError::Finished(m) => err(Kind::EpisodeFinished, m),
+        e @ EpisodeError::History(..) => err(Kind::Replay, e.to_string()),
+        e @ EpisodeError::Threads(..) => err(Kind::Internal, e.to_string()),
+        e @ (EpisodeError::Option(_) | EpisodeError::WrongGame { .. }) => {
+            err(Kind::InvalidOption, e.to_string())
+        }
+    }
 }
 
 /// Runs `f`, turning a panic into `InternalError` so that it never aborts Python.

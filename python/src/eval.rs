@@ -37,6 +37,38 @@ fn parse<T: serde::de::DeserializeOwned>(what: &str, s: &str) -> PyResult<T> {
         .map_err(|e| errors::err(Kind::Dataset, format!("bad {what} record: {e}")))
 }
 
+/// The benchmark instance of a JSON record of `benchmark`; an EDH record's game
+/// record comes from `game(game id)`.
+pub fn instance_of<'a>(
+    benchmark: &str,
+    record: &str,
+    game: impl FnOnce(&str) -> Option<&'a str>,
+) -> PyResult<Instance> {
+    match benchmark {
+        "edh" => {
+            let i: EdhInstance = parse("EDH", record)?;
+            let g = game(&i.game).ok_or_else(|| {
+                errors::err(
+                    Kind::Dataset,
+                    format!("{}: its game {} is not given", i.id, i.game),
+                )
+            })?;
+            let g: Game = parse("game", g)?;
+            Ok(Instance::Edh(Box::new(i), Box::new(g)))
+        }
+        "tfd" => Ok(Instance::Tfd(Box::new(parse::<TfdInstance>(
+            "TfD", record,
+        )?))),
+        "tatc" => Ok(Instance::Tatc(Box::new(parse::<TatcInstance>(
+            "TATC", record,
+        )?))),
+        other => Err(errors::err(
+            Kind::InvalidOption,
+            format!("unknown benchmark {other:?}: expected one of {BENCHMARKS:?}"),
+        )),
+    }
+}
+
 fn instances(
     benchmark: &str,
     records: &[String],
@@ -44,25 +76,7 @@ fn instances(
 ) -> PyResult<Vec<Instance>> {
     records
         .iter()
-        .map(|r| match benchmark {
-            "edh" => {
-                let i: EdhInstance = parse("EDH", r)?;
-                let g = games.get(&i.game).ok_or_else(|| {
-                    errors::err(
-                        Kind::Dataset,
-                        format!("{}: its game {} is not given", i.id, i.game),
-                    )
-                })?;
-                let g: Game = parse("game", g)?;
-                Ok(Instance::Edh(Box::new(i), Box::new(g)))
-            }
-            "tfd" => Ok(Instance::Tfd(Box::new(parse::<TfdInstance>("TfD", r)?))),
-            "tatc" => Ok(Instance::Tatc(Box::new(parse::<TatcInstance>("TATC", r)?))),
-            other => Err(errors::err(
-                Kind::InvalidOption,
-                format!("unknown benchmark {other:?}: expected one of {BENCHMARKS:?}"),
-            )),
-        })
+        .map(|r| instance_of(benchmark, r, |id| games.get(id).map(String::as_str)))
         .collect()
 }
 
@@ -122,9 +136,10 @@ fn evaluate(
                 evaluate_many_with(&inst, workers, level, |k| RandomAgent::new(seeds[k]))
             }
             (_, Some("ideal_executor")) => {
-                let plan =
-                    |d: &[hearth_env::benchmark::game::Utterance],
-                     h: &[hearth_env::subgoal::Subgoal]| Lexicon.plan(d, h);
+                let plan = |d: &[hearth_env::dialog::Utterance],
+                            h: &[hearth_env::subgoal::Subgoal]| {
+                    Lexicon.plan(d, h)
+                };
                 evaluate_many_with(&inst, workers, level, |_| {
                     IdealExecutor::new("jarvis (ideal_executor)", &plan)
                 })

@@ -1,22 +1,25 @@
 //! # hearth-py: the Python bindings of Hearth (`hearth._core`)
 //!
-//! The only crate that links pyo3 and NumPy. It wraps `hearth_env::Sim` as the
-//! `Sim` class ([`sim`]), converts core values to plain Python objects
-//! ([`convert`]) and maps every core error and caught panic to one exception
-//! tree rooted at `HearthError` ([`errors`]). The Python package `hearth`
-//! (in `python/hearth/`) re-exports these and adds the CLI and environments.
+//! The only crate that links pyo3 and NumPy, and a thin one: each class wraps
+//! one core type and delegates to it. `Sim` wraps `hearth_env::Sim` ([`sim`]),
+//! `EnvConfig` the core's `EnvConfig` ([`config`]), `EnvCore` one core
+//! `Episode` ([`env`]), `VecCore` a core `episode::Batch` ([`vec`]) and
+//! `JarvisCore` JARVIS ([`agents`]). [`convert`] and [`obs`] turn core values
+//! into plain Python objects and NumPy arrays; [`errors`] maps every core error
+//! and caught panic to one exception tree rooted at `HearthError`. The Python
+//! package `hearth` (in `python/hearth/`) re-exports these and adds the CLI and
+//! environments.
 
 mod agents;
+mod config;
 mod convert;
 mod data;
 mod env;
-mod episode;
 mod errors;
 mod eval;
 mod obs;
 mod oracle;
 mod sim;
-mod text;
 mod vec;
 
 use hearth_env::action::{ActionKind, NUM_ACTIONS};
@@ -85,6 +88,12 @@ fn failure_info(code: &str) -> PyResult<(&'static str, &'static str)> {
         })
 }
 
+/// The word vocabulary of generated dialogs (sorted; for tokenisers).
+#[pyfunction]
+fn dialog_vocabulary() -> Vec<String> {
+    hearth_env::dialog::vocabulary()
+}
+
 /// The compiled core of the `hearth` package.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -102,9 +111,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     data::register(m)?;
     eval::register(m)?;
     oracle::register(m)?;
+    m.add_class::<config::PyEnvConfig>()?;
     m.add_class::<env::EnvCore>()?;
     m.add_class::<agents::JarvisCore>()?;
     m.add_class::<vec::VecCore>()?;
-    m.add_function(wrap_pyfunction!(text::dialog_vocabulary, m)?)?;
+    m.add_function(wrap_pyfunction!(dialog_vocabulary, m)?)?;
     sim::register(m)
 }

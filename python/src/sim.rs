@@ -7,7 +7,7 @@
 //! Stepping and rendering release the GIL. Arrays returned are freshly
 //! allocated per call and owned by NumPy.
 
-use crate::convert;
+use crate::convert::{self, type_name};
 use crate::errors::{self, err, guard, sim_error, Kind};
 use hearth_env::scene::SceneError;
 use hearth_env::sim::{Snapshot, MAX_FAILURES, MAX_STEPS};
@@ -27,24 +27,19 @@ pub(crate) fn int_arg(
     what: &str,
     allowed: &str,
 ) -> PyResult<i64> {
-    let type_name = || {
-        obj.get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_else(|_| "?".to_string())
-    };
-    if obj.is_instance_of::<PyBool>() || obj.is_instance_of::<PyFloat>() {
-        return Err(err(
-            kind,
-            format!("{what} must be an integer ({allowed}), got {}", type_name()),
-        ));
-    }
-    obj.extract::<i64>().map_err(|_| {
+    let wrong = || {
         err(
             kind,
-            format!("{what} must be an integer ({allowed}), got {}", type_name()),
+            format!(
+                "{what} must be an integer ({allowed}), got {}",
+                type_name(obj)
+            ),
         )
-    })
+    };
+    if obj.is_instance_of::<PyBool>() || obj.is_instance_of::<PyFloat>() {
+        return Err(wrong());
+    }
+    obj.extract::<i64>().map_err(|_| wrong())
 }
 
 /// A point coordinate (int or float); its range is checked by the core.
@@ -56,14 +51,12 @@ pub(crate) fn coord_arg(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<f32> {
         ));
     }
     obj.extract::<f64>().map(|v| v as f32).map_err(|_| {
-        let t = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_default();
         err(
             Kind::InvalidPoint,
-            format!("point {what} must be a number in [0, 1], got {t}"),
+            format!(
+                "point {what} must be a number in [0, 1], got {}",
+                type_name(obj)
+            ),
         )
     })
 }

@@ -1,111 +1,33 @@
-//! `hearth._core.VecCore`: N episodes stepped together across threads with the
-//! GIL released (the native vector env of `hearth.envs.vector`).
+//! `hearth._core.VecCore`: N episodes stepped together, a wrapper of the core's
+//! `episode::Batch` (the native vector env of `hearth.envs.vector`).
 //!
-//! Invariants: the episodes are independent and each is stepped by exactly one
-//! worker, so results equal N single episodes stepped in turn (determinism does
-//! not depend on the thread count); envs marked for reset are reset with the
-//! given seed instead of stepped (their action is ignored); the first error (in
-//! env order) is raised after all workers finish; arrays are fresh per call.
+//! Invariants: every call runs with the GIL released under [`guard`]; the first
+//! error (in env order) is raised after all workers finish; after a panic the
+//! batch refuses further calls (episodes may be half-updated); arrays are fresh
+//! per call.
 
-use crate::env::{config, env_error, spec};
-use crate::episode::{Config, EnvError, Episode, ResetSpec};
-use crate::errors::{err, guard, Kind};
-use crate::obs::{self, Obs};
-use hearth_env::{Action, Sim};
+use crate::config::config_arg;
+use crate::env::{info, spec};
+use crate::errors::{episode_error, err, guard, Kind};
+use crate::obs;
+use hearth_env::episode::{Batch, EnvConfig, Job, ResetSpec};
+use hearth_env::Sim;
 use numpy::ndarray::Array1;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{Element, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-
-/// What each env does this call.
-#[derive(Clone, Copy)]
-enum Job {
-    Step(Action),
-    Flat(i64),
-    Reset(u64),
-}
-
-/// One env's outcome.
-struct Out {
-    obs: Obs,
-    reward: f64,
-    terminated: bool,
-    truncated: bool,
-}
-
-fn run_one(ep: &mut Episode, job: Job, spec: &ResetSpec) -> Result<Out, EnvError> {
-    let (reward, terminated, truncated) = match job {
-        Job::Reset(seed) => {
-            ep.reset(seed, spec.clone())?;
-            (0.0, false, false)
-        }
-        Job::Step(a) => {
-            let s = ep.step(a)?;
-            (s.reward, s.terminated, s.truncated)
-        }
-        Job::Flat(a) => {
-            let act = ep
-                .decode_flat(a)
-                .ok_or(EnvError::Action(hearth_env::SimError::UnknownAction(a)))?;
-            let s = ep.step(act)?;
-            (s.reward, s.terminated, s.truncated)
-        }
-    };
-    Ok(Out {
-        obs: obs::observe(ep),
-        reward,
-        terminated,
-        truncated,
-    })
-}
-
-/// Runs the jobs on `pool` (one contiguous chunk of episodes per worker; a
-/// persistent pool, since starting threads on every step costs more than a
-/// 128 px step in some VMs). `None` runs them on the calling thread.
-fn run_all(
-    eps: &mut [Episode],
-    jobs: &[Option<Job>],
-    spec: &ResetSpec,
-    pool: Option<&rayon::ThreadPool>,
-) -> Vec<Option<Result<Out, EnvError>>> {
-    let n = eps.len();
-    let mut results: Vec<Option<Result<Out, EnvError>>> = (0..n).map(|_| None).collect();
-    let work =
-        |eps: &mut [Episode], jobs: &[Option<Job>], res: &mut [Option<Result<Out, EnvError>>]| {
-            for ((ep, job), r) in eps.iter_mut().zip(jobs).zip(res.iter_mut()) {
-                if let Some(job) = job {
-                    *r = Some(run_one(ep, *job, spec));
-                }
-            }
-        };
-    let Some(pool) = pool.filter(|_| n > 1) else {
-        work(eps, jobs, &mut results);
-        return results;
-    };
-    let chunk = n.div_ceil(pool.current_num_threads().max(1)).max(1);
-    // A worker panic is re-raised by `scope` and caught by the caller's guard.
-    pool.scope(|s| {
-        for ((e, j), r) in eps
-            .chunks_mut(chunk)
-            .zip(jobs.chunks(chunk))
-            .zip(results.chunks_mut(chunk))
-        {
-            s.spawn(move |_| work(e, j, r));
-        }
-    });
-    results
-}
 
 /// N episodes stepped together.
 #[pyclass(name = "VecCore", module = "hearth._core")]
 pub struct VecCore {
-    cfg: Config,
-    eps: Vec<Episode>,
-    threads: usize,
-    /// The persistent workers (`None` with one thread).
-    pool: Option<rayon::ThreadPool>,
+    cfg: EnvConfig,
+    batch: Batch,
     /// Set when a call panicked: episodes may be half-updated.
     broken: bool,
+}
+
+fn column<'py, T: Element>(py: Python<'py>, v: Vec<T>) -> Bound<'py, PyArray1<T>> {
+    PyArray1::from_owned_array(py, Array1::from_vec(v))
 }
 
 impl VecCore {
@@ -121,202 +43,135 @@ impl VecCore {
                 "this vector env is unusable after an internal error; create a new one",
             ));
         }
-        let pool = self.pool.as_ref();
-        let eps = &mut self.eps;
-        let res = py.detach(|| guard("vector step", || run_all(eps, &jobs, &spec, pool)));
-        let res = match res {
+        let batch = &mut self.batch;
+        let res = match py.detach(|| guard("vector step", || batch.run(&jobs, &spec))) {
             Ok(r) => r,
             Err(e) => {
                 self.broken = true;
                 return Err(e);
             }
         };
-        let n = self.eps.len();
+        let n = res.len();
         let mut obs = Vec::with_capacity(n);
         let (mut rew, mut term, mut trunc) = (vec![0f64; n], vec![false; n], vec![false; n]);
         let mut first_err = None;
-        for (i, r) in res.into_iter().enumerate() {
+        for (i, (r, ep)) in res.into_iter().zip(self.batch.episodes()).enumerate() {
             match r {
                 Some(Ok(o)) => {
-                    rew[i] = o.reward;
-                    term[i] = o.terminated;
-                    trunc[i] = o.truncated;
+                    (rew[i], term[i], trunc[i]) = (o.reward, o.terminated, o.truncated);
                     obs.push(o.obs);
                 }
                 Some(Err(e)) => {
                     first_err.get_or_insert((i, e));
-                    obs.push(obs::observe(&self.eps[i]));
+                    obs.push(ep.observe());
                 }
-                None => obs.push(obs::observe(&self.eps[i])),
+                None => obs.push(ep.observe()),
             }
         }
         if let Some((i, e)) = first_err {
-            let e = env_error(e);
+            let e = episode_error(e);
             let msg = format!("env {i}: {}", e.value(py));
             return Err(PyErr::from_type(e.get_type(py), msg));
         }
         let d = PyDict::new(py);
-        d.set_item("obs", obs::batch(py, &self.cfg, obs)?)?;
-        d.set_item(
-            "reward",
-            PyArray1::from_owned_array(py, Array1::from_vec(rew)),
-        )?;
-        d.set_item(
-            "terminated",
-            PyArray1::from_owned_array(py, Array1::from_vec(term)),
-        )?;
-        d.set_item(
-            "truncated",
-            PyArray1::from_owned_array(py, Array1::from_vec(trunc)),
-        )?;
+        d.set_item("obs", obs::batch(py, &self.cfg, &obs)?)?;
+        d.set_item("reward", column(py, rew))?;
+        d.set_item("terminated", column(py, term))?;
+        d.set_item("truncated", column(py, trunc))?;
         d.set_item("info", self.numeric_info(py)?)?;
         Ok(d)
     }
 
     fn numeric_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let n = self.eps.len();
-        let mut ints: [Vec<i64>; 6] = std::array::from_fn(|_| Vec::with_capacity(n));
-        let (mut seeds, mut prog) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        let (mut success, mut action_ok) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for e in &self.eps {
-            let (sat, tot) = e.goal_conditions();
-            let w = e.sim().world();
-            let row = [
-                i64::from(w.floorplan),
-                i64::from(e.sim().steps()),
-                i64::from(e.sim().failures()),
-                i64::from(sat),
-                i64::from(tot),
-                e.last().map_or(-1, |r| i64::from(r.action.kind.id())),
-            ];
-            for (col, v) in ints.iter_mut().zip(row) {
-                col.push(v);
-            }
-            seeds.push(w.seed);
-            prog.push(e.progress());
-            success.push(sat == tot);
-            action_ok.push(e.last().is_none_or(|r| r.success));
-        }
+        let eps = self.batch.episodes();
+        let ints = |f: &dyn Fn(&hearth_env::episode::Episode) -> i64| {
+            column(py, eps.iter().map(f).collect::<Vec<i64>>())
+        };
         let d = PyDict::new(py);
-        let names = [
-            "floorplan",
-            "steps",
-            "failures",
+        d.set_item("floorplan", ints(&|e| i64::from(e.world().floorplan)))?;
+        d.set_item("steps", ints(&|e| i64::from(e.sim().steps())))?;
+        d.set_item("failures", ints(&|e| i64::from(e.sim().failures())))?;
+        d.set_item(
             "goal_satisfied",
-            "goal_total",
+            ints(&|e| i64::from(e.goal_conditions().0)),
+        )?;
+        d.set_item("goal_total", ints(&|e| i64::from(e.goal_conditions().1)))?;
+        d.set_item(
             "action",
-        ];
-        for (k, v) in names.into_iter().zip(ints) {
-            d.set_item(k, PyArray1::from_owned_array(py, Array1::from_vec(v)))?;
-        }
+            ints(&|e| e.last().map_or(-1, |r| i64::from(r.action.kind.id()))),
+        )?;
         d.set_item(
             "seed",
-            PyArray1::from_owned_array(py, Array1::from_vec(seeds)),
+            column(py, eps.iter().map(|e| e.world().seed).collect()),
         )?;
         d.set_item(
             "progress",
-            PyArray1::from_owned_array(py, Array1::from_vec(prog)),
+            column(py, eps.iter().map(|e| e.progress()).collect()),
         )?;
         d.set_item(
             "success",
-            PyArray1::from_owned_array(py, Array1::from_vec(success)),
+            column(py, eps.iter().map(|e| e.success()).collect()),
         )?;
-        let ok = Array1::from_vec(action_ok);
-        d.set_item("action_success", PyArray1::from_owned_array(py, ok))?;
+        let ok = eps.iter().map(|e| e.last().is_none_or(|r| r.success));
+        d.set_item("action_success", column(py, ok.collect()))?;
         Ok(d)
     }
 
     fn check_len(&self, n: usize, what: &str) -> PyResult<()> {
-        if n != self.eps.len() {
+        if n != self.batch.len() {
             return Err(err(
                 Kind::InvalidAction,
                 format!(
                     "{what} has {n} entries; this vector env has {} envs",
-                    self.eps.len()
+                    self.batch.len()
                 ),
             ));
         }
         Ok(())
     }
+
+    /// Reset jobs where `mask` is set, `other(i)` elsewhere.
+    fn jobs(
+        &self,
+        seeds: &[u64],
+        mask: &[bool],
+        mut other: impl FnMut(usize) -> PyResult<Option<Job>>,
+    ) -> PyResult<Vec<Option<Job>>> {
+        self.check_len(seeds.len(), "reset_seeds")?;
+        self.check_len(mask.len(), "reset_mask")?;
+        (0..self.batch.len())
+            .map(|i| match mask[i] {
+                true => Ok(Some(Job::Reset(seeds[i]))),
+                false => other(i),
+            })
+            .collect()
+    }
 }
 
 #[pymethods]
 impl VecCore {
-    /// `VecCore(seeds, kind, ..., threads)`: one episode per seed, reset with the
-    /// same options (floorplan, task, dialog).
+    /// `VecCore(num_envs, config, threads=0)`: `num_envs` episodes of `config`
+    /// stepped on `threads` workers (0: one per core).
     #[new]
-    #[pyo3(signature = (seeds, kind, width = 300, height = 300, observations = vec!["rgb".to_string()],
-        max_steps = 1000, floorplans = None, flat_k = 0, generate_dialog = true, threads = 0))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (num_envs, config, threads = 0))]
     fn new(
         py: Python<'_>,
-        seeds: Vec<u64>,
-        kind: &str,
-        width: i64,
-        height: i64,
-        observations: Vec<String>,
-        max_steps: i64,
-        floorplans: Option<Vec<i64>>,
-        flat_k: i64,
-        generate_dialog: bool,
+        num_envs: i64,
+        config: &Bound<'_, PyAny>,
         threads: usize,
     ) -> PyResult<Self> {
-        if seeds.is_empty() {
-            return Err(err(Kind::InvalidOption, "num_envs must be at least 1"));
-        }
-        let cfg = config(
-            kind,
-            width,
-            height,
-            observations,
-            max_steps,
-            floorplans,
-            flat_k,
-            generate_dialog,
-        )?;
-        let threads = if threads == 0 {
-            std::thread::available_parallelism().map_or(1, |n| n.get())
-        } else {
-            threads
-        }
-        .min(seeds.len());
-        // A placeholder episode per env (floorplan 1, no dialog); `reset` replaces them.
-        let placeholder = ResetSpec {
-            floorplan: Some(1),
-            task: None,
-            dialog: Some(vec![]),
-        };
+        let num_envs = usize::try_from(num_envs)
+            .ok()
+            .filter(|n| *n > 0)
+            .ok_or_else(|| err(Kind::InvalidOption, "num_envs must be at least 1"))?;
+        let cfg = config_arg(config)?;
         let c = cfg.clone();
-        let eps = py
-            .detach(|| {
-                guard("vector init", || {
-                    seeds
-                        .iter()
-                        .map(|_| Episode::new(c.clone(), 0, placeholder.clone()))
-                        .collect::<Result<Vec<_>, _>>()
-                })
-            })?
-            .map_err(env_error)?;
-        let pool = if threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| {
-                        err(
-                            Kind::Internal,
-                            format!("cannot start {threads} threads: {e}"),
-                        )
-                    })?,
-            )
-        } else {
-            None
-        };
+        let batch = py
+            .detach(|| guard("vector init", || Batch::new(c, num_envs, threads)))?
+            .map_err(episode_error)?;
         Ok(VecCore {
             cfg,
-            eps,
-            threads,
-            pool,
+            batch,
             broken: false,
         })
     }
@@ -324,12 +179,12 @@ impl VecCore {
     /// Number of envs.
     #[getter]
     fn num_envs(&self) -> usize {
-        self.eps.len()
+        self.batch.len()
     }
     /// Worker threads.
     #[getter]
     fn threads(&self) -> usize {
-        self.threads
+        self.batch.threads()
     }
 
     /// `{key: (shape, dtype, low, high)}` of one env's observation.
@@ -352,11 +207,7 @@ impl VecCore {
         self.check_len(seeds.len(), "seeds")?;
         self.check_len(mask.len(), "mask")?;
         let spec = spec(floorplan, task, dialog)?;
-        let jobs = seeds
-            .iter()
-            .zip(&mask)
-            .map(|(s, m)| m.then_some(Job::Reset(*s)))
-            .collect();
+        let jobs = self.jobs(&seeds, &mask, |_| Ok(None))?;
         self.finish(py, jobs, spec)
     }
 
@@ -370,38 +221,30 @@ impl VecCore {
         reset_seeds: Vec<u64>,
         reset_mask: Vec<bool>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let acts = actions.as_array();
-        let pts = points.as_array();
+        let (acts, pts) = (actions.as_array(), points.as_array());
         self.check_len(acts.len(), "actions")?;
-        if pts.shape() != [self.eps.len(), 2] {
+        let n = self.batch.len();
+        if pts.shape() != [n, 2] {
             return Err(err(
                 Kind::InvalidPoint,
-                format!(
-                    "points must have shape ({}, 2), got {:?}",
-                    self.eps.len(),
-                    pts.shape()
-                ),
+                format!("points must have shape ({n}, 2), got {:?}", pts.shape()),
             ));
         }
-        self.check_len(reset_seeds.len(), "reset_seeds")?;
-        self.check_len(reset_mask.len(), "reset_mask")?;
-        let mut jobs = Vec::with_capacity(acts.len());
-        for i in 0..acts.len() {
-            if reset_mask[i] {
-                jobs.push(Some(Job::Reset(reset_seeds[i])));
-                continue;
-            }
+        let jobs = self.jobs(&reset_seeds, &reset_mask, |i| {
             let id = acts[i];
             if !(0..=16).contains(&id) {
                 return Err(err(
                     Kind::InvalidAction,
-                    format!("env {i}: unknown action id {id}: valid ids are 0-16 (the 17 follower actions)"),
+                    format!(
+                        "env {i}: unknown action id {id}: valid ids are 0-16 (the 17 follower \
+                         actions)"
+                    ),
                 ));
             }
             let a = Sim::decode_action(id, pts[[i, 0]], pts[[i, 1]])
                 .map_err(|e| err(Kind::InvalidPoint, format!("env {i}: {e}")))?;
-            jobs.push(Some(Job::Step(a)));
-        }
+            Ok(Some(Job::Step(a)))
+        })?;
         self.finish(py, jobs, ResetSpec::default())
     }
 
@@ -416,39 +259,39 @@ impl VecCore {
     ) -> PyResult<Bound<'py, PyDict>> {
         let acts = actions.as_array();
         self.check_len(acts.len(), "actions")?;
-        self.check_len(reset_seeds.len(), "reset_seeds")?;
-        self.check_len(reset_mask.len(), "reset_mask")?;
-        let n = crate::episode::FLAT_FIXED + 8 * self.cfg.flat_k;
-        let mut jobs = Vec::with_capacity(acts.len());
-        for i in 0..acts.len() {
-            if reset_mask[i] {
-                jobs.push(Some(Job::Reset(reset_seeds[i])));
-            } else if !(0..n as i64).contains(&acts[i]) {
+        let n = self.cfg.flat_actions();
+        let jobs = self.jobs(&reset_seeds, &reset_mask, |i| {
+            if !(0..n as i64).contains(&acts[i]) {
                 return Err(err(
                     Kind::InvalidAction,
                     format!("env {i}: unknown flat action {}: valid are 0..{n}", acts[i]),
                 ));
-            } else {
-                jobs.push(Some(Job::Flat(acts[i])));
             }
-        }
+            Ok(Some(Job::Flat(acts[i])))
+        })?;
         self.finish(py, jobs, ResetSpec::default())
     }
 
     /// The flat action masks, (N, flat_n) bool.
     fn action_masks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<bool>>> {
-        let rows: Vec<Vec<bool>> = self.eps.iter().map(|e| e.flat_mask()).collect();
+        let rows: Vec<Vec<bool>> = self
+            .batch
+            .episodes()
+            .iter()
+            .map(|e| e.flat_mask())
+            .collect();
         PyArray2::from_vec2(py, &rows).map_err(|e| err(Kind::Internal, e.to_string()))
     }
 
     /// The full info dict of env `i` (task, dialog, last action, ...).
     fn env_info<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        let ep = self.eps.get(i).ok_or_else(|| {
+        let eps = self.batch.episodes();
+        let ep = eps.get(i).ok_or_else(|| {
             err(
                 Kind::InvalidOption,
-                format!("env index {i} out of range 0..{}", self.eps.len()),
+                format!("env index {i} out of range 0..{}", eps.len()),
             )
         })?;
-        crate::env::info(py, ep)
+        info(py, ep)
     }
 }

@@ -24,8 +24,10 @@ pub mod templates;
 #[cfg(test)]
 mod tests;
 mod utterance;
+mod vocabulary;
 
 pub use utterance::{Speaker, Utterance};
+pub use vocabulary::vocabulary;
 
 use crate::catalog::ObjectType as T;
 use crate::subgoal::{Subgoal, Verb};

@@ -15,6 +15,7 @@ import numpy as np
 from gymnasium import spaces
 
 from hearth._core import (
+    EnvConfig,
     InvalidActionError,
     InvalidOptionError,
     InvalidPointError,
@@ -166,6 +167,31 @@ def parse_options(options: Mapping[str, Any] | None, extra: Sequence[str] = ()) 
     if options.get("dialog") is not None:
         out["dialog"] = _dialog(options["dialog"])
     return out
+
+
+def env_config(
+    kind: str,
+    *,
+    width: int | None = None,
+    height: int | None = None,
+    observations: Sequence[str] | None = None,
+    max_steps: int | None = None,
+    floorplans: Sequence[int] | None = None,
+    target_slots: int = 0,
+    generate_dialog: bool | None = None,
+) -> EnvConfig:
+    """The one :class:`hearth.EnvConfig` of an env's constructor arguments (``None``:
+    the kind's default; the core validates every value)."""
+    return EnvConfig(
+        kind,
+        width=width,
+        height=height,
+        observations=None if observations is None else check_observations(observations),
+        max_steps=max_steps,
+        floorplans=None if floorplans is None else [int(f) for f in floorplans],
+        target_slots=int(target_slots),
+        generate_dialog=None if generate_dialog is None else bool(generate_dialog),
+    )
 
 
 def check_observations(observations: Any) -> list[str]:

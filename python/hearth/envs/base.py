@@ -1,10 +1,11 @@
 """``HearthEnv``: the Gymnasium machinery shared by every hearth environment.
 
-A subclass sets ``_kind`` (the Rust episode kind) and its defaults; the class holds
-a Rust ``EnvCore`` (``self._core``) that does the work. Invariants: spaces are
-cached objects built from the core's layout; observations are fresh arrays;
-rewards are Python floats and flags Python bools; an env pickles mid-episode
-(its core state travels as bytes) and the copy continues identically.
+A subclass sets ``_kind`` (the core's env kind, whose defaults the core knows); the
+class holds one ``EnvConfig`` and a Rust ``EnvCore`` (``self._core``) that does the
+work. Invariants: spaces are cached objects built from the config's layout;
+observations are fresh arrays; rewards are Python floats and flags Python bools; an
+env pickles mid-episode (its config by value, its core state as bytes) and the copy
+continues identically.
 """
 
 from __future__ import annotations
@@ -20,21 +21,24 @@ from hearth.envs import _common
 
 
 class HearthEnv(gym.Env):
-    """Base class of the hearth Gymnasium environments (see :class:`HouseholdEnv`)."""
+    """Base class of the hearth Gymnasium environments (see :class:`HouseholdEnv`).
+
+    The constructor arguments become one :class:`hearth.EnvConfig` (``self.config``;
+    ``None`` takes the kind's default), validated by the core.
+    """
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 4}
     _kind: ClassVar[str] = "household"
-    _default_max_steps: ClassVar[int] = 1000
 
     def __init__(
         self,
         render_mode: str | None = None,
-        width: int = 300,
-        height: int = 300,
-        observations: Sequence[str] = ("rgb",),
+        width: int | None = None,
+        height: int | None = None,
+        observations: Sequence[str] | None = None,
         max_steps: int | None = None,
         floorplans: Sequence[int] | None = None,
-        generate_dialog: bool = True,
+        generate_dialog: bool | None = None,
         render_top_down: bool = False,
         target_slots: int = 0,
     ) -> None:
@@ -44,35 +48,33 @@ class HearthEnv(gym.Env):
                 f"{self.metadata['render_modes']} or None"
             )
         self.render_mode = render_mode
-        self._kwargs: dict[str, Any] = {
-            "width": width,
-            "height": height,
-            "observations": _common.check_observations(observations),
-            "max_steps": self._default_max_steps if max_steps is None else max_steps,
-            "floorplans": None if floorplans is None else [int(f) for f in floorplans],
-            "generate_dialog": bool(generate_dialog),
-            "flat_k": int(target_slots),
-        }
+        self.config = _common.env_config(
+            self._kind,
+            width=width,
+            height=height,
+            observations=observations,
+            max_steps=max_steps,
+            floorplans=floorplans,
+            target_slots=target_slots,
+            generate_dialog=generate_dialog,
+        )
         self.render_top_down = bool(render_top_down)
-        self._core = self._make_core()
-        self.observation_space = _common.observation_space(self._core.layout())
+        self._core = EnvCore(self.config)
+        self.observation_space = _common.observation_space(self.config.layout())
         self.action_space = _common.action_space()
         self._started = False
         self._ended = False
 
-    def _make_core(self) -> EnvCore:
-        return EnvCore(self._kind, **self._kwargs)
-
     @property
     def target_slots(self) -> int:
         """Number of visible-object slots of the flat action view (0 = off)."""
-        return int(self._kwargs["flat_k"])
+        return self.config.target_slots
 
     def set_target_slots(self, k: int) -> None:
         """Turns the flat action view on with ``k`` slots (call reset afterwards)."""
         if k != self.target_slots:
-            self._kwargs["flat_k"] = int(k)
-            self._core = self._make_core()
+            self.config = self.config.replace(target_slots=int(k))
+            self._core = EnvCore(self.config)
             self._started = False
 
     @property
@@ -103,6 +105,21 @@ class HearthEnv(gym.Env):
         obs, info = self._core.reset(int(seed), **opts)
         self._started, self._ended = True, False
         return obs, info
+
+    def reset_instance(
+        self,
+        benchmark: str,
+        instance: str,
+        game: str | None = None,
+        dialog: list[list[str]] | None = None,
+        frames: bool = False,
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, Any]]:
+        """Starts the episode of a benchmark instance (its JSON record; EDH also needs its
+        game's record, whose history is replayed); returns ``(obs, info, history)``."""
+        opts = _common.parse_options({"dialog": dialog})
+        out = self._core.reset_instance(benchmark, instance, game, opts.get("dialog"), frames)
+        self._started, self._ended = True, False
+        return out
 
     def replay(self, actions: Sequence[tuple[int, float, float]]) -> list[dict[str, Any]]:
         """Steps recorded ``(action, x, y)`` triples without observations."""
@@ -144,7 +161,7 @@ class HearthEnv(gym.Env):
             return None
         if self.render_mode == "ansi":
             return self._core.describe()
-        ego = self._core.render_rgb(self._kwargs["width"], self._kwargs["height"])
+        ego = self._core.render_rgb(self.config.width, self.config.height)
         if not self.render_top_down:
             return ego
         top = _common.upscale_to(self._core.top_down(40.0), ego.shape[0])
@@ -162,6 +179,6 @@ class HearthEnv(gym.Env):
     def __setstate__(self, d: dict[str, Any]) -> None:
         state = d.pop("_core_state")
         self.__dict__.update(d)
-        self._core = self._make_core()
+        self._core = EnvCore(self.config)
         if state is not None:
             self._core.set_state(state)

@@ -11,7 +11,6 @@ import numpy as np
 
 from hearth import data
 from hearth._core import InvalidOptionError
-from hearth.envs import _common
 from hearth.envs.base import HearthEnv
 
 #: Reset options of the benchmark envs.
@@ -28,9 +27,9 @@ class BenchmarkEnv(HearthEnv):
         split: str = "valid_unseen",
         data_path: str | os.PathLike[str] | None = None,
         render_mode: str | None = None,
-        width: int = 300,
-        height: int = 300,
-        observations: Sequence[str] = ("rgb",),
+        width: int | None = None,
+        height: int | None = None,
+        observations: Sequence[str] | None = None,
         history_frames: bool = False,
         render_top_down: bool = False,
         target_slots: int = 0,
@@ -84,19 +83,16 @@ class BenchmarkEnv(HearthEnv):
                 f"unknown reset options {unknown}: allowed are {list(BENCHMARK_OPTIONS)}"
             )
         inst = self._pick(opts)
-        dialog = (
-            _common.parse_options({"dialog": opts["dialog"]})["dialog"]
-            if opts.get("dialog") is not None
-            else [(u.speaker, u.text) for u in inst.dialog]
-        )
         self._instance = inst
-        self.reset_to(inst.floorplan, inst.seed, inst.task.to_dict(), [list(u) for u in dialog])
-        history: dict[str, Any] = {"actions": [], "subgoals": []}
+        game = self._games[inst.game].raw if self._benchmark == "edh" else None
+        frames = self.history_frames and self._benchmark == "edh"
+        obs, info, history = self.reset_instance(
+            self._benchmark, inst.raw, game, opts.get("dialog"), frames
+        )
         if self._benchmark == "edh":
-            game = self._games[inst.game]
-            history = self._core.start_edh(inst.raw, game.raw, self.history_frames)
             history["subgoals"] = [[s.verb, s.object] for s in inst.history_subgoals]
-        obs, info = self._core.observe(), self._core.info()
+        else:
+            history = {"actions": [], "subgoals": []}
         return obs, self._extend(info, history)
 
     def _extend(
@@ -118,7 +114,7 @@ class BenchmarkEnv(HearthEnv):
         obs, reward, terminated, truncated, info = super().step(action)
         info = self._extend(info)
         if terminated or truncated:
-            info["metrics"] = self.metrics(info)
+            info["metrics"] = self.metrics()
         return obs, reward, terminated, truncated, info
 
     def __getstate__(self) -> dict[str, Any]:
@@ -138,20 +134,11 @@ class BenchmarkEnv(HearthEnv):
         d["_instance"] = None if iid is None else d["_by_id"][iid]
         super().__setstate__(d)
 
-    def metrics(self, info: Mapping[str, Any]) -> dict[str, Any]:
-        """TEACh's per-instance metrics of the episode as it stands."""
-        path_len = int(info["steps"]) - int(info.get("action") == 0)  # a final Stop is free
-        ref_len = int(self._instance.ref_len)
-        longest = max(path_len, ref_len)
-        return {
-            "success": bool(info["success"]),
-            "goal_satisfied": int(info["goal_satisfied"]),
-            "goal_total": int(info["goal_total"]),
-            "gc": float(min(max(info["progress"], 0.0), 1.0)),
-            "path_len": path_len,
-            "ref_len": ref_len,
-            "weight": float(ref_len / longest) if longest else 1.0,
-        }
+    def metrics(self) -> dict[str, Any]:
+        """TEACh's per-instance metrics of the episode as it stands (from the core):
+        success, initial and final goal conditions, gc, path_len (L: every action,
+        Stop included), ref_len (L*) and the path-length weight L* / max(L, L*)."""
+        return self._core.metrics()
 
 
 _COMMON_DOC = """

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import ClassVar
 
 from hearth.envs.base import HearthEnv
@@ -124,28 +123,3 @@ class PickupEnv(HearthEnv):
     """
 
     _kind: ClassVar[str] = "pickup"
-    _default_max_steps: ClassVar[int] = 20
-
-    def __init__(
-        self,
-        render_mode: str | None = None,
-        width: int = 64,
-        height: int = 64,
-        observations: Sequence[str] = ("rgb",),
-        max_steps: int | None = None,
-        floorplans: Sequence[int] | None = None,
-        generate_dialog: bool = False,
-        render_top_down: bool = False,
-        target_slots: int = 0,
-    ) -> None:
-        super().__init__(
-            render_mode=render_mode,
-            width=width,
-            height=height,
-            observations=observations,
-            max_steps=max_steps,
-            floorplans=floorplans,
-            generate_dialog=generate_dialog,
-            render_top_down=render_top_down,
-            target_slots=target_slots,
-        )

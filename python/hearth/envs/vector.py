@@ -54,7 +54,6 @@ class HearthVectorEnv(VectorEnv):
         "render_fps": 4,
     }
     _kind: ClassVar[str] = "household"
-    _defaults: ClassVar[dict[str, Any]] = {"width": 300, "height": 300, "max_steps": 1000}
 
     def __init__(
         self,
@@ -62,10 +61,10 @@ class HearthVectorEnv(VectorEnv):
         *,
         width: int | None = None,
         height: int | None = None,
-        observations: Sequence[str] = ("rgb",),
+        observations: Sequence[str] | None = None,
         max_steps: int | None = None,
         floorplans: Sequence[int] | None = None,
-        generate_dialog: bool = True,
+        generate_dialog: bool | None = None,
         target_slots: int = 0,
         threads: int = 0,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
@@ -84,23 +83,22 @@ class HearthVectorEnv(VectorEnv):
                 f"{[m.value for m in AutoresetMode]}"
             ) from None
         self.metadata = {**self.metadata, "autoreset_mode": self._autoreset}
-        if max_steps is None:
-            max_steps = max_episode_steps or self._defaults["max_steps"]
-        self._kwargs = {
-            "width": self._defaults["width"] if width is None else width,
-            "height": self._defaults["height"] if height is None else height,
-            "observations": _common.check_observations(observations),
-            "max_steps": max_steps,
-            "floorplans": None if floorplans is None else [int(f) for f in floorplans],
-            "generate_dialog": bool(generate_dialog),
-            "flat_k": int(target_slots),
-        }
+        self.config = _common.env_config(
+            self._kind,
+            width=width,
+            height=height,
+            observations=observations,
+            max_steps=max_episode_steps if max_steps is None else max_steps,
+            floorplans=floorplans,
+            target_slots=target_slots,
+            generate_dialog=generate_dialog,
+        )
         self.num_envs = int(num_envs)
-        self._core = VecCore([0] * self.num_envs, self._kind, threads=threads, **self._kwargs)
+        self._core = VecCore(self.num_envs, self.config, threads)
         self.render_mode = None
-        self.single_observation_space = _common.observation_space(self._core.layout())
+        self.single_observation_space = _common.observation_space(self.config.layout())
         if self.target_slots > 0:
-            self.single_action_space: spaces.Space = spaces.Discrete(17 + 8 * self.target_slots)
+            self.single_action_space: spaces.Space = spaces.Discrete(self.config.flat_n)
         else:
             self.single_action_space = _common.action_space()
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
@@ -112,7 +110,7 @@ class HearthVectorEnv(VectorEnv):
     @property
     def target_slots(self) -> int:
         """Visible-object slots of the flat action view (0 = Dict actions)."""
-        return int(self._kwargs["flat_k"])
+        return self.config.target_slots
 
     @property
     def threads(self) -> int:
@@ -260,8 +258,3 @@ class PickupVectorEnv(HearthVectorEnv):
     """Vector form of ``hearth/Pickup-v0``."""
 
     _kind: ClassVar[str] = "pickup"
-    _defaults: ClassVar[dict[str, Any]] = {"width": 64, "height": 64, "max_steps": 20}
-
-    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
-        kwargs.setdefault("generate_dialog", False)
-        super().__init__(num_envs, **kwargs)

@@ -1,17 +1,16 @@
-//! The fixed word vocabulary of generated dialogs (for the tokenising wrapper),
-//! built from the dialog generator's own phrase tables, so it needs no download.
+//! The fixed word vocabulary of generated dialogs (for tokenisers), built from
+//! the dialog generator's own phrase tables, so it needs no download.
 //!
 //! Invariant: the result is sorted and deduplicated, and depends only on the
 //! compiled phrase tables (the same build gives the same vocabulary). Words are
 //! maximal runs of ASCII letters and digits, lower-cased; template slots such
 //! as `{o}` contribute nothing.
 
-use hearth_env::dialog::location::Relation;
-use hearth_env::dialog::{names, statement, templates as t};
-use hearth_env::subgoal::Verb;
-use hearth_env::task::families::FAMILIES;
-use hearth_env::ObjectType;
-use pyo3::prelude::*;
+use super::location::Relation;
+use super::{names, statement, templates as t};
+use crate::catalog::ObjectType;
+use crate::subgoal::Verb;
+use crate::task::families::FAMILIES;
 use std::collections::BTreeSet;
 
 const VERBS: [Verb; 9] = [
@@ -52,8 +51,7 @@ fn words(text: &str, out: &mut BTreeSet<String>) {
 
 /// The vocabulary: every word of the dialog phrase tables, task statements,
 /// object names and synonyms, sorted.
-#[pyfunction]
-pub fn dialog_vocabulary() -> Vec<String> {
+pub fn vocabulary() -> Vec<String> {
     let mut out = BTreeSet::new();
     let tables: [&[&str]; 19] = [
         t::FOLLOWER_OPEN,
@@ -122,6 +120,16 @@ pub fn dialog_vocabulary() -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_vocabulary_is_sorted_and_covers_the_tables() {
+        let v = vocabulary();
+        assert!(v.windows(2).all(|w| w[0] < w[1]));
+        for w in ["hello", "mug", "countertop", "slice", "left", "20"] {
+            assert!(v.binary_search(&w.to_string()).is_ok(), "{w}");
+        }
+        assert!(v.iter().all(|w| !w.contains('{')));
+    }
 
     #[test]
     fn slots_are_skipped_and_words_lowercased() {
