@@ -1,4 +1,4 @@
-"""The command line and the PNG writer."""
+"""The command line and the core's PNG codec."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import hearth
+from hearth import encode_png, read_png, write_png
 from hearth.cli import build_parser, main
-from hearth.png import encode_png, read_png, write_png
 
 
 def test_png_round_trip(tmp_path: Path) -> None:

@@ -11,6 +11,7 @@ Example:
     >>> sim = hearth.Sim(1, seed=0)  # floorplan 1 (a kitchen)
     >>> result = sim.step(hearth.action_names().index("Pickup"), 0.5, 0.6)
     >>> frame = sim.render(300, 300)  # dict of rgb / depth / instance arrays
+    >>> path = hearth.write_png("out/view.png", frame["rgb"])  # the core's PNG encoder
 """
 
 from hearth import data
@@ -43,12 +44,15 @@ from hearth._core import (
     VecCore,
     __version__,
     action_names,
+    decode_png,
     dialog_vocabulary,
+    encode_png,
     failure_codes,
     failure_info,
     floorplan_ids,
     object_types,
     progress_check,
+    read_png,
     room_type,
     search_object,
     select_oid,
@@ -56,6 +60,7 @@ from hearth._core import (
     task_description,
     task_families,
     task_params,
+    write_png,
 )
 
 __all__ = [
@@ -88,12 +93,15 @@ __all__ = [
     "__version__",
     "action_names",
     "data",
+    "decode_png",
     "dialog_vocabulary",
+    "encode_png",
     "failure_codes",
     "failure_info",
     "floorplan_ids",
     "object_types",
     "progress_check",
+    "read_png",
     "room_type",
     "search_object",
     "select_oid",
@@ -101,6 +109,7 @@ __all__ = [
     "task_description",
     "task_families",
     "task_params",
+    "write_png",
 ]
 
 try:  # The environments need gymnasium (a dependency of the package; absent only in odd installs).

@@ -21,7 +21,6 @@ import numpy as np
 
 import hearth
 from hearth import cli_data, cli_eval
-from hearth.png import write_png
 
 #: One floorplan of each room type, shown by ``hearth demo``.
 DEMO_FLOORPLANS: tuple[tuple[str, int], ...] = (
@@ -154,8 +153,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
             f"{sum(o['alive'] for o in state['objects'])} objects"
         )
         _play_demo(sim)
-        ego = write_png(out / f"{room}_ego.png", sim.render(300, 300)["rgb"])
-        top = write_png(out / f"{room}_topdown.png", sim.top_down(40.0))
+        ego = hearth.write_png(out / f"{room}_ego.png", sim.render(300, 300)["rgb"])
+        top = hearth.write_png(out / f"{room}_topdown.png", sim.top_down(40.0))
         held = sim.state()["agent"]["held"]
         summary.append((room, floorplan, sim.steps, sim.failures, held))
         print(f"  wrote {ego} and {top}")
@@ -197,7 +196,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     image = (
         sim.top_down(args.px_per_metre) if args.topdown else sim.render(args.size, args.size)["rgb"]
     )
-    path = write_png(args.out, image)
+    path = hearth.write_png(args.out, image)
     print(f"wrote {path} ({image.shape[1]}x{image.shape[0]})")
     return 0
 

@@ -28,6 +28,7 @@
 //! - Hidden objects ([`World::is_hidden`]) are not drawn.
 
 mod mesh;
+mod png;
 mod raster;
 #[cfg(test)]
 mod tests;
@@ -35,7 +36,8 @@ mod texture;
 mod topdown;
 
 pub use crate::geom::yaw_front as front;
-pub use topdown::{side_by_side, top_down, write_png};
+pub use png::{decode_png, encode_png, write_png, Channels, Image, PngError};
+pub use topdown::{side_by_side, top_down};
 
 use crate::geom::Vec3;
 use crate::world::{Agent, ObjectId, World};

@@ -381,7 +381,7 @@ fn top_down_map_png_and_side_by_side() {
     assert_eq!(&s[(sw + 204) * 3..(sw + 204) * 3 + 3], &[24, 24, 28]);
     let path = std::env::temp_dir().join("hearth_render_test_map.png");
     write_png(&path, tw, th, &px).expect("write png");
-    let dec = png::Decoder::new(std::fs::File::open(&path).expect("open"));
+    let dec = ::png::Decoder::new(std::fs::File::open(&path).expect("open"));
     let mut r = dec.read_info().expect("png header");
     let mut buf = vec![0; r.output_buffer_size()];
     let info = r.next_frame(&mut buf).expect("png frame");

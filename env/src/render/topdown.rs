@@ -1,4 +1,4 @@
-//! Images for people: an orthographic top-down map, PNG writing and side-by-side
+//! Images for people: an orthographic top-down map and side-by-side
 //! composition.
 //!
 //! The map puts +z up and +x right (north up), so the agent's heading reads as a
@@ -6,8 +6,6 @@
 
 use crate::catalog::ObjectType;
 use crate::world::World;
-use std::io;
-use std::path::Path;
 
 struct Canvas {
     w: usize,
@@ -126,23 +124,6 @@ pub fn top_down(world: &World, px_per_metre: f32) -> (usize, usize, Vec<u8>) {
         }
     }
     (w, h, c.px)
-}
-
-/// Writes an 8-bit RGB PNG.
-pub fn write_png(path: &Path, width: usize, height: usize, rgb: &[u8]) -> io::Result<()> {
-    if rgb.len() != width * height * 3 {
-        return Err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "rgb length is not width * height * 3",
-        ));
-    }
-    let file = io::BufWriter::new(std::fs::File::create(path)?);
-    let mut enc = png::Encoder::new(file, width as u32, height as u32);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut writer = enc.write_header().map_err(io::Error::other)?;
-    writer.write_image_data(rgb).map_err(io::Error::other)?;
-    writer.finish().map_err(io::Error::other)
 }
 
 /// Places two RGB images side by side (`(width, height, rgb)` each), with a
