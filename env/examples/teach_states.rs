@@ -8,9 +8,10 @@
 //! (edh), "hearth": [success, satisfied, total]}`.
 
 use hearth_env::benchmark::edh;
+use hearth_env::benchmark::edh::teach_state_changes;
 use hearth_env::benchmark::generate::play_task;
 use hearth_env::expert::Mode;
-use hearth_env::task::export::{teach_objects, teach_state_changes};
+use hearth_env::task::export::teach_objects;
 use hearth_env::task::families::FAMILIES;
 use hearth_env::task::sample_task;
 use hearth_env::{Sim, World};

@@ -195,6 +195,25 @@ impl Sim {
             done: self.done,
         }
     }
+    /// An episode continuing from a saved state (its home rebuilt from the world).
+    pub fn from_snapshot(s: &Snapshot) -> Sim {
+        let world = s.world.clone();
+        let physics = Physics::new(&world);
+        let nav = if world.floorplan == 0 {
+            Arc::new(physics.nav_grid(&world))
+        } else {
+            cached_nav(world.floorplan, || physics.nav_grid(&world))
+        };
+        Sim {
+            world,
+            physics,
+            nav,
+            steps: s.steps,
+            failures: s.failures,
+            done: s.done,
+        }
+    }
+
     /// Restores a saved state (of this home or any other: the world carries its floorplan).
     pub fn restore(&mut self, s: &Snapshot) {
         let same_home =
@@ -316,14 +335,8 @@ impl Sim {
     }
 
     fn do_move(&mut self, kind: ActionKind) -> Result<(), Failure> {
-        let (fx, fz) = crate::geom::heading_dir(self.world.agent.heading);
-        let (dx, dz) = match kind {
-            ActionKind::Forward => (fx, fz),
-            ActionKind::Backward => (-fx, -fz),
-            ActionKind::PanLeft => (-fz, fx),
-            _ => (fz, -fx),
-        };
         let a = self.world.agent;
+        let (dx, dz) = crate::geom::grid_delta(a.heading, kind);
         let (nx, nz) = (a.gx + dx, a.gz + dz);
         if !self.nav.is_free(nx, nz) {
             return Err(Failure::BlockedMove);
@@ -608,7 +621,7 @@ impl Sim {
 pub(crate) mod tests {
     use super::*;
     use crate::catalog::ObjectType;
-    use crate::scene::RoomType;
+    use crate::world::RoomType;
     use crate::world::World;
 
     /// A 4 m x 4 m kitchen with a floor, the agent at (2, 1) facing +z, looking straight.

@@ -8,8 +8,8 @@
 //! in a copy of the episode and then played action by action, ending with Stop.
 
 use super::{EpisodeStart, EvalAgent, View};
-use hearth_env::benchmark::game::Utterance;
 use hearth_env::catalog::Affordances;
+use hearth_env::dialog::Utterance;
 use hearth_env::expert::{Expert, Mode, Step};
 use hearth_env::sim::Sim;
 use hearth_env::subgoal::{Subgoal, Verb};
@@ -187,7 +187,7 @@ mod tests {
             // An empty plan does nothing and fails.
             let none = |_: &[Utterance], _: &[Subgoal]| Vec::new();
             let r = evaluate(i, &mut IdealExecutor::new("ideal", &none));
-            assert!(!r.success && r.path_len == 0);
+            assert!(!r.success && r.path_len == 1, "the Stop counts: {r:?}");
         }
     }
 }

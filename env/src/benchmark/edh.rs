@@ -25,6 +25,7 @@ use crate::task::definition::{Cond, Definition, Determiner, Flag, ObjectsPart, P
 use crate::task::{Class, Task};
 use crate::world::{Object, ObjectId, World};
 use serde::{Deserialize, Serialize};
+use serde_json::{json, Map, Value};
 use std::collections::{BTreeMap, BTreeSet};
 
 /// What changed about an object in a reference segment (records name each
@@ -423,6 +424,41 @@ fn placed_on(w: &World, o: &Object) -> Option<Option<ObjectId>> {
     check::last_placed_on(w, o)
 }
 
+/// EDH expectations as TEACh's `state_changes` (`{"objects": {id: {property:
+/// value}}}`), one made-up object per counted change, so that TEACh builds
+/// the same check from them.
+pub fn teach_state_changes(expected: &[Expectation]) -> Value {
+    let mut objects = Map::new();
+    let mut k = 0;
+    for e in expected {
+        for _ in 0..e.count {
+            k += 1;
+            let t = e.object_type;
+            let id = match (t, t.slice_source()) {
+                (ObjectType::SinkBasin, _) => format!("Sink|x{k}|0|0|SinkBasin"),
+                (ObjectType::BathtubBasin, _) => format!("Bathtub|x{k}|0|0|BathtubBasin"),
+                (t, Some(src)) => format!("{}|x{k}|0|0|{}_1", src.name(), t.name()),
+                (t, None) => format!("{}|x{k}|0|0", t.name()),
+            };
+            let (prop, value) = match e.change {
+                Change::Cut => ("objectType".to_string(), json!(t.name())),
+                Change::LastPlacedOn(r) => (
+                    "simbotLastParentReceptacle".to_string(),
+                    r.map_or(Value::Null, |r| json!(format!("{}|r|0|0", r.name()))),
+                ),
+                c => (
+                    c.property().to_string(),
+                    c.bool_value().map_or(Value::Null, Value::from),
+                ),
+            };
+            let mut m = Map::new();
+            m.insert(prop, value);
+            objects.insert(id, Value::Object(m));
+        }
+    }
+    json!({ "objects": objects, "agents": {} })
+}
+
 /// Every change of a live object between world `a` (the segment's start) and
 /// world `b` (its end), as (object type, change), objects in id order. A slice
 /// cut during the segment is compared with what it was cut from. A property
@@ -684,7 +720,7 @@ mod tests {
             use std::io::Write;
             let line = serde_json::json!({
                 "case": std::panic::Location::caller().to_string(),
-                "state_changes": crate::task::export::teach_state_changes(expected),
+                "state_changes": teach_state_changes(expected),
                 "objects": crate::task::export::teach_objects(w),
                 "expected": [want.0, want.1, want.2],
             });

@@ -23,8 +23,12 @@ pub mod statement;
 pub mod templates;
 #[cfg(test)]
 mod tests;
+mod utterance;
+mod vocabulary;
 
-use crate::benchmark::game::{Speaker, Utterance};
+pub use utterance::{Speaker, Utterance};
+pub use vocabulary::vocabulary;
+
 use crate::catalog::ObjectType as T;
 use crate::subgoal::{Subgoal, Verb};
 use crate::task::Task;

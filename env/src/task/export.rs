@@ -1,6 +1,6 @@
 //! A world's objects in TEACh's object-metadata form (AI2-THOR's metadata plus
-//! TEACh's `simbot*` properties), and EDH expectations as TEACh's
-//! `state_changes`, so that TEACh's own tools can be run on Hearth's states.
+//! TEACh's `simbot*` properties), so that TEACh's own tools can be run on
+//! Hearth's states (EDH expectations: `benchmark::edh::teach_state_changes`).
 //!
 //! Object ids follow AI2-THOR's shape, which TEACh reads types from:
 //! `Type|<id>|0|0` for an object, `Sink|<id>|0|0|SinkBasin` for a basin and
@@ -13,7 +13,6 @@
 
 use super::check;
 use super::definition::Flag;
-use crate::benchmark::edh::{Change, Expectation};
 use crate::catalog::{classes, Affordances, ObjectType};
 use crate::world::{Object, ObjectId, World};
 use serde_json::{json, Map, Value};
@@ -112,39 +111,4 @@ pub fn teach_objects(world: &World) -> Vec<Value> {
             Value::Object(m)
         })
         .collect()
-}
-
-/// EDH expectations as TEACh's `state_changes` (`{"objects": {id: {property:
-/// value}}}`), one made-up object per counted change, so that TEACh builds
-/// the same check from them.
-pub fn teach_state_changes(expected: &[Expectation]) -> Value {
-    let mut objects = Map::new();
-    let mut k = 0;
-    for e in expected {
-        for _ in 0..e.count {
-            k += 1;
-            let t = e.object_type;
-            let id = match (t, t.slice_source()) {
-                (ObjectType::SinkBasin, _) => format!("Sink|x{k}|0|0|SinkBasin"),
-                (ObjectType::BathtubBasin, _) => format!("Bathtub|x{k}|0|0|BathtubBasin"),
-                (t, Some(src)) => format!("{}|x{k}|0|0|{}_1", src.name(), t.name()),
-                (t, None) => format!("{}|x{k}|0|0", t.name()),
-            };
-            let (prop, value) = match e.change {
-                Change::Cut => ("objectType".to_string(), json!(t.name())),
-                Change::LastPlacedOn(r) => (
-                    "simbotLastParentReceptacle".to_string(),
-                    r.map_or(Value::Null, |r| json!(format!("{}|r|0|0", r.name()))),
-                ),
-                c => (
-                    c.property().to_string(),
-                    c.bool_value().map_or(Value::Null, Value::from),
-                ),
-            };
-            let mut m = Map::new();
-            m.insert(prop, value);
-            objects.insert(id, Value::Object(m));
-        }
-    }
-    json!({ "objects": objects, "agents": {} })
 }

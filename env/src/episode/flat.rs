@@ -1,5 +1,5 @@
 //! The flat action view of an [`Episode`]: target slots of visible objects,
-//! masks and decoding (layout in `hearth.wrappers`).
+//! masks and decoding (the layout is documented in `hearth.wrappers`).
 //!
 //! Invariants: slots come from one render at `TARGET_RES`; only objects that
 //! afford some interaction get a slot, ranked: a plausible interaction now first,
@@ -9,11 +9,11 @@
 //! object with no pixel within reach has an empty mask.
 
 use super::{Episode, FLAT_FIXED, INTERACTIONS};
-use hearth_env::catalog::Affordances;
-use hearth_env::render;
-use hearth_env::sim::TARGET_RES;
-use hearth_env::world::REACH;
-use hearth_env::{Action, ActionKind, ObjectId};
+use crate::action::{Action, ActionKind};
+use crate::catalog::Affordances;
+use crate::render;
+use crate::sim::TARGET_RES;
+use crate::world::{ObjectId, REACH};
 use serde::{Deserialize, Serialize};
 
 /// One interaction target slot of the flat action view.
@@ -30,10 +30,10 @@ pub struct Slot {
 }
 
 impl Episode {
-    /// Recomputes the target slots (no-op with `flat_k == 0`).
+    /// Recomputes the target slots (no-op without slots).
     pub(super) fn refresh_slots(&mut self) {
         self.slots.clear();
-        if self.cfg.flat_k == 0 {
+        if self.cfg.slots == 0 {
             return;
         }
         let cam = self.sim.camera(TARGET_RES, TARGET_RES);
@@ -47,7 +47,7 @@ impl Episode {
             let u = ((i % TARGET_RES) as f32 + 0.5 - half) / half;
             let v = ((i / TARGET_RES) as f32 + 0.5 - half) / half;
             let d = f.depth[i];
-            hearth_env::world::body_distance(d, d * u, -d * v, pitch)
+            crate::world::body_distance(d, d * u, -d * v, pitch)
         };
         // Per object: pixel count, coordinate sums and whether a pixel is within reach.
         let mut acc = vec![(0u32, 0f64, 0f64, false); n];
@@ -96,7 +96,7 @@ impl Episode {
                 .then(acc[*b].0.cmp(&acc[*a].0))
                 .then(a.cmp(b))
         });
-        ranked.truncate(self.cfg.flat_k);
+        ranked.truncate(self.cfg.slots);
         let order: Vec<usize> = ranked.iter().map(|(i, _)| *i).collect();
         // The point: the pixel nearest the centroid among those within reach (if any).
         let mut best = vec![(true, f64::MAX, 0usize); order.len()];
@@ -115,10 +115,9 @@ impl Episode {
         }
         let res = TARGET_RES as f32;
         for (k, idx) in order.iter().enumerate() {
-            let id = ObjectId(*idx as u32);
             let px = best[k].2;
             self.slots.push(Slot {
-                id,
+                id: ObjectId(*idx as u32),
                 point: [
                     ((px % TARGET_RES) as f32 + 0.5) / res,
                     ((px / TARGET_RES) as f32 + 0.5) / res,
@@ -149,15 +148,10 @@ impl Episode {
         m
     }
 
-    /// Number of flat actions.
-    pub fn flat_n(&self) -> usize {
-        FLAT_FIXED + INTERACTIONS.len() * self.cfg.flat_k
-    }
-
-    /// The action mask of the flat view.
+    /// The action mask of the flat view (`EnvConfig::flat_actions` entries).
     pub fn flat_mask(&self) -> Vec<bool> {
         let mut m = vec![true; FLAT_FIXED];
-        for k in 0..self.cfg.flat_k {
+        for k in 0..self.cfg.slots {
             let bits = self.slots.get(k).map_or(0, |s| s.mask);
             m.extend((0..INTERACTIONS.len()).map(|j| bits & (1 << j) != 0));
         }
@@ -167,20 +161,21 @@ impl Episode {
     /// Decodes a flat action into an action with its point (`None`: out of range).
     pub fn decode_flat(&self, a: i64) -> Option<Action> {
         let a = usize::try_from(a).ok()?;
+        let centre = [0.5, 0.5];
         if a < 9 {
             let kind = ActionKind::from_id(a as u8)?;
             return Some(Action {
                 kind,
-                point: [0.5, 0.5],
+                point: centre,
             });
         }
         if a < FLAT_FIXED {
             return Some(Action {
                 kind: INTERACTIONS[a - 9],
-                point: [0.5, 0.5],
+                point: centre,
             });
         }
-        if a >= self.flat_n() {
+        if a >= self.cfg.flat_actions() {
             return None;
         }
         let (k, j) = (
@@ -188,7 +183,7 @@ impl Episode {
             (a - FLAT_FIXED) % INTERACTIONS.len(),
         );
         // An empty slot acts at the centre (the mask marks it invalid).
-        let point = self.slots.get(k).map_or([0.5, 0.5], |s| s.point);
+        let point = self.slots.get(k).map_or(centre, |s| s.point);
         Some(Action {
             kind: INTERACTIONS[j],
             point,
