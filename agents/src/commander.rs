@@ -1,4 +1,4 @@
-//! The TATC commander (DESIGN 3; TEACH_FACTS 6): it knows the task and sees
+//! The TATC commander (docs/teach-rules.md section 8): it knows the task and sees
 //! the home only through the three oracle calls. Its first message states the
 //! task (a paraphrase, as a human commander would); then each turn it runs
 //! ProgressCheck, takes the first unmet step, and when that step changes (or the

@@ -1,5 +1,5 @@
 //! The follower's 17 actions plus Text, their stable integer encoding, and
-//! [`Failure`]: every reason an action can fail (TEACH_FACTS sections 3 and 8).
+//! [`Failure`]: every reason an action can fail (docs/teach-rules.md sections 2 and 8).
 //!
 //! A failed action leaves the world unchanged; that is enforced by the step
 //! pipeline (preconditions are checked before any effect is applied).
@@ -148,7 +148,7 @@ impl Action {
 }
 
 /// Why an action failed. Every variant is one of TEACh's failure categories
-/// (TEACH_FACTS section 8) or a precondition of section 3.
+/// (docs/teach-rules.md section 8) or a precondition of a state rule (section 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum Failure {
     /// Forward/Backward/Pan would leave free floor.

@@ -365,7 +365,7 @@ impl ObjectType {
     }
 
     /// The class used by task definitions: SinkBasin counts as Sink and
-    /// BathtubBasin as Bathtub (TEACH_FACTS section 2).
+    /// BathtubBasin as Bathtub (docs/teach-rules.md section 8).
     pub fn task_class(self) -> ObjectType {
         match self {
             ObjectType::SinkBasin => ObjectType::Sink,
@@ -407,7 +407,7 @@ impl ObjectType {
     }
 }
 
-/// Type sets used by task definitions (TEACH_FACTS section 2).
+/// Type sets used by task definitions (docs/teach-rules.md section 8).
 pub mod classes {
     use super::ObjectType::{self, *};
     /// Tables.

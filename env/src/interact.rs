@@ -35,7 +35,7 @@
 //! Effects: the held object (with its contents, turned if it only fits turned)
 //! goes to the spot, its parent becomes the target, the hand empties
 //! ([`Event::Placed`]). Any receptacle takes anything that has room
-//! (TEACH_FACTS 1.4: no compatibility lists).
+//! (TEACh uses no compatibility lists; docs/teach-rules.md section 1).
 
 use crate::action::{ActionKind, Failure};
 use crate::catalog::{Affordances, Surface};

@@ -439,8 +439,8 @@ impl Sim {
         }
     }
 
-    /// Resolves an image point to an object for interaction `kind` (TEACH_FACTS 1,
-    /// "How a point becomes a target object").
+    /// Resolves an image point to an object for interaction `kind`, as TEACh
+    /// does (docs/teach-rules.md section 1).
     pub fn resolve(&self, kind: ActionKind, point: [f32; 2]) -> Resolved {
         let cam = self.camera(TARGET_RES, TARGET_RES);
         let px = ((point[0] * TARGET_RES as f32) as usize).min(TARGET_RES - 1);

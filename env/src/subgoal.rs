@@ -1,4 +1,4 @@
-//! Subgoals, the planner's vocabulary (TEACH_FACTS section 7), and the rule that
+//! Subgoals, the planner's vocabulary (docs/teach-rules.md section 7), and the rule that
 //! turns an action sequence into ground-truth subgoals.
 //!
 //! A subgoal is (verb, object class). Each successful interaction gives (its verb,

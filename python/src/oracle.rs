@@ -1,6 +1,6 @@
 //! The TATC commander's oracle calls on any running episode (a `Sim` or an
 //! environment's `EnvCore`): ProgressCheck, SelectOid and SearchObject
-//! (TEACH_FACTS section 6), returned as plain dicts. Every call is read-only on
+//! (docs/teach-rules.md section 8), returned as plain dicts. Every call is read-only on
 //! the episode.
 
 use crate::env::EnvCore;

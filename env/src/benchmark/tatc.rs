@@ -1,4 +1,4 @@
-//! TATC instances (TEACH_FACTS section 6): a home and a task, played by two of
+//! TATC instances (docs/teach-rules.md section 8): a home and a task, played by two of
 //! our agents, a commander who knows the task and has the oracle calls, and a
 //! follower who acts. An instance carries no dialog and no actions: only what
 //! both agents start from, the reference length of the game it came from (L*,

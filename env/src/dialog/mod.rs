@@ -1,5 +1,5 @@
 //! The commander/follower conversation of a game, aligned with the expert's
-//! plan (DESIGN 2.2 `dialog`).
+//! plan.
 //!
 //! [`generate`] writes an opening (greetings, "what's my task?"), the task
 //! statement ([`statement::statement`], many paraphrases per family), then for

@@ -4,7 +4,7 @@
 //! `CoffeeMachine` (in id order).
 //!
 //! **Preconditions.** The machine is on and the object holds no liquid. A mug
-//! already full of water stays water (TEACH_FACTS 3); cleanliness does not
+//! already full of water stays water (as in TEACh); cleanliness does not
 //! matter to the machine (tasks check it separately).
 //!
 //! **Effects.** The object fills with [`Liquid::Coffee`] ([`Event::Filled`]).

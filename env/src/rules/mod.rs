@@ -1,4 +1,4 @@
-//! The state-change rules of TEACH_FACTS section 3, one file per mechanic.
+//! The state-change rules (docs/teach-rules.md section 2), one file per mechanic.
 //!
 //! Action effects (slice, pour, open/close, toggle) live in their mechanic's file
 //! and are called by [`interact`](crate::interact); each checks every

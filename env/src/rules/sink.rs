@@ -2,9 +2,8 @@
 //!
 //! **What it does.** For every `SinkBasin` and `BathtubBasin` (in id order) it
 //! finds the basin's faucet: the `Faucet`s whose `link` is the basin, or, when
-//! no faucet links to it, the nearest `Faucet` with no link at all (TEACH_FACTS
-//! 3: "for every sink or bathtub basin, find the nearest faucet"; ties go to the
-//! lower id).
+//! no faucet links to it, the nearest `Faucet` with no link at all (TEACh pairs
+//! every sink or bathtub basin with its nearest faucet; ties go to the lower id).
 //!
 //! **Preconditions.** One of the basin's faucets is on.
 //!

@@ -1,8 +1,8 @@
 //! Toasting rule: a running toaster toasts the bread slices in it.
 //!
 //! **What it does.** Looks at every live `BreadSliced` whose parent is a
-//! `Toaster` (in id order). A toasted slice is a cooked slice (TEACH_FACTS 3:
-//! "Toast = a BreadSliced cooked in a toaster"); there is no separate flag.
+//! `Toaster` (in id order). A toasted slice is a cooked slice (TEACh's toast is
+//! a BreadSliced cooked in a toaster); there is no separate flag.
 //!
 //! **Preconditions.** The toaster is on and the slice is not yet cooked. Only
 //! bread slices toast: other cookables in a toaster stay as they are.

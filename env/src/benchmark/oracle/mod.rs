@@ -1,4 +1,4 @@
-//! The TATC commander's oracle calls (TEACH_FACTS section 6): [`progress_check`],
+//! The TATC commander's oracle calls (docs/teach-rules.md section 8): [`progress_check`],
 //! [`select_oid`] and [`search_object`], usable on any running [`Sim`].
 //!
 //! Invariants: every call is read-only on the episode (candidate poses are
