@@ -36,6 +36,22 @@ impl Goal {
         }
     }
 
+    /// (satisfied, total) goal conditions in `w` and whether the goal is met,
+    /// from one check.
+    pub fn judge(&self, w: &World) -> ((u32, u32), bool) {
+        match self {
+            Goal::Task(t) => {
+                let r = t.check(w);
+                ((r.satisfied, r.total), r.success)
+            }
+            Goal::Pickup(_) => (self.conditions(w), self.is_met(w)),
+            Goal::Edh(_, ex) => {
+                let r = edh::report(w, ex);
+                ((r.satisfied, r.total), r.success)
+            }
+        }
+    }
+
     /// Whether the goal is met in `w`.
     pub fn is_met(&self, w: &World) -> bool {
         match self {
@@ -137,6 +153,9 @@ mod tests {
             assert!(!g.is_met(w), "{g:?}");
         }
         assert_eq!(goals[0].conditions(w), t.goal_conditions(w));
+        for g in &goals {
+            assert_eq!(g.judge(w), (g.conditions(w), g.is_met(w)));
+        }
         assert_eq!(goals[1].conditions(w), (0, 1));
         assert_eq!(goals[1].description(), "Pick up the Mug.");
         assert_eq!(

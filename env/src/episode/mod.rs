@@ -205,8 +205,7 @@ impl Episode {
             dialog,
             generated,
         } = start;
-        let gc = goal.conditions(sim.world());
-        let met = goal.is_met(sim.world());
+        let (gc, met) = goal.judge(sim.world());
         let mut ep = Episode {
             cfg,
             sim,
@@ -259,9 +258,11 @@ impl Episode {
         if action.kind != ActionKind::Text {
             self.path_len += 1;
         }
-        let w = self.sim.world();
-        self.gc = self.goal.conditions(w);
-        self.met = self.goal.is_met(w);
+        // Only a successful interaction changes what goals read (object states and
+        // where objects rest); a motion or a failed action cannot.
+        if result.success && action.kind.is_interaction() {
+            (self.gc, self.met) = self.goal.judge(self.sim.world());
+        }
         let p = self.progress_of(self.gc);
         let reward = p - self.progress;
         self.progress = p;

@@ -438,3 +438,45 @@ fn a_batch_equals_its_episodes_stepped_alone_whatever_the_threads() {
     assert!(one[1].iter().filter(|o| o.is_none()).count() == 1);
     assert!(Batch::new(cfg, 0, 1).is_err());
 }
+
+#[test]
+fn cached_goal_conditions_equal_a_fresh_check_after_every_step() {
+    // Goals are re-judged only after successful interactions; random play (half
+    // of it interactions) and a whole recorded game must agree with a fresh check.
+    use rand::{Rng, SeedableRng};
+    let g = game();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for k in 0..g.edh.len() {
+        let (mut ep, _) =
+            Episode::of_instance(EnvConfig::evaluation(false), &edh(&g, k), false).unwrap();
+        for _ in 0..150 {
+            if ep.is_over() {
+                break;
+            }
+            let id = if rng.random_bool(0.5) {
+                rng.random_range(9..17)
+            } else {
+                rng.random_range(1..9)
+            };
+            let a = Sim::decode_action(id, rng.random_range(0.2..0.8), rng.random_range(0.3..0.9))
+                .unwrap();
+            ep.step(a).unwrap();
+            let fresh = ep.goal().judge(ep.sim().world());
+            assert_eq!((ep.goal_conditions(), ep.success()), fresh);
+        }
+    }
+    let (mut ep, _) = Episode::of_instance(
+        EnvConfig::evaluation(false),
+        &Instance::Tfd(Box::new(g.tfd.clone())),
+        false,
+    )
+    .unwrap();
+    for a in recorded(&g, 0, g.game.actions.len()) {
+        ep.step(a).unwrap();
+        assert_eq!(
+            (ep.goal_conditions(), ep.success()),
+            ep.goal().judge(ep.sim().world())
+        );
+    }
+    assert!(ep.success());
+}
