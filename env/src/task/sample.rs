@@ -11,15 +11,17 @@
 //! "Put All" task fit on one target instance (footprint area within 60 % of the
 //! target's), and slices fit their container the same way.
 //!
-//! Candidates are enumerated in a fixed order (Breakfast draws its items from
-//! the rng), built with [`Task::new`], and kept only if `!is_satisfied` at the
-//! start; [`sample_task`] picks one uniformly with the caller's rng.
+//! Candidates are enumerated in a fixed order, built with [`Task::new`], and
+//! kept only if `!is_satisfied` at the start: that list is [`drawable_tasks`],
+//! and [`sample_task`] picks one of it uniformly with the caller's rng (the
+//! only randomness), so a census of the lists over the floorplans covers
+//! exactly what can be drawn.
 
 use super::families::FAMILIES;
 use super::Task;
 use crate::catalog::{Affordances, ObjectType as T, Surface};
 use crate::world::{Liquid, Object, World};
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 /// Large receptacles that "Put All" tasks target.
@@ -103,8 +105,8 @@ fn strs(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
 
-/// Candidate parameter lists of `family` in this world (Breakfast: one random draw).
-fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>> {
+/// Candidate parameter lists of `family` in this world, in a fixed order.
+fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
     let s = Scene { w };
     let fillable = [
         T::Bottle,
@@ -228,103 +230,113 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
                 }
             }
         }
-        "Breakfast" => out.extend(breakfast(w, rng)),
+        "Breakfast" => out = breakfasts(w),
         _ => {}
     }
     out
 }
 
-/// One random feasible breakfast (after up to 30 draws), or none.
-fn breakfast(w: &World, rng: &mut ChaCha8Rng) -> Option<Vec<String>> {
+/// Every breakfast the world supports, in a fixed order: each non-empty set
+/// of the items it can make (coffee, plate of toast, potato dish, apple dish,
+/// sandwich, salad), each container of the two dishes (Plate or Bowl; "Plate"
+/// when the dish is not asked for), each serving receptacle present, as long as
+/// the clean or cleanable plates and bowls cover the containers.
+fn breakfasts(w: &World) -> Vec<Vec<String>> {
     let serve: Vec<T> = [T::DiningTable, T::CounterTop]
         .into_iter()
         .filter(|t| w.live().any(|o| o.kind == *t))
         .collect();
     if serve.is_empty() {
-        return None;
+        return vec![];
     }
-    let mut d = ChaCha8Rng::seed_from_u64(0);
-    let ok = |f: &str, d: &mut ChaCha8Rng| !candidates(w, f, d).is_empty();
+    let ok = |f: &str| !candidates(w, f).is_empty();
     let item = [
-        ok("Coffee", &mut d),
-        ok("Plate Of Toast", &mut d),
-        candidates(w, "N Cooked Slices Of X In Y", &mut d)
+        ok("Coffee"),
+        ok("Plate Of Toast"),
+        candidates(w, "N Cooked Slices Of X In Y")
             .iter()
             .any(|p| p[1] == "Potato" && p[0] == "2"),
-        candidates(w, "N Slices Of X In Y", &mut d)
+        candidates(w, "N Slices Of X In Y")
             .iter()
             .any(|p| p[1] == "Apple"),
-        ok("Sandwich", &mut d),
-        candidates(w, "Salad", &mut d)
+        ok("Sandwich"),
+        candidates(w, "Salad")
             .iter()
             .any(|p| p == &strs(&["1", "1", "1"])),
     ];
     let plates = Scene { w }.usable(T::Plate);
     let bowls = Scene { w }.usable(T::Bowl);
-    for _ in 0..30 {
-        let pick: Vec<u32> = item
-            .iter()
-            .map(|f| (*f && rng.random_bool(0.5)) as u32)
-            .collect();
-        if pick.iter().sum::<u32>() == 0 {
+    let mut out = vec![];
+    for set in 1u32..64 {
+        let pick: Vec<u32> = (0..6).map(|i| (set >> i) & 1).collect();
+        if (0..6).any(|i| pick[i] == 1 && !item[i]) {
             continue;
         }
-        let (pc, ac) = (
-            if rng.random_bool(0.5) {
-                T::Plate
+        let dish = |i: usize| -> &'static [T] {
+            if pick[i] == 1 {
+                &[T::Plate, T::Bowl]
             } else {
-                T::Bowl
-            },
-            if rng.random_bool(0.5) {
-                T::Plate
-            } else {
-                T::Bowl
-            },
-        );
-        let on_plates = pick[1] + pick[4] + pick[5];
-        let need = |c: T| {
-            on_plates * (c == T::Plate) as u32
-                + pick[2] * (pc == c) as u32
-                + pick[3] * (ac == c) as u32
+                &[T::Plate]
+            }
         };
-        if need(T::Plate) as usize > plates || need(T::Bowl) as usize > bowls {
-            continue;
+        for &pc in dish(2) {
+            for &ac in dish(3) {
+                let on_plates = pick[1] + pick[4] + pick[5];
+                let need = |c: T| {
+                    on_plates * (c == T::Plate) as u32
+                        + pick[2] * (pc == c) as u32
+                        + pick[3] * (ac == c) as u32
+                };
+                if need(T::Plate) as usize > plates || need(T::Bowl) as usize > bowls {
+                    continue;
+                }
+                let n = |i: usize| pick[i].to_string();
+                for sv in &serve {
+                    out.push(vec![
+                        n(0),
+                        n(1),
+                        n(2),
+                        pc.name().into(),
+                        n(3),
+                        ac.name().into(),
+                        n(4),
+                        "1".into(),
+                        "1".into(),
+                        n(5),
+                        "1".into(),
+                        "1".into(),
+                        "1".into(),
+                        sv.name().into(),
+                    ]);
+                }
+            }
         }
-        let sv = serve[rng.random_range(0..serve.len())];
-        let n = |i: usize| pick[i].to_string();
-        return Some(vec![
-            n(0),
-            n(1),
-            n(2),
-            pc.name().into(),
-            n(3),
-            ac.name().into(),
-            n(4),
-            "1".into(),
-            "1".into(),
-            n(5),
-            "1".into(),
-            "1".into(),
-            "1".into(),
-            sv.name().into(),
-        ]);
     }
-    None
+    out
 }
 
-/// A random task of `family` that `world` supports and that is not satisfied
-/// in it, or `None` when the family is infeasible there (or unknown).
-pub fn sample_task(world: &World, family: &str, rng: &mut ChaCha8Rng) -> Option<Task> {
-    let tasks: Vec<Task> = candidates(world, family, rng)
+/// Every task of `family` the sampler draws from in `world`, in a fixed order:
+/// the candidates whose needs the world meets, built with [`Task::new`] and not
+/// satisfied at the start. [`sample_task`] picks one of them uniformly, so this
+/// list is exactly what can be drawn (empty for an unknown family).
+pub fn drawable_tasks(world: &World, family: &str) -> Vec<Task> {
+    candidates(world, family)
         .into_iter()
         .filter_map(|p| Task::new(family, &p).ok())
         .filter(|t| !t.is_satisfied(world))
-        .collect();
+        .collect()
+}
+
+/// A random task of `family` that `world` supports and that is not satisfied
+/// in it (a uniform pick from [`drawable_tasks`]), or `None` when the family is
+/// infeasible there (or unknown).
+pub fn sample_task(world: &World, family: &str, rng: &mut ChaCha8Rng) -> Option<Task> {
+    let mut tasks = drawable_tasks(world, family);
     if tasks.is_empty() {
         return None;
     }
     let i = rng.random_range(0..tasks.len());
-    tasks.into_iter().nth(i)
+    Some(tasks.swap_remove(i))
 }
 
 /// Like [`sample_task`], but first stages the initial state TEACh's game setup
@@ -370,6 +382,6 @@ pub fn families_for(world: &World) -> Vec<&'static str> {
     FAMILIES
         .iter()
         .copied()
-        .filter(|f| sample_task(world, f, &mut ChaCha8Rng::seed_from_u64(0)).is_some())
+        .filter(|f| !drawable_tasks(world, f).is_empty())
         .collect()
 }

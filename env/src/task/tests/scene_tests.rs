@@ -19,11 +19,8 @@ fn feasible_families_per_room_type() {
         for (i, f) in FAMILIES.iter().enumerate() {
             let mut rng = ChaCha8Rng::seed_from_u64(id as u64);
             let t = sample_task(&w, f, &mut rng);
-            // families_for samples with seed 0; any seed finds a task when one exists
-            // except for Breakfast's random draw.
-            if *f != "Breakfast" {
-                assert_eq!(t.is_some(), fams.contains(f), "{id} {f}");
-            }
+            // Any seed finds a task when one exists: the draw is the only randomness.
+            assert_eq!(t.is_some(), fams.contains(f), "{id} {f}");
             let mut ws = w.clone();
             let mut rng2 = ChaCha8Rng::seed_from_u64(id as u64);
             if let Some(t) = sample_task_staged(&mut ws, f, &mut rng2) {
