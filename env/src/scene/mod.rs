@@ -41,6 +41,7 @@ mod placement;
 #[cfg(test)]
 mod tests;
 
+use crate::catalog::ObjectType;
 use crate::physics::Physics;
 use crate::world::World;
 use rand::{Rng, SeedableRng};
@@ -95,6 +96,67 @@ impl RoomType {
 
 /// Floorplans per room type.
 pub const FLOORPLANS_PER_ROOM: u32 = 30;
+
+pub use placement::{receptacles_of, staple_objects};
+
+/// The receptacle furniture that at least half of the floorplans of a room
+/// type have (tested against the 120 floorplans): the pieces a task about
+/// such a home can count on, where the others (a living room's dining table,
+/// dresser or ottoman, a bedroom's safe, a bathroom's laundry hamper) turn up
+/// only now and then.
+pub fn usual_furniture(room: RoomType) -> &'static [ObjectType] {
+    use ObjectType::*;
+    match room {
+        RoomType::Kitchen => &[
+            Cabinet,
+            CoffeeMachine,
+            CounterTop,
+            DiningTable,
+            Drawer,
+            Fridge,
+            GarbageCan,
+            Microwave,
+            Shelf,
+            Sink,
+            SinkBasin,
+            StoveBurner,
+            Toaster,
+        ],
+        RoomType::LivingRoom => &[
+            ArmChair,
+            CoffeeTable,
+            GarbageCan,
+            Shelf,
+            SideTable,
+            Sofa,
+            TVStand,
+        ],
+        RoomType::Bedroom => &[
+            Bed,
+            Chair,
+            Desk,
+            Drawer,
+            Dresser,
+            GarbageCan,
+            LaundryHamper,
+            Shelf,
+            SideTable,
+        ],
+        RoomType::Bathroom => &[
+            Bathtub,
+            BathtubBasin,
+            Cabinet,
+            GarbageCan,
+            HandTowelHolder,
+            Shelf,
+            Sink,
+            SinkBasin,
+            Toilet,
+            ToiletPaperHanger,
+            TowelHolder,
+        ],
+    }
+}
 
 /// Why a scene could not be made.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -38,24 +38,68 @@ pub fn light_switch(b: &mut Builder, free: &[(i32, i32)]) -> bool {
     false
 }
 
-/// Where an object type likes to be kept: receptacle types with weights.
-fn prefs(kind: T) -> &'static [(T, f32)] {
+/// Where objects of a type are kept: every receptacle type a home puts it on
+/// or in, with a weight per receptacle instance. The lists follow where
+/// AI2-THOR's scenes place each type, limited to Hearth's receptacles and to
+/// spots it fits and an agent can reach: a bathroom's counter is the sink deck
+/// (`Sink`); nothing starts in a bathtub, whose curtain or glass hides it from
+/// the room; boots, which THOR keeps on the floor only, stand on a
+/// chair, a shelf or a dresser; a newspaper, a box, a ball or a teddy bear
+/// does not fit beside a television or a bedside lamp, nor a bath towel in a
+/// cabinet. Nobody
+/// keeps a pillow on a dining table or a laptop in the fridge, and no type but
+/// the bath towel lives in a single place, so a task that tidies a type onto
+/// one receptacle (pillows onto the bed) has something to do in most homes.
+/// Small receptacles (dishes, a box) count once they are placed in the open;
+/// slices are never placed.
+fn receptacles(kind: T) -> &'static [(T, f32)] {
     use T::*;
     match kind {
-        Apple | Tomato | Potato | Egg => &[
+        // ---- food ----
+        Apple | Tomato => &[
             (CounterTop, 3.0),
             (DiningTable, 2.0),
             (Fridge, 4.0),
             (Microwave, 0.3),
             (SinkBasin, 0.3),
+            (Bowl, 3.0),
+            (Plate, 3.0),
         ],
-        Lettuce => &[(CounterTop, 3.0), (DiningTable, 2.0), (Fridge, 4.0)],
+        Potato => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Fridge, 4.0),
+            (Microwave, 0.3),
+            (SinkBasin, 0.3),
+            (Pot, 3.0),
+            (Pan, 1.5),
+            (Plate, 2.0),
+            (Bowl, 2.0),
+        ],
+        Egg => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Fridge, 4.0),
+            (Microwave, 0.3),
+            (SinkBasin, 0.3),
+            (Bowl, 3.0),
+            (Pan, 1.5),
+            (Plate, 1.5),
+        ],
+        Lettuce => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Fridge, 4.0),
+            (Bowl, 3.0),
+            (Plate, 3.0),
+        ],
         Bread => &[
             (CounterTop, 3.0),
             (DiningTable, 2.0),
             (Fridge, 1.0),
-            (Cabinet, 0.5),
+            (Microwave, 0.3),
         ],
+        // ---- dishes and cookware ----
         Mug => &[
             (CounterTop, 3.0),
             (DiningTable, 2.0),
@@ -63,9 +107,20 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (SinkBasin, 1.0),
             (CoffeeMachine, 1.0),
             (Microwave, 0.3),
+            (Fridge, 0.3),
             (Shelf, 1.0),
+            (Plate, 0.5),
         ],
-        Cup | Bowl | Plate => &[
+        Cup => &[
+            (CounterTop, 3.0),
+            (DiningTable, 2.0),
+            (Cabinet, 2.0),
+            (SinkBasin, 1.0),
+            (Fridge, 0.4),
+            (Microwave, 0.3),
+            (Shelf, 0.5),
+        ],
+        Bowl | Plate => &[
             (CounterTop, 3.0),
             (DiningTable, 2.0),
             (Cabinet, 2.0),
@@ -74,44 +129,104 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (Microwave, 0.3),
             (Shelf, 0.5),
             (CoffeeTable, 0.5),
+            (SideTable, 0.3),
+            (TVStand, 0.3),
+            (Dresser, 0.3),
         ],
-        Pan | Pot | Kettle => &[
+        Pan | Pot => &[
             (StoveBurner, 3.0),
             (CounterTop, 2.0),
             (Cabinet, 1.5),
             (SinkBasin, 0.5),
+            (DiningTable, 0.3),
+            (Fridge, 0.2),
         ],
-        Knife | ButterKnife | Fork | Spoon | Spatula | Ladle => &[
+        Kettle => &[
+            (StoveBurner, 3.0),
+            (CounterTop, 2.0),
+            (Cabinet, 1.5),
+            (SinkBasin, 0.5),
+            (DiningTable, 0.5),
+            (Shelf, 0.3),
+        ],
+        Knife | Spatula | Ladle => &[
             (Drawer, 4.0),
             (CounterTop, 3.0),
             (DiningTable, 1.5),
             (SinkBasin, 0.3),
         ],
+        ButterKnife | Fork | Spoon => &[
+            (Drawer, 4.0),
+            (CounterTop, 3.0),
+            (DiningTable, 1.5),
+            (SinkBasin, 0.3),
+            (Plate, 1.0),
+            (Pan, 0.3),
+            (Pot, 0.3),
+        ],
         SaltShaker | PepperShaker => &[
             (CounterTop, 3.0),
             (Cabinet, 1.5),
             (DiningTable, 1.5),
+            (Drawer, 0.3),
             (Shelf, 0.5),
         ],
-        DishSponge => &[(CounterTop, 2.0), (SinkBasin, 2.0), (Sink, 1.0)],
-        SoapBottle => &[
-            (CounterTop, 3.0),
-            (Sink, 2.0),
-            (Shelf, 2.0),
-            (Cabinet, 1.5),
-            (BathtubBasin, 1.0),
+        DishSponge => &[
+            (CounterTop, 2.0),
+            (SinkBasin, 2.0),
+            (Sink, 1.0),
+            (Cabinet, 0.5),
+            (Drawer, 0.3),
+            (Plate, 0.3),
+            (Bowl, 0.3),
         ],
         WineBottle | Bottle => &[
             (CounterTop, 3.0),
             (Fridge, 2.0),
             (Cabinet, 1.5),
             (DiningTable, 1.5),
+            (Shelf, 0.5),
+            (GarbageCan, 0.2),
         ],
-        PaperTowelRoll | AluminumFoil => &[
+        PaperTowelRoll => &[(CounterTop, 2.0), (DiningTable, 3.0), (Shelf, 1.0)],
+        AluminumFoil => &[
             (CounterTop, 3.0),
-            (DiningTable, 1.0),
-            (Cabinet, 1.0),
             (Drawer, 1.0),
+            (Cabinet, 1.0),
+            (DiningTable, 1.0),
+            (Shelf, 0.5),
+        ],
+        // ---- living room and bedroom ----
+        Pillow => &[
+            (Sofa, 4.0),
+            (ArmChair, 3.0),
+            (Bed, 4.0),
+            (Dresser, 1.5),
+            (Ottoman, 1.0),
+            (Chair, 0.5),
+        ],
+        RemoteControl => &[
+            (Sofa, 3.0),
+            (CoffeeTable, 3.0),
+            (ArmChair, 2.0),
+            (TVStand, 2.0),
+            (SideTable, 2.0),
+            (Ottoman, 1.0),
+            (DiningTable, 0.5),
+            (Dresser, 0.5),
+            (Shelf, 0.3),
+            (Drawer, 0.5),
+            (Box, 0.5),
+        ],
+        Newspaper => &[
+            (CoffeeTable, 3.0),
+            (Sofa, 2.0),
+            (DiningTable, 2.0),
+            (ArmChair, 1.5),
+            (Ottoman, 1.0),
+            (Shelf, 0.3),
+            (Dresser, 0.3),
+            (GarbageCan, 0.2),
         ],
         Laptop => &[
             (Desk, 3.0),
@@ -125,73 +240,6 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (ArmChair, 1.0),
             (Ottoman, 1.0),
         ],
-        RemoteControl => &[
-            (Sofa, 3.0),
-            (CoffeeTable, 3.0),
-            (ArmChair, 2.0),
-            (TVStand, 2.0),
-            (SideTable, 2.0),
-            (Ottoman, 1.0),
-            (Drawer, 0.5),
-        ],
-        Pillow => &[
-            (Sofa, 4.0),
-            (ArmChair, 3.0),
-            (Bed, 4.0),
-            (Ottoman, 1.0),
-            (Chair, 0.5),
-        ],
-        Newspaper => &[
-            (CoffeeTable, 3.0),
-            (Sofa, 2.0),
-            (SideTable, 2.0),
-            (DiningTable, 2.0),
-            (Ottoman, 1.0),
-            (TVStand, 1.0),
-        ],
-        Watch | KeyChain | CreditCard | CellPhone | CD | Pen | Pencil => &[
-            (Drawer, 2.0),
-            (Safe, 1.0),
-            (SideTable, 2.0),
-            (Dresser, 2.0),
-            (Desk, 2.0),
-            (CoffeeTable, 2.0),
-            (Shelf, 1.0),
-            (Sofa, 0.5),
-            (Bed, 0.7),
-            (CounterTop, 1.0),
-            (DiningTable, 1.0),
-            (TVStand, 1.0),
-        ],
-        WateringCan => &[
-            (Shelf, 1.0),
-            (SideTable, 2.0),
-            (TVStand, 1.0),
-            (CoffeeTable, 1.0),
-            (DiningTable, 2.0),
-        ],
-        Box => &[
-            (CoffeeTable, 2.0),
-            (TVStand, 1.5),
-            (DiningTable, 1.5),
-            (Desk, 1.5),
-            (Dresser, 1.5),
-            (Bed, 1.0),
-            (Sofa, 0.5),
-            (Shelf, 1.0),
-        ],
-        Statue | Vase | Candle | TableTopDecor => &[
-            (Shelf, 2.0),
-            (SideTable, 2.0),
-            (Dresser, 2.0),
-            (CoffeeTable, 1.5),
-            (TVStand, 1.5),
-            (DiningTable, 1.5),
-            (CounterTop, 1.0),
-            (Desk, 1.0),
-            (Sink, 0.5),
-            (Cabinet, 0.5),
-        ],
         Book => &[
             (Shelf, 2.0),
             (Desk, 2.0),
@@ -199,74 +247,196 @@ fn prefs(kind: T) -> &'static [(T, f32)] {
             (Bed, 1.5),
             (CoffeeTable, 1.5),
             (Sofa, 1.0),
+            (ArmChair, 0.5),
+            (Ottoman, 0.5),
             (Dresser, 1.0),
             (DiningTable, 1.0),
             (TVStand, 1.0),
             (CounterTop, 0.5),
+            (Drawer, 0.5),
+            (Cabinet, 0.3),
+            (Box, 0.3),
         ],
-        AlarmClock => &[(SideTable, 3.0), (Desk, 2.0), (Dresser, 2.0), (Shelf, 1.0)],
-        BaseballBat | TennisRacket | BasketBall | TeddyBear | Dumbbell | Boots => &[
-            (Bed, 2.0),
+        CellPhone => &[
+            (SideTable, 2.0),
+            (Desk, 2.0),
+            (Dresser, 2.0),
+            (CoffeeTable, 2.0),
+            (Bed, 1.0),
+            (Sofa, 1.0),
+            (ArmChair, 0.5),
+            (TVStand, 1.0),
+            (DiningTable, 1.0),
+            (CounterTop, 1.0),
+            (Shelf, 0.5),
+            (Drawer, 1.0),
+            (Safe, 0.5),
+            (Box, 1.0),
+        ],
+        KeyChain | CreditCard => &[
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (Desk, 2.0),
+            (CoffeeTable, 2.0),
+            (TVStand, 1.0),
+            (DiningTable, 1.0),
+            (CounterTop, 1.0),
+            (Sofa, 0.5),
+            (Shelf, 1.0),
+            (Drawer, 2.0),
+            (Box, 2.0),
+        ],
+        Watch => &[
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (Desk, 2.0),
+            (CoffeeTable, 1.5),
+            (TVStand, 1.0),
+            (DiningTable, 1.0),
+            (Shelf, 1.0),
+            (Drawer, 2.0),
+            (Safe, 1.0),
+            (Box, 2.0),
+        ],
+        CD => &[
+            (Desk, 2.0),
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (Shelf, 1.0),
+            (Drawer, 2.0),
+            (Safe, 1.0),
+            (Box, 2.0),
+            (Chair, 0.3),
+        ],
+        Pen | Pencil => &[
+            (Desk, 3.0),
+            (SideTable, 2.0),
+            (Dresser, 1.5),
+            (CoffeeTable, 1.0),
+            (DiningTable, 1.0),
+            (CounterTop, 1.0),
+            (Shelf, 1.0),
+            (Drawer, 2.0),
+            (Box, 1.0),
+        ],
+        AlarmClock => &[
+            (SideTable, 3.0),
+            (Desk, 2.0),
+            (Dresser, 2.0),
+            (Shelf, 1.0),
+            (TVStand, 0.5),
+            (CoffeeTable, 0.5),
+        ],
+        TissueBox => &[
+            (SideTable, 2.0),
+            (CoffeeTable, 2.0),
+            (Dresser, 1.5),
+            (Desk, 1.0),
+            (TVStand, 1.0),
+            (Shelf, 1.0),
+            (DiningTable, 0.5),
+            (Sink, 1.0),
+            (Cabinet, 1.0),
+        ],
+        WateringCan => &[
+            (SideTable, 2.0),
+            (DiningTable, 2.0),
+            (TVStand, 1.0),
+            (CoffeeTable, 1.0),
+            (Shelf, 1.0),
+            (Dresser, 0.5),
+        ],
+        Box => &[
+            (CoffeeTable, 2.0),
+            (DiningTable, 1.5),
+            (Desk, 1.5),
+            (Dresser, 1.5),
+            (SideTable, 1.0),
+            (Shelf, 1.0),
+            (Sofa, 0.5),
+            (ArmChair, 0.5),
+            (Ottoman, 0.5),
+            (Chair, 0.3),
+        ],
+        Statue | Vase => &[
+            (Shelf, 2.0),
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (CoffeeTable, 1.5),
+            (TVStand, 1.5),
+            (DiningTable, 1.5),
+            (CounterTop, 1.0),
+            (Desk, 1.0),
+            (Cabinet, 0.5),
+            (Safe, 0.3),
+        ],
+        TableTopDecor => &[
+            (Shelf, 2.0),
+            (SideTable, 2.0),
+            (CoffeeTable, 1.5),
+            (TVStand, 1.5),
+            (DiningTable, 1.5),
+            (Dresser, 1.5),
+        ],
+        Candle => &[
+            (Shelf, 2.0),
+            (SideTable, 2.0),
+            (Dresser, 2.0),
+            (CoffeeTable, 1.5),
+            (TVStand, 1.5),
+            (DiningTable, 1.5),
+            (Desk, 1.0),
+            (Sink, 1.0),
+            (Cabinet, 1.0),
+        ],
+        TeddyBear => &[(Bed, 3.0), (Chair, 1.0), (Dresser, 1.0), (Desk, 0.5)],
+        BasketBall => &[(Bed, 2.0), (Desk, 1.0), (Dresser, 1.0), (Chair, 1.0)],
+        Dumbbell => &[
+            (Bed, 1.0),
             (Desk, 1.0),
             (Dresser, 1.0),
             (Chair, 1.0),
             (Shelf, 0.5),
+            (SideTable, 0.5),
+        ],
+        BaseballBat | TennisRacket => &[(Bed, 2.0), (Desk, 1.0), (Dresser, 1.0)],
+        Boots => &[
+            (Chair, 1.0),
+            (Shelf, 1.0),
+            (Dresser, 0.5),
             (LaundryHamper, 0.5),
         ],
+        // ---- bathroom ----
         ToiletPaper => &[
             (ToiletPaperHanger, 3.0),
             (Shelf, 1.0),
             (Cabinet, 2.0),
             (Sink, 1.0),
         ],
-        SoapBar => &[
-            (Sink, 2.0),
-            (SinkBasin, 1.0),
-            (BathtubBasin, 2.0),
-            (Shelf, 1.0),
-            (Cabinet, 1.0),
-        ],
-        Towel => &[(TowelHolder, 5.0), (Cabinet, 1.0)],
+        SoapBar => &[(Sink, 2.0), (SinkBasin, 1.0), (Shelf, 1.0), (Cabinet, 1.0)],
+        SoapBottle => &[(CounterTop, 3.0), (Sink, 2.0), (Shelf, 2.0), (Cabinet, 1.5)],
+        Towel => &[(TowelHolder, 1.0)],
         HandTowel => &[(HandTowelHolder, 5.0), (Cabinet, 0.5)],
         Cloth => &[
+            (LaundryHamper, 3.0),
             (Cabinet, 2.0),
             (Sink, 1.0),
-            (BathtubBasin, 1.0),
+            (SinkBasin, 0.5),
             (Shelf, 1.0),
             (Drawer, 1.0),
-            (LaundryHamper, 3.0),
             (Dresser, 1.0),
-            (Bed, 0.5),
+            (Desk, 0.3),
         ],
-        SprayBottle | ScrubBrush | Plunger => &[(Cabinet, 3.0), (Shelf, 1.0), (BathtubBasin, 1.0)],
-        _ => &[
-            (Shelf, 2.0),
-            (SideTable, 2.0),
-            (Dresser, 2.0),
-            (Desk, 1.5),
-            (CoffeeTable, 1.5),
-            (TVStand, 1.0),
-            (DiningTable, 1.5),
-            (CounterTop, 1.5),
-            (Sink, 0.5),
-            (Cabinet, 0.7),
-            (Bed, 0.5),
-            (Sofa, 0.5),
-        ],
+        SprayBottle => &[(Cabinet, 3.0), (Shelf, 1.5), (Sink, 1.0)],
+        ScrubBrush | Plunger => &[(Cabinet, 3.0), (Shelf, 0.5)],
+        _ => &[],
     }
 }
 
-/// Small receptacles an object type may rest on or in (a potato in a pot).
-fn nested_prefs(kind: T) -> &'static [(T, f32)] {
-    use T::*;
-    match kind {
-        Apple | Tomato | Lettuce | Bread => &[(Plate, 3.0), (Bowl, 3.0)],
-        Potato => &[(Pot, 3.0), (Pan, 1.5), (Plate, 2.0), (Bowl, 2.0)],
-        Egg => &[(Bowl, 3.0), (Pan, 1.5), (Plate, 1.5)],
-        Knife | ButterKnife | Fork | Spoon => &[(Plate, 1.0)],
-        KeyChain | CreditCard | Watch | CellPhone | Pen | Pencil | CD => &[(Box, 2.0), (Bowl, 1.0)],
-        _ => &[],
-    }
+/// The receptacle types objects of `kind` are placed on or in when a home is
+/// populated, in table order (none for furniture and slices).
+pub fn receptacles_of(kind: T) -> impl Iterator<Item = T> {
+    receptacles(kind).iter().map(|(r, _)| *r)
 }
 
 /// (always, usually) staples of a room type; the rest come from the catalog.
@@ -345,6 +515,15 @@ fn staples(room: RoomType) -> (&'static [T], &'static [T]) {
             ],
         ),
     }
+}
+
+/// The small object types a room of this type always or usually gets (the
+/// catalog's other types of the room turn up only as extras).
+pub fn staple_objects(room: RoomType) -> impl Iterator<Item = T> {
+    let (always, usually) = staples(room);
+    let mut v: Vec<T> = always.to_vec();
+    v.extend(usually.iter().filter(|t| !always.contains(t)));
+    v.into_iter()
 }
 
 /// Small object types that spawn in a room (catalog room bits; no slicing products).
@@ -450,15 +629,12 @@ fn place(
     tries: usize,
     rng: &mut ChaCha8Rng,
 ) -> Option<ObjectId> {
-    let pr = prefs(kind);
+    let pr = receptacles(kind);
     let cands: Vec<(ObjectId, f32)> = recs
         .iter()
         .filter_map(|r| {
             let rk = w.obj(*r).kind;
-            pr.iter()
-                .chain(nested_prefs(kind))
-                .find(|(k, _)| *k == rk)
-                .map(|(_, wt)| (*r, *wt))
+            pr.iter().find(|(k, _)| *k == rk).map(|(_, wt)| (*r, *wt))
         })
         .collect();
     let total: f32 = cands.iter().map(|c| c.1).sum();
@@ -497,10 +673,8 @@ fn place(
             let (cx, cz) = if centre_only {
                 (sb.center().x, sb.center().z)
             } else {
-                (
-                    rng.random_range(sb.min.x + sx / 2.0..=sb.max.x - sx / 2.0),
-                    rng.random_range(sb.min.z + sz / 2.0..=sb.max.z - sz / 2.0),
-                )
+                let ([xlo, xhi], [zlo, zhi]) = spawn_range(w.obj(rec), &sb, sx, sz);
+                (rng.random_range(xlo..=xhi), rng.random_range(zlo..=zhi))
             };
             let pos = Vec3::new(cx, sb.min.y, cz);
             let bx = Aabb {
@@ -521,6 +695,30 @@ fn place(
         }
     }
     None
+}
+
+/// How far behind the front of a cabinet standing on the floor a new object
+/// may start (metres): deeper in, the counter or sink over it hides the object
+/// from every pose in the room.
+pub(super) const LOW_CABINET_DEPTH: f32 = 0.2;
+
+/// The ranges of centres (x, z) for an object of footprint `sx` x `sz` in
+/// `rec`'s support box `sb`: anywhere it fits, but in a cabinet on the floor
+/// only within [`LOW_CABINET_DEPTH`] of its front.
+fn spawn_range(rec: &crate::world::Object, sb: &Aabb, sx: f32, sz: f32) -> ([f32; 2], [f32; 2]) {
+    let mut x = [sb.min.x + sx / 2.0, sb.max.x - sx / 2.0];
+    let mut z = [sb.min.z + sz / 2.0, sb.max.z - sz / 2.0];
+    if rec.kind == T::Cabinet && sb.min.y < 0.5 {
+        let d = LOW_CABINET_DEPTH;
+        // The front faces -z turned by the yaw: 0 -z, 1 -x, 2 +z, 3 +x.
+        match rec.yaw % 4 {
+            0 => z[1] = z[1].min(z[0] + d),
+            1 => x[1] = x[1].min(x[0] + d),
+            2 => z[0] = z[0].max(z[1] - d),
+            _ => x[0] = x[0].max(x[1] - d),
+        }
+    }
+    (x, z)
 }
 
 /// Whether some free agent cell has its camera within reach of the box: the nearest

@@ -492,3 +492,159 @@ fn some_objects_rest_in_dishes() {
     }
     assert!(nested >= 10, "{nested} objects on plates, in bowls or pots");
 }
+
+#[test]
+fn usual_furniture_is_what_half_the_floorplans_have() {
+    for room in RoomType::ALL {
+        let mut counts: std::collections::BTreeMap<T, u32> = Default::default();
+        for i in 1..=FLOORPLANS_PER_ROOM {
+            let w = floorplan(room.base_id() + i).expect("valid");
+            let mut kinds: Vec<T> = w
+                .live()
+                .filter(|o| o.kind.has(Affordances::RECEPTACLE))
+                .map(|o| o.kind)
+                .collect();
+            kinds.sort();
+            kinds.dedup();
+            for k in kinds {
+                *counts.entry(k).or_default() += 1;
+            }
+        }
+        let usual: Vec<T> = counts
+            .iter()
+            .filter(|(_, n)| **n * 2 >= FLOORPLANS_PER_ROOM)
+            .map(|(k, _)| *k)
+            .collect();
+        let mut listed = usual_furniture(room).to_vec();
+        listed.sort();
+        assert_eq!(listed, usual, "{room:?}: counts {counts:?}");
+    }
+}
+
+#[test]
+fn every_placed_type_has_somewhere_to_go_in_each_of_its_rooms() {
+    for t in T::ALL.iter().filter(|t| !t.info().fixed) {
+        let places: Vec<T> = receptacles_of(*t).collect();
+        if t.info().rooms == crate::catalog::Rooms::NONE {
+            assert!(places.is_empty(), "{} is never placed", t.name());
+            continue;
+        }
+        for p in &places {
+            assert!(p.has(Affordances::RECEPTACLE), "{}: {}", t.name(), p.name());
+            assert_ne!(p, t, "{} inside itself", t.name());
+        }
+        for room in RoomType::ALL {
+            if t.info().rooms.0 & room.rooms_bit() == 0 {
+                continue;
+            }
+            assert!(
+                places.iter().any(|p| usual_furniture(room).contains(p)
+                    || p.info().rooms.0 & room.rooms_bit() != 0),
+                "{} has no place in a {}",
+                t.name(),
+                room.name()
+            );
+        }
+    }
+}
+
+/// For every staple of every room type, the receptacle types it started on
+/// over the room type's floorplans (seeds 0-2).
+fn starting_places() -> Vec<(RoomType, T, std::collections::BTreeMap<T, usize>)> {
+    let mut out = vec![];
+    for room in RoomType::ALL {
+        let mut by: std::collections::BTreeMap<T, std::collections::BTreeMap<T, usize>> =
+            Default::default();
+        for i in 1..=FLOORPLANS_PER_ROOM {
+            for seed in 0..3 {
+                let w = generate(room.base_id() + i, seed).expect("valid");
+                for o in w.live().filter(|o| !o.is_fixed()) {
+                    let p = w.obj(o.parent.expect("placed")).kind;
+                    *by.entry(o.kind).or_default().entry(p).or_default() += 1;
+                }
+            }
+        }
+        for t in staple_objects(room) {
+            out.push((room, t, by.remove(&t).unwrap_or_default()));
+        }
+    }
+    out
+}
+
+#[test]
+fn staples_start_in_several_places() {
+    for (room, t, places) in starting_places() {
+        let n: usize = places.values().sum();
+        assert!(n >= 30, "{room:?}: {} placed {n} times", t.name());
+        // Towels hang on their holders (a spare hand towel lies in a cabinet).
+        if matches!(t, T::Towel | T::HandTowel) {
+            continue;
+        }
+        assert!(
+            places.len() >= 2,
+            "{room:?}: {} always starts on {places:?}",
+            t.name()
+        );
+        // No type lives in one place almost always (a pillow on the bed).
+        let top = places.values().max().copied().unwrap_or(0);
+        assert!(
+            top * 100 <= n * 95,
+            "{room:?}: {} starts on {places:?}",
+            t.name()
+        );
+    }
+}
+
+#[test]
+fn pillows_start_off_the_bed_and_off_the_sofa() {
+    let places = starting_places();
+    let of = |room: RoomType| {
+        places
+            .iter()
+            .find(|(r, t, _)| *r == room && *t == T::Pillow)
+            .map(|(_, _, p)| p.clone())
+            .expect("a staple")
+    };
+    let bedroom = of(RoomType::Bedroom);
+    let living = of(RoomType::LivingRoom);
+    for k in [T::Bed, T::Dresser] {
+        assert!(bedroom.get(&k).copied().unwrap_or(0) >= 5, "{bedroom:?}");
+    }
+    for k in [T::Sofa, T::ArmChair] {
+        assert!(living.get(&k).copied().unwrap_or(0) >= 5, "{living:?}");
+    }
+}
+
+#[test]
+fn objects_start_where_a_standing_agent_can_get_at_them() {
+    let mut in_low_cabinets = 0;
+    for id in floorplan_ids() {
+        for seed in SEEDS {
+            let w = generate(id, seed).expect("valid");
+            for o in w.live().filter(|o| !o.is_fixed()) {
+                let p = w.obj(o.parent.expect("placed"));
+                // Behind a shower curtain or glass, out of sight.
+                assert_ne!(p.kind, T::BathtubBasin, "{id}/{seed}: {}", o.kind.name());
+                let sb = p.support_box();
+                if p.kind != T::Cabinet || sb.min.y >= 0.5 {
+                    continue;
+                }
+                // Under a counter, only the front of a cabinet is in view.
+                let b = o.aabb();
+                let gap = match p.yaw % 4 {
+                    0 => b.min.z - sb.min.z,
+                    1 => b.min.x - sb.min.x,
+                    2 => sb.max.z - b.max.z,
+                    _ => sb.max.x - b.max.x,
+                };
+                assert!(
+                    gap <= super::placement::LOW_CABINET_DEPTH + 1e-4,
+                    "{id}/{seed}: {} {gap:.2} m deep in a cabinet",
+                    o.kind.name()
+                );
+                in_low_cabinets += 1;
+            }
+        }
+    }
+    assert!(in_low_cabinets > 200, "{in_low_cabinets}");
+}
