@@ -7,9 +7,12 @@
 //! Coffee a mug and a coffee machine; Boil a potato, water, and a pot on a
 //! burner or a pot/bowl in a microwave; Water Plant a plant and either a
 //! pickupable fillable container with a faucet, or a container already holding
-//! liquid. Placements must fit: the objects of a
-//! "Put All" task fit on one target instance (footprint area within 60 % of the
-//! target's), and slices fit their container the same way.
+//! liquid. Placements must fit: the objects of a "Put All X In One Y" task
+//! fit on one target instance, those of "Put All X On Y" on the target
+//! instances together, and slices on their container, checked by packing them
+//! one by one on a 5 cm grid around the fixtures and objects already there (a
+//! lamp on a side table, a television on its stand, the basin of a sink deck),
+//! as Place finds its free spots.
 //!
 //! Candidates are enumerated in a fixed order, built with [`Task::new`], and
 //! kept only if `!is_satisfied` at the start: that list is [`drawable_tasks`],
@@ -20,7 +23,8 @@
 use super::families::FAMILIES;
 use super::Task;
 use crate::catalog::{Affordances, ObjectType as T, Surface};
-use crate::world::{Liquid, Object, World};
+use crate::geom::{Aabb, Vec3};
+use crate::world::{Liquid, Object, ObjectId, World};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
@@ -80,25 +84,107 @@ impl Scene<'_> {
     fn toast(&self) -> bool {
         self.has(T::Toaster)
     }
+    /// Whether these slices fit together on one usable instance of `y`.
+    fn serve_on(&self, y: T, slices: &[(T, usize)]) -> bool {
+        let f = self.faucet();
+        let inst: Vec<&Object> = self.of(y).filter(|o| f || !o.state.dirty).collect();
+        let sizes: Vec<Vec3> = slices
+            .iter()
+            .flat_map(|&(t, n)| {
+                let [x, h, z] = t.info().size;
+                std::iter::repeat_n(Vec3::new(x, h, z), n)
+            })
+            .collect();
+        let class = slices.first().map_or(y, |(t, _)| *t);
+        room_for(self.w, &inst, class, &sizes, true)
+    }
 }
 
-/// Footprint area of a catalog type (x * z).
-fn area(t: T) -> f32 {
-    let s = t.info().size;
-    s[0] * s[2]
+/// Grid pitch of the packing check (metres), the Place action's.
+const PACK_STEP: f32 = 0.05;
+
+/// A receptacle instance with the boxes already taking room in it.
+struct Bin {
+    support: Aabb,
+    taken: Vec<Aabb>,
 }
 
-/// Whether `n` objects of type `x` fit together on one instance `y`.
-fn fits(y: &Object, x: T, n: usize) -> bool {
-    let sb = y.support_box();
-    let (sx, sy, sz) = (
-        sb.max.x - sb.min.x,
-        sb.max.y - sb.min.y,
-        sb.max.z - sb.min.z,
-    );
-    let s = x.info().size;
-    let (a, b) = (s[0].max(s[2]), s[0].min(s[2]));
-    a <= sx.max(sz) && b <= sx.min(sz) && s[1] <= sy && n as f32 * area(x) <= 0.6 * sx * sz
+impl Bin {
+    /// `y` with the boxes of whatever stands in its support region except `y`
+    /// itself, the furniture it is part of (a box that holds `y`'s) and the
+    /// objects of class `x` with their contents, which are the ones to be placed.
+    fn new(w: &World, y: &Object, x: T) -> Bin {
+        let moving: Vec<ObjectId> = w
+            .live()
+            .filter(|o| o.kind.task_class() == x.task_class())
+            .map(|o| o.id)
+            .collect();
+        let support = y.support_box();
+        let yb = y.aabb();
+        let holds = |b: &Aabb| {
+            b.min.x <= yb.min.x + 0.01
+                && b.min.y <= yb.min.y + 0.01
+                && b.min.z <= yb.min.z + 0.01
+                && b.max.x >= yb.max.x - 0.01
+                && b.max.y >= yb.max.y - 0.01
+                && b.max.z >= yb.max.z - 0.01
+        };
+        let taken = w
+            .live()
+            .filter(|o| o.id != y.id && !matches!(o.kind, T::Floor | T::Wall))
+            .filter(|o| !moving.iter().any(|m| *m == o.id || w.is_inside(o.id, *m)))
+            .map(|o| o.aabb())
+            .filter(|b| b.overlaps(&support, 0.001) && !holds(b))
+            .collect();
+        Bin { support, taken }
+    }
+
+    /// Puts a box of `size` (either way round) at the first free spot of a
+    /// 5 cm grid over the support box; whether there was one.
+    fn put(&mut self, size: Vec3) -> bool {
+        let sb = self.support;
+        if size.y > sb.max.y - sb.min.y + 0.001 {
+            return false;
+        }
+        for (sx, sz) in [(size.x, size.z), (size.z, size.x)] {
+            let (xlo, xhi) = (sb.min.x + sx / 2.0, sb.max.x - sx / 2.0);
+            let (zlo, zhi) = (sb.min.z + sz / 2.0, sb.max.z - sz / 2.0);
+            if xhi < xlo - 0.001 || zhi < zlo - 0.001 {
+                continue;
+            }
+            let steps = |lo: f32, hi: f32| {
+                let k = ((hi - lo).max(0.0) / PACK_STEP) as usize;
+                (0..=k + 1).map(move |i| (lo + i as f32 * PACK_STEP).min(hi.max(lo)))
+            };
+            for cz in steps(zlo, zhi) {
+                for cx in steps(xlo, xhi) {
+                    let b = Aabb {
+                        min: Vec3::new(cx - sx / 2.0, sb.min.y, cz - sz / 2.0),
+                        max: Vec3::new(cx + sx / 2.0, sb.min.y + size.y, cz + sz / 2.0),
+                    };
+                    if !self.taken.iter().any(|t| t.overlaps(&b, 0.001)) {
+                        self.taken.push(b);
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Whether objects of these sizes (class `x`) can all be placed on the
+/// instances `ys` (`one`: all on a single one), packed one by one around the
+/// fixtures and objects already there, the way Place finds free spots.
+fn room_for(w: &World, ys: &[&Object], x: T, sizes: &[Vec3], one: bool) -> bool {
+    if one {
+        return ys.iter().any(|y| {
+            let mut bin = Bin::new(w, y, x);
+            sizes.iter().all(|s| bin.put(*s))
+        });
+    }
+    let mut bins: Vec<Bin> = ys.iter().map(|y| Bin::new(w, y, x)).collect();
+    sizes.iter().all(|s| bins.iter_mut().any(|b| b.put(*s)))
 }
 
 fn strs(v: &[&str]) -> Vec<String> {
@@ -163,9 +249,11 @@ fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
                 if n == 0 || n > 4 || x.info().rooms.0 == 0 {
                     continue;
                 }
-                for y in PUT_TARGETS.iter().filter(|y| **y != *x && s.has(**y)) {
-                    let need = if one { n } else { 1 };
-                    if !s.of(*y).any(|yo| fits(yo, *x, need)) {
+                let ys = PUT_TARGETS.iter().filter(|y| **y != *x && s.has(**y));
+                let sizes: Vec<Vec3> = s.of(*x).map(|o| o.size).collect();
+                for y in ys {
+                    let inst: Vec<&Object> = s.of(*y).collect();
+                    if !room_for(w, &inst, *x, &sizes, one) {
                         continue;
                     }
                     let prep = match y.info().surface {
@@ -183,7 +271,12 @@ fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
                 out.push(strs(&["Potato"]));
             }
         }
-        "Plate Of Toast" if s.has(T::Bread) && s.knife() && s.toast() && s.usable(T::Plate) > 0 => {
+        "Plate Of Toast"
+            if s.has(T::Bread)
+                && s.knife()
+                && s.toast()
+                && s.serve_on(T::Plate, &[(T::BreadSliced, 1)]) =>
+        {
             out.push(vec![]);
         }
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" if s.knife() => {
@@ -198,9 +291,9 @@ fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
                 if cooked && !can_cook {
                     continue;
                 }
-                for y in containers.iter().filter(|y| s.usable(**y) > 0) {
+                for y in containers {
                     for n in 1..=pieces.min(3) as usize {
-                        if s.of(*y).any(|yo| fits(yo, product, n)) {
+                        if s.serve_on(y, &[(product, n)]) {
                             out.push(strs(&[&n.to_string(), x.name(), "on", y.name()]));
                         }
                     }
@@ -209,13 +302,20 @@ fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
         }
         "Sandwich" => {
             let ok = [T::Bread, T::Lettuce, T::Tomato].iter().all(|t| s.has(*t));
-            if ok && s.knife() && s.toast() && s.usable(T::Plate) > 0 {
+            if ok && s.knife() && s.toast() {
                 for (l, t) in [(1, 1), (1, 2), (2, 1), (2, 2)] {
-                    out.push(strs(&[&l.to_string(), &t.to_string()]));
+                    let slices = [
+                        (T::BreadSliced, 2),
+                        (T::LettuceSliced, l),
+                        (T::TomatoSliced, t),
+                    ];
+                    if s.serve_on(T::Plate, &slices) {
+                        out.push(strs(&[&l.to_string(), &t.to_string()]));
+                    }
                 }
             }
         }
-        "Salad" if s.knife() && s.usable(T::Plate) > 0 => {
+        "Salad" if s.knife() => {
             for (l, t, p) in [
                 (1, 1, 0),
                 (1, 1, 1),
@@ -225,7 +325,15 @@ fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
                 (1, 0, 1),
             ] {
                 let need = [(T::Lettuce, l), (T::Tomato, t), (T::Potato, p)];
-                if need.iter().all(|(k, n)| *n == 0 || s.has(*k)) && (p == 0 || s.cook_potato()) {
+                let slices = [
+                    (T::LettuceSliced, l),
+                    (T::TomatoSliced, t),
+                    (T::PotatoSliced, p),
+                ];
+                if need.iter().all(|(k, n)| *n == 0 || s.has(*k))
+                    && (p == 0 || s.cook_potato())
+                    && s.serve_on(T::Plate, &slices)
+                {
                     out.push(strs(&[&l.to_string(), &t.to_string(), &p.to_string()]));
                 }
             }
