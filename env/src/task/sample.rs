@@ -14,6 +14,15 @@
 //! lamp on a side table, a television on its stand, the basin of a sink deck),
 //! as Place finds its free spots.
 //!
+//! "Put All X On Y" and "Put All X In One Y" are about a room's usual things:
+//! X is one of the small objects its room type always or usually gets, Y one of
+//! [`PUT_TARGETS`] that the room type usually has (furniture in at least half of
+//! its floorplans, or a staple box) and one of the places X is kept
+//! ([`scene::receptacles_of`]: pillows onto a bed or an arm chair, never into a
+//! drawer). Occasional pieces (a living room's dining table, a bedroom's safe)
+//! and occasional extras (boots, a dumbbell) are left out, so that every
+//! combination of the vocabulary can be drawn in many homes, not two or three.
+//!
 //! Candidates are enumerated in a fixed order, built with [`Task::new`], and
 //! kept only if `!is_satisfied` at the start: that list is [`drawable_tasks`],
 //! and [`sample_task`] picks one of it uniformly with the caller's rng (the
@@ -24,6 +33,7 @@ use super::families::FAMILIES;
 use super::Task;
 use crate::catalog::{Affordances, ObjectType as T, Surface};
 use crate::geom::{Aabb, Vec3};
+use crate::scene;
 use crate::world::{Liquid, Object, ObjectId, World};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -51,6 +61,13 @@ const PUT_TARGETS: &[T] = &[
     T::Sofa,
     T::TVStand,
 ];
+
+/// Small objects "Put All" tasks leave alone: plungers and scrub brushes stand
+/// on the floor by the toilet in real bathrooms, and the floor holds nothing
+/// here; they are kept in a cabinet or on a wall shelf instead, which few
+/// bathrooms have together (and a plunger fits only some cabinets), so a task
+/// to gather them could be drawn in a handful of homes only.
+const NOT_PUT: &[T] = &[T::Plunger, T::ScrubBrush];
 
 struct Scene<'a> {
     w: &'a World,
@@ -244,12 +261,21 @@ fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
         }
         "Put All X On Y" | "Put All X In One Y" => {
             let one = family == "Put All X In One Y";
-            for x in T::ALL.iter().filter(|t| t.has(Affordances::PICKUPABLE)) {
+            let room = w.room.kind;
+            let staples: Vec<T> = scene::staple_objects(room).collect();
+            let usual = |y: T| scene::usual_furniture(room).contains(&y) || staples.contains(&y);
+            let kept = |x: T, y: T| scene::receptacles_of(x).any(|r| r.task_class() == y);
+            for x in T::ALL
+                .iter()
+                .filter(|t| staples.contains(t) && !NOT_PUT.contains(t))
+            {
                 let n = s.of(*x).count();
-                if n == 0 || n > 4 || x.info().rooms.0 == 0 {
+                if n == 0 || n > 4 {
                     continue;
                 }
-                let ys = PUT_TARGETS.iter().filter(|y| **y != *x && s.has(**y));
+                let ys = PUT_TARGETS
+                    .iter()
+                    .filter(|y| **y != *x && usual(**y) && kept(*x, **y) && s.has(**y));
                 let sizes: Vec<Vec3> = s.of(*x).map(|o| o.size).collect();
                 for y in ys {
                     let inst: Vec<&Object> = s.of(*y).collect();
