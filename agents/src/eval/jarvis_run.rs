@@ -169,14 +169,14 @@ mod tests {
     #[test]
     fn jarvis_solves_tfd_instances_of_eight_families_from_the_dialog_alone() {
         let cases = [
-            ("Coffee", 29, 2),
-            ("Put All X On Y", 430, 18),
+            ("Coffee", 29, 4),
+            ("Put All X On Y", 430, 21),
             ("Water Plant", 17, 89),
             ("Clean All X", 19, 55),
-            ("Boil X", 4, 70),
+            ("Boil X", 4, 73),
             ("Plate Of Toast", 23, 227),
-            ("N Slices Of X In Y", 26, 176),
-            ("Salad", 10, 88),
+            ("N Slices Of X In Y", 26, 183),
+            ("Salad", 10, 125),
         ];
         for (family, fp, k) in cases {
             let g = game(family, fp, k);

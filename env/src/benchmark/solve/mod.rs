@@ -26,11 +26,13 @@
 //! Census (`tests::census_all_families`, ignored: kitchens 1-30 for the kitchen
 //! families, every room for Water Plant, Clean All X and the Put All families,
 //! two seeds each; solved / sampled, mean actions Shortest / HumanLike): Water
-//! Plant 94% 34/77, Coffee 93% 26/95, Clean All X 67% 24/92, Put All X On Y 86%
-//! 25/66, Put All X In One Y 89% 23/62, Boil X 83% 43/186, Plate Of Toast 92%
-//! 44/192, N Slices 88% 41/157, N Cooked Slices 82% 60/287, Sandwich 85%
-//! 110/461, Salad 82% 79/340, Breakfast 70% 112/446. The failures are objects
-//! no pose reaches and full or colliding receptacles; the generator drops them.
+//! Plant 97% 31/79, Coffee 100% 26/92, Clean All X 79% 21/90, Put All X On Y
+//! 98% 22/59, Put All X In One Y 98% 22/58, Boil X 85% 41/178, Plate Of Toast
+//! 92% 45/185, N Slices 90% 44/163, N Cooked Slices 80% 66/297, Sandwich 77%
+//! 114/463, Salad 80% 83/348, Breakfast 75% 104/428. The failures are objects
+//! no pose reaches and full or colliding receptacles (a cluttered sink basin, a
+//! plate too small for a sandwich's slices side by side); the generator drops
+//! them.
 
 #[cfg(test)]
 mod tests;

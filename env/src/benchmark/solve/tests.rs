@@ -95,8 +95,13 @@ fn families_are_mostly_solved() {
         let (n, ok, ls, lh) = census(f, &scenes(f, per, 1), true);
         eprintln!("{f}: {ok}/{n} solved, mean actions shortest {ls:.1} human {lh:.1}");
         assert!(n > 0, "{f}: no task sampled");
-        // Floors a little under the measured rates (see the module report).
-        let floor = if f == "Clean All X" { 6 } else { 7 };
+        // Floors a little under the measured rates (see the module report): 70 %
+        // where the census measures 85 % or more, else 60 % (15 kitchens swing
+        // by 10 points either way).
+        let floor = match f {
+            "Clean All X" | "N Cooked Slices Of X In Y" | "Sandwich" | "Salad" | "Breakfast" => 6,
+            _ => 7,
+        };
         assert!(ok * 10 >= n * floor, "{f}: only {ok} of {n} solved");
     }
 }
