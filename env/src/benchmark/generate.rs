@@ -2,7 +2,7 @@
 //! (floorplan, seed, family), and whole splits of games with their EDH and TfD
 //! instances.
 //!
-//! Splits (DESIGN 4.3): of each room type's 30 floorplans, the first 24 ids
+//! Splits: of each room type's 30 floorplans, the first 24 ids
 //! (1-24, 201-224, 301-324, 401-424) are "seen" and serve train, valid_seen and
 //! test_seen; the last 6 (25-30, 225-230, 325-330, 425-430) are "unseen" and
 //! serve valid_unseen and test_unseen only. Seen splits share floorplans but

@@ -350,6 +350,21 @@ fn times(det: Determiner, n: u32) -> u32 {
     }
 }
 
+/// Whether every shared part of `def` (a sink, a knife, a serving spot, the Y
+/// of a "Put All"), nested ones included, has an object in `world` meeting all
+/// of its conditions: no agent can make one, so a task lacking one can never
+/// succeed.
+pub fn shared_parts_available(def: &Definition, world: &World) -> bool {
+    def.parts.iter().all(|p| match &p.kind {
+        PartKind::Objects(o) if o.shareable => world.live().any(|x| {
+            let pm = primary(o, x);
+            pm && all(o, met(world, o, x, pm))
+        }),
+        PartKind::Objects(_) => true,
+        PartKind::Task(d) => shared_parts_available(d, world),
+    })
+}
+
 /// Checks `def` with `n` copies asked of each part.
 pub fn check(def: &Definition, world: &World, n: u32) -> Report {
     let mut subgoals = Vec::new();

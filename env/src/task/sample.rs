@@ -4,22 +4,41 @@
 //! produced there: slices need their sliceable source and a knife; toast a
 //! toaster; cooked potato slices a burner or microwave; anything that must be
 //! clean, or a container that must be emptied, a faucet with its basin;
-//! Coffee a mug and a coffee machine; Boil a potato, water, and a pot on a
-//! burner or a pot/bowl in a microwave; Water Plant a plant and either a
+//! Coffee a mug and a coffee machine; Boil an uncooked potato, water, and a pot
+//! on a burner or a pot/bowl in a microwave; Water Plant a plant and either a
 //! pickupable fillable container with a faucet, or a container already holding
-//! liquid. Placements must fit: the objects of a
-//! "Put All" task fit on one target instance (footprint area within 60 % of the
-//! target's), and slices fit their container the same way.
+//! liquid. Placements must fit: the objects of a "Put All X In One Y" task
+//! fit on one target instance, those of "Put All X On Y" on the target
+//! instances together, and slices on their container, checked by packing them
+//! one by one on a 5 cm grid around the fixtures and objects already there (a
+//! lamp on a side table, a television on its stand, the basin of a sink deck),
+//! as Place finds its free spots.
 //!
-//! Candidates are enumerated in a fixed order (Breakfast draws its items from
-//! the rng), built with [`Task::new`], and kept only if `!is_satisfied` at the
-//! start; [`sample_task`] picks one uniformly with the caller's rng.
+//! "Put All X On Y" and "Put All X In One Y" are about a room's usual things:
+//! X is one of the small objects its room type always or usually gets, Y one of
+//! [`PUT_TARGETS`] that the room type usually has (furniture in at least half of
+//! its floorplans, or a staple box) and one of the places X is kept
+//! ([`scene::receptacles_of`]: pillows onto a bed or an arm chair, never into a
+//! drawer). Occasional pieces (a living room's dining table, a bedroom's safe)
+//! and occasional extras (boots, a dumbbell) are left out, so that every
+//! combination of the vocabulary can be drawn in many homes, not two or three.
+//!
+//! Candidates are enumerated in a fixed order, built with [`Task::new`], and
+//! kept only if every shared part of the definition has its object in the
+//! scene (the checker's sink, a Knife for slices, the serving spot: nothing can
+//! make one) and the task is not satisfied at the start: that list is
+//! [`drawable_tasks`],
+//! and [`sample_task`] picks one of it uniformly with the caller's rng (the
+//! only randomness), so a census of the lists over the floorplans covers
+//! exactly what can be drawn.
 
 use super::families::FAMILIES;
 use super::Task;
 use crate::catalog::{Affordances, ObjectType as T, Surface};
-use crate::world::{Liquid, Object, World};
-use rand::{Rng, SeedableRng};
+use crate::geom::{Aabb, Vec3};
+use crate::scene;
+use crate::world::{Liquid, Object, ObjectId, World};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 /// Large receptacles that "Put All" tasks target.
@@ -45,6 +64,13 @@ const PUT_TARGETS: &[T] = &[
     T::Sofa,
     T::TVStand,
 ];
+
+/// Small objects "Put All" tasks leave alone: plungers and scrub brushes stand
+/// on the floor by the toilet in real bathrooms, and the floor holds nothing
+/// here; they are kept in a cabinet or on a wall shelf instead, which few
+/// bathrooms have together (and a plunger fits only some cabinets), so a task
+/// to gather them could be drawn in a handful of homes only.
+const NOT_PUT: &[T] = &[T::Plunger, T::ScrubBrush];
 
 struct Scene<'a> {
     w: &'a World,
@@ -78,33 +104,115 @@ impl Scene<'_> {
     fn toast(&self) -> bool {
         self.has(T::Toaster)
     }
+    /// Whether these slices fit together on one usable instance of `y`.
+    fn serve_on(&self, y: T, slices: &[(T, usize)]) -> bool {
+        let f = self.faucet();
+        let inst: Vec<&Object> = self.of(y).filter(|o| f || !o.state.dirty).collect();
+        let sizes: Vec<Vec3> = slices
+            .iter()
+            .flat_map(|&(t, n)| {
+                let [x, h, z] = t.info().size;
+                std::iter::repeat_n(Vec3::new(x, h, z), n)
+            })
+            .collect();
+        let class = slices.first().map_or(y, |(t, _)| *t);
+        room_for(self.w, &inst, class, &sizes, true)
+    }
 }
 
-/// Footprint area of a catalog type (x * z).
-fn area(t: T) -> f32 {
-    let s = t.info().size;
-    s[0] * s[2]
+/// Grid pitch of the packing check (metres), the Place action's.
+const PACK_STEP: f32 = 0.05;
+
+/// A receptacle instance with the boxes already taking room in it.
+struct Bin {
+    support: Aabb,
+    taken: Vec<Aabb>,
 }
 
-/// Whether `n` objects of type `x` fit together on one instance `y`.
-fn fits(y: &Object, x: T, n: usize) -> bool {
-    let sb = y.support_box();
-    let (sx, sy, sz) = (
-        sb.max.x - sb.min.x,
-        sb.max.y - sb.min.y,
-        sb.max.z - sb.min.z,
-    );
-    let s = x.info().size;
-    let (a, b) = (s[0].max(s[2]), s[0].min(s[2]));
-    a <= sx.max(sz) && b <= sx.min(sz) && s[1] <= sy && n as f32 * area(x) <= 0.6 * sx * sz
+impl Bin {
+    /// `y` with the boxes of whatever stands in its support region except `y`
+    /// itself, the furniture it is part of (a box that holds `y`'s) and the
+    /// objects of class `x` with their contents, which are the ones to be placed.
+    fn new(w: &World, y: &Object, x: T) -> Bin {
+        let moving: Vec<ObjectId> = w
+            .live()
+            .filter(|o| o.kind.task_class() == x.task_class())
+            .map(|o| o.id)
+            .collect();
+        let support = y.support_box();
+        let yb = y.aabb();
+        let holds = |b: &Aabb| {
+            b.min.x <= yb.min.x + 0.01
+                && b.min.y <= yb.min.y + 0.01
+                && b.min.z <= yb.min.z + 0.01
+                && b.max.x >= yb.max.x - 0.01
+                && b.max.y >= yb.max.y - 0.01
+                && b.max.z >= yb.max.z - 0.01
+        };
+        let taken = w
+            .live()
+            .filter(|o| o.id != y.id && !matches!(o.kind, T::Floor | T::Wall))
+            .filter(|o| !moving.iter().any(|m| *m == o.id || w.is_inside(o.id, *m)))
+            .map(|o| o.aabb())
+            .filter(|b| b.overlaps(&support, 0.001) && !holds(b))
+            .collect();
+        Bin { support, taken }
+    }
+
+    /// Puts a box of `size` (either way round) at the first free spot of a
+    /// 5 cm grid over the support box; whether there was one.
+    fn put(&mut self, size: Vec3) -> bool {
+        let sb = self.support;
+        if size.y > sb.max.y - sb.min.y + 0.001 {
+            return false;
+        }
+        for (sx, sz) in [(size.x, size.z), (size.z, size.x)] {
+            let (xlo, xhi) = (sb.min.x + sx / 2.0, sb.max.x - sx / 2.0);
+            let (zlo, zhi) = (sb.min.z + sz / 2.0, sb.max.z - sz / 2.0);
+            if xhi < xlo - 0.001 || zhi < zlo - 0.001 {
+                continue;
+            }
+            let steps = |lo: f32, hi: f32| {
+                let k = ((hi - lo).max(0.0) / PACK_STEP) as usize;
+                (0..=k + 1).map(move |i| (lo + i as f32 * PACK_STEP).min(hi.max(lo)))
+            };
+            for cz in steps(zlo, zhi) {
+                for cx in steps(xlo, xhi) {
+                    let b = Aabb {
+                        min: Vec3::new(cx - sx / 2.0, sb.min.y, cz - sz / 2.0),
+                        max: Vec3::new(cx + sx / 2.0, sb.min.y + size.y, cz + sz / 2.0),
+                    };
+                    if !self.taken.iter().any(|t| t.overlaps(&b, 0.001)) {
+                        self.taken.push(b);
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Whether objects of these sizes (class `x`) can all be placed on the
+/// instances `ys` (`one`: all on a single one), packed one by one around the
+/// fixtures and objects already there, the way Place finds free spots.
+fn room_for(w: &World, ys: &[&Object], x: T, sizes: &[Vec3], one: bool) -> bool {
+    if one {
+        return ys.iter().any(|y| {
+            let mut bin = Bin::new(w, y, x);
+            sizes.iter().all(|s| bin.put(*s))
+        });
+    }
+    let mut bins: Vec<Bin> = ys.iter().map(|y| Bin::new(w, y, x)).collect();
+    sizes.iter().all(|s| bins.iter_mut().any(|b| b.put(*s)))
 }
 
 fn strs(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
 
-/// Candidate parameter lists of `family` in this world (Breakfast: one random draw).
-fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>> {
+/// Candidate parameter lists of `family` in this world, in a fixed order.
+fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
     let s = Scene { w };
     let fillable = [
         T::Bottle,
@@ -156,14 +264,25 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
         }
         "Put All X On Y" | "Put All X In One Y" => {
             let one = family == "Put All X In One Y";
-            for x in T::ALL.iter().filter(|t| t.has(Affordances::PICKUPABLE)) {
+            let room = w.room.kind;
+            let staples: Vec<T> = scene::staple_objects(room).collect();
+            let usual = |y: T| scene::usual_furniture(room).contains(&y) || staples.contains(&y);
+            let kept = |x: T, y: T| scene::receptacles_of(x).any(|r| r.task_class() == y);
+            for x in T::ALL
+                .iter()
+                .filter(|t| staples.contains(t) && !NOT_PUT.contains(t))
+            {
                 let n = s.of(*x).count();
-                if n == 0 || n > 4 || x.info().rooms.0 == 0 {
+                if n == 0 || n > 4 {
                     continue;
                 }
-                for y in PUT_TARGETS.iter().filter(|y| **y != *x && s.has(**y)) {
-                    let need = if one { n } else { 1 };
-                    if !s.of(*y).any(|yo| fits(yo, *x, need)) {
+                let ys = PUT_TARGETS
+                    .iter()
+                    .filter(|y| **y != *x && usual(**y) && kept(*x, **y) && s.has(**y));
+                let sizes: Vec<Vec3> = s.of(*x).map(|o| o.size).collect();
+                for y in ys {
+                    let inst: Vec<&Object> = s.of(*y).collect();
+                    if !room_for(w, &inst, *x, &sizes, one) {
                         continue;
                     }
                     let prep = match y.info().surface {
@@ -177,11 +296,18 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
         "Boil X" => {
             let vessel =
                 (s.has(T::Pot) && s.cook_potato()) || (s.has(T::Bowl) && s.has(T::Microwave));
-            if s.has(T::Potato) && s.faucet() && vessel {
+            // Only a potato that becomes cooked in the water boils.
+            let raw = s.of(T::Potato).any(|o| !o.state.cooked);
+            if raw && s.faucet() && vessel {
                 out.push(strs(&["Potato"]));
             }
         }
-        "Plate Of Toast" if s.has(T::Bread) && s.knife() && s.toast() && s.usable(T::Plate) > 0 => {
+        "Plate Of Toast"
+            if s.has(T::Bread)
+                && s.knife()
+                && s.toast()
+                && s.serve_on(T::Plate, &[(T::BreadSliced, 1)]) =>
+        {
             out.push(vec![]);
         }
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" if s.knife() => {
@@ -196,9 +322,9 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
                 if cooked && !can_cook {
                     continue;
                 }
-                for y in containers.iter().filter(|y| s.usable(**y) > 0) {
+                for y in containers {
                     for n in 1..=pieces.min(3) as usize {
-                        if s.of(*y).any(|yo| fits(yo, product, n)) {
+                        if s.serve_on(y, &[(product, n)]) {
                             out.push(strs(&[&n.to_string(), x.name(), "on", y.name()]));
                         }
                     }
@@ -207,13 +333,20 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
         }
         "Sandwich" => {
             let ok = [T::Bread, T::Lettuce, T::Tomato].iter().all(|t| s.has(*t));
-            if ok && s.knife() && s.toast() && s.usable(T::Plate) > 0 {
+            if ok && s.knife() && s.toast() {
                 for (l, t) in [(1, 1), (1, 2), (2, 1), (2, 2)] {
-                    out.push(strs(&[&l.to_string(), &t.to_string()]));
+                    let slices = [
+                        (T::BreadSliced, 2),
+                        (T::LettuceSliced, l),
+                        (T::TomatoSliced, t),
+                    ];
+                    if s.serve_on(T::Plate, &slices) {
+                        out.push(strs(&[&l.to_string(), &t.to_string()]));
+                    }
                 }
             }
         }
-        "Salad" if s.knife() && s.usable(T::Plate) > 0 => {
+        "Salad" if s.knife() => {
             for (l, t, p) in [
                 (1, 1, 0),
                 (1, 1, 1),
@@ -223,108 +356,128 @@ fn candidates(w: &World, family: &str, rng: &mut ChaCha8Rng) -> Vec<Vec<String>>
                 (1, 0, 1),
             ] {
                 let need = [(T::Lettuce, l), (T::Tomato, t), (T::Potato, p)];
-                if need.iter().all(|(k, n)| *n == 0 || s.has(*k)) && (p == 0 || s.cook_potato()) {
+                let slices = [
+                    (T::LettuceSliced, l),
+                    (T::TomatoSliced, t),
+                    (T::PotatoSliced, p),
+                ];
+                if need.iter().all(|(k, n)| *n == 0 || s.has(*k))
+                    && (p == 0 || s.cook_potato())
+                    && s.serve_on(T::Plate, &slices)
+                {
                     out.push(strs(&[&l.to_string(), &t.to_string(), &p.to_string()]));
                 }
             }
         }
-        "Breakfast" => out.extend(breakfast(w, rng)),
+        "Breakfast" => out = breakfasts(w),
         _ => {}
     }
     out
 }
 
-/// One random feasible breakfast (after up to 30 draws), or none.
-fn breakfast(w: &World, rng: &mut ChaCha8Rng) -> Option<Vec<String>> {
+/// Every breakfast the world supports, in a fixed order: each non-empty set
+/// of the items it can make (coffee, plate of toast, potato dish, apple dish,
+/// sandwich, salad), each container of the two dishes (Plate or Bowl; "Plate"
+/// when the dish is not asked for), each serving receptacle present, as long as
+/// the clean or cleanable plates and bowls cover the containers.
+fn breakfasts(w: &World) -> Vec<Vec<String>> {
     let serve: Vec<T> = [T::DiningTable, T::CounterTop]
         .into_iter()
         .filter(|t| w.live().any(|o| o.kind == *t))
         .collect();
     if serve.is_empty() {
-        return None;
+        return vec![];
     }
-    let mut d = ChaCha8Rng::seed_from_u64(0);
-    let ok = |f: &str, d: &mut ChaCha8Rng| !candidates(w, f, d).is_empty();
+    let ok = |f: &str| !candidates(w, f).is_empty();
     let item = [
-        ok("Coffee", &mut d),
-        ok("Plate Of Toast", &mut d),
-        candidates(w, "N Cooked Slices Of X In Y", &mut d)
+        ok("Coffee"),
+        ok("Plate Of Toast"),
+        candidates(w, "N Cooked Slices Of X In Y")
             .iter()
             .any(|p| p[1] == "Potato" && p[0] == "2"),
-        candidates(w, "N Slices Of X In Y", &mut d)
+        candidates(w, "N Slices Of X In Y")
             .iter()
             .any(|p| p[1] == "Apple"),
-        ok("Sandwich", &mut d),
-        candidates(w, "Salad", &mut d)
+        ok("Sandwich"),
+        candidates(w, "Salad")
             .iter()
             .any(|p| p == &strs(&["1", "1", "1"])),
     ];
     let plates = Scene { w }.usable(T::Plate);
     let bowls = Scene { w }.usable(T::Bowl);
-    for _ in 0..30 {
-        let pick: Vec<u32> = item
-            .iter()
-            .map(|f| (*f && rng.random_bool(0.5)) as u32)
-            .collect();
-        if pick.iter().sum::<u32>() == 0 {
+    let mut out = vec![];
+    for set in 1u32..64 {
+        let pick: Vec<u32> = (0..6).map(|i| (set >> i) & 1).collect();
+        if (0..6).any(|i| pick[i] == 1 && !item[i]) {
             continue;
         }
-        let (pc, ac) = (
-            if rng.random_bool(0.5) {
-                T::Plate
+        let dish = |i: usize| -> &'static [T] {
+            if pick[i] == 1 {
+                &[T::Plate, T::Bowl]
             } else {
-                T::Bowl
-            },
-            if rng.random_bool(0.5) {
-                T::Plate
-            } else {
-                T::Bowl
-            },
-        );
-        let on_plates = pick[1] + pick[4] + pick[5];
-        let need = |c: T| {
-            on_plates * (c == T::Plate) as u32
-                + pick[2] * (pc == c) as u32
-                + pick[3] * (ac == c) as u32
+                &[T::Plate]
+            }
         };
-        if need(T::Plate) as usize > plates || need(T::Bowl) as usize > bowls {
-            continue;
+        for &pc in dish(2) {
+            for &ac in dish(3) {
+                let on_plates = pick[1] + pick[4] + pick[5];
+                let need = |c: T| {
+                    on_plates * (c == T::Plate) as u32
+                        + pick[2] * (pc == c) as u32
+                        + pick[3] * (ac == c) as u32
+                };
+                if need(T::Plate) as usize > plates || need(T::Bowl) as usize > bowls {
+                    continue;
+                }
+                let n = |i: usize| pick[i].to_string();
+                for sv in &serve {
+                    out.push(vec![
+                        n(0),
+                        n(1),
+                        n(2),
+                        pc.name().into(),
+                        n(3),
+                        ac.name().into(),
+                        n(4),
+                        "1".into(),
+                        "1".into(),
+                        n(5),
+                        "1".into(),
+                        "1".into(),
+                        "1".into(),
+                        sv.name().into(),
+                    ]);
+                }
+            }
         }
-        let sv = serve[rng.random_range(0..serve.len())];
-        let n = |i: usize| pick[i].to_string();
-        return Some(vec![
-            n(0),
-            n(1),
-            n(2),
-            pc.name().into(),
-            n(3),
-            ac.name().into(),
-            n(4),
-            "1".into(),
-            "1".into(),
-            n(5),
-            "1".into(),
-            "1".into(),
-            "1".into(),
-            sv.name().into(),
-        ]);
     }
-    None
+    out
+}
+
+/// Every task of `family` the sampler draws from in `world`, in a fixed order:
+/// the candidates whose needs the world meets, built with [`Task::new`] and not
+/// satisfied at the start. [`sample_task`] picks one of them uniformly, so this
+/// list is exactly what can be drawn (empty for an unknown family).
+pub fn drawable_tasks(world: &World, family: &str) -> Vec<Task> {
+    candidates(world, family)
+        .into_iter()
+        .filter_map(|p| Task::new(family, &p).ok())
+        .filter(|t| {
+            super::check::shared_parts_available(t.definition(), world) && !t.is_satisfied(world)
+        })
+        .collect()
 }
 
 /// A random task of `family` that `world` supports and that is not satisfied
-/// in it, or `None` when the family is infeasible there (or unknown).
+/// in it (a uniform pick from [`drawable_tasks`]), or `None` when the family is
+/// infeasible there (or unknown).
 pub fn sample_task(world: &World, family: &str, rng: &mut ChaCha8Rng) -> Option<Task> {
-    let tasks: Vec<Task> = candidates(world, family, rng)
-        .into_iter()
-        .filter_map(|p| Task::new(family, &p).ok())
-        .filter(|t| !t.is_satisfied(world))
-        .collect();
+    let mut tasks = drawable_tasks(world, family);
     if tasks.is_empty() {
         return None;
     }
     let i = rng.random_range(0..tasks.len());
-    tasks.into_iter().nth(i)
+    Some(tasks.swap_remove(i))
 }
 
 /// Like [`sample_task`], but first stages the initial state TEACh's game setup
@@ -365,11 +518,11 @@ pub fn sample_task_staged(world: &mut World, family: &str, rng: &mut ChaCha8Rng)
     Some(t)
 }
 
-/// The families `world` supports (in TEACH_FACTS order).
+/// The families `world` supports (in the order of [`FAMILIES`]).
 pub fn families_for(world: &World) -> Vec<&'static str> {
     FAMILIES
         .iter()
         .copied()
-        .filter(|f| sample_task(world, f, &mut ChaCha8Rng::seed_from_u64(0)).is_some())
+        .filter(|f| !drawable_tasks(world, f).is_empty())
         .collect()
 }
