@@ -17,8 +17,8 @@
 //! game's task are kept ([`contributes`]); a segment without one, or whose
 //! expectations already hold at its start, is no instance.
 //!
-//! Files: [`expect`] (what a segment is judged by: [`Change`], [`Expectation`],
-//! their check and their TEACh forms), [`changes`] (the changes between two
+//! Files: `expect.rs` (what a segment is judged by: [`Change`], [`Expectation`],
+//! their check and their TEACh forms), `changes.rs` (the changes between two
 //! worlds and which of them a task gains from), this file (instances and
 //! cutting).
 
