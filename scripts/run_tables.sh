@@ -5,11 +5,11 @@
 # the built extension (`make build`). About 15 minutes on 2 cores.
 set -u
 cd "$(dirname "$0")/.."
-D=${HEARTH_DATA:-$HOME/.cache/hearth/v1.1.1}
+D=$(.venv/bin/python -c "import hearth.data; print(hearth.data.data_dir())")
 R=${1:-runs}
 mkdir -p $R
 E=".venv/bin/python -m hearth eval --data $D --workers 2 --quiet"
-.venv/bin/python -m hearth generate --quiet > /dev/null
+.venv/bin/python -m hearth generate --out $D --quiet > /dev/null
 t() { local name=$1; shift; local s=$(date +%s); "$@" > $R/$name.log 2>&1; echo "$name $(( $(date +%s) - s )) s" >> $R/times.txt; }
 t jarvis_edh_valid_unseen $E --agent jarvis --benchmark edh --split valid_unseen --out $R/jarvis_edh_valid_unseen
 t jarvis_edh_valid_seen $E --agent jarvis --benchmark edh --split valid_seen --out $R/jarvis_edh_valid_seen

@@ -31,6 +31,9 @@
 //!   [`Failure::PlaceCollision`];
 //! - `Physics::free_spot` finds room (trying the held object as it is, then
 //!   turned a quarter), else [`Failure::ReceptacleFull`].
+//! - A stove burner is the exception: it holds one object, centred on it
+//!   whatever its footprint (pans and pots are wider than burners), and is
+//!   full while it holds one.
 //!
 //! Effects: the held object (with its contents, turned if it only fits turned)
 //! goes to the spot, its parent becomes the target, the hand empties
@@ -38,7 +41,7 @@
 //! (TEACh uses no compatibility lists; docs/teach-rules.md section 1).
 
 use crate::action::{ActionKind, Failure};
-use crate::catalog::{Affordances, Surface};
+use crate::catalog::{Affordances, ObjectType, Surface};
 use crate::geom::{Aabb, Vec3};
 use crate::physics::Physics;
 use crate::rules::{open, pour, slice, toggle, Event};
@@ -133,6 +136,9 @@ pub fn place(
     if info.surface == Surface::Inside && t.kind.has(Affordances::OPENABLE) && !t.state.open {
         return Err(Failure::ReceptacleClosed);
     }
+    if t.kind == ObjectType::StoveBurner {
+        return place_on_burner(world, target, held, events);
+    }
     let sb = t.support_box();
     let (w, h, d) = (
         sb.max.x - sb.min.x,
@@ -173,6 +179,32 @@ pub fn place(
     world.obj_mut(held).state.placed = true;
     world.agent.held = None;
     events.push(Event::Placed(held, target));
+    Ok(())
+}
+
+/// A burner holds one object, centred on it whatever its footprint (a pan is
+/// wider than the ring it stands on).
+fn place_on_burner(
+    world: &mut World,
+    burner: ObjectId,
+    held: ObjectId,
+    events: &mut Vec<Event>,
+) -> Result<(), Failure> {
+    if world.children(burner).any(|c| c.id != held) {
+        return Err(Failure::ReceptacleFull);
+    }
+    let sb = world.obj(burner).support_box();
+    if world.obj(held).size.y > sb.max.y - sb.min.y + 0.001 {
+        return Err(Failure::PlaceCollision);
+    }
+    let c = sb.center();
+    let spot = Vec3::new(c.x, sb.min.y, c.z);
+    world.translate(held, spot - world.obj(held).pos);
+    world.obj_mut(held).pos = spot;
+    world.obj_mut(held).parent = Some(burner);
+    world.obj_mut(held).state.placed = true;
+    world.agent.held = None;
+    events.push(Event::Placed(held, burner));
     Ok(())
 }
 
@@ -256,6 +288,24 @@ mod tests {
         assert!((off.x - 0.05).abs() < 1e-5 && (off.y - 0.02).abs() < 1e-5 && off.z.abs() < 1e-5);
         assert_eq!(w.obj(other).pos, Vec3::new(1.6, 0.9, 2.0), "others stay");
         assert_eq!(w.check_invariants(), Ok(()));
+    }
+
+    #[test]
+    fn a_burner_takes_one_pan_wider_than_itself_centred() {
+        let mut w = kitchen();
+        let c = counter(&mut w);
+        let burner = put_in(&mut w, ObjectType::StoveBurner, c);
+        let pan = hold(&mut w, ObjectType::Pan);
+        let sb = w.obj(burner).support_box();
+        assert!(w.obj(pan).size.x > sb.max.x - sb.min.x, "the pan is wider");
+        let (r, ev) = act(&mut w, ActionKind::Place, burner);
+        assert_eq!(r, Ok(()));
+        assert_eq!(ev, vec![Event::Placed(pan, burner)]);
+        let (p, m) = (w.obj(pan).pos, sb.center());
+        assert!((p.x - m.x).abs() < 1e-5 && (p.z - m.z).abs() < 1e-5 && p.y == sb.min.y);
+        assert_eq!(w.obj(pan).parent, Some(burner));
+        hold(&mut w, ObjectType::Pot);
+        fails(&mut w, ActionKind::Place, burner, Failure::ReceptacleFull);
     }
 
     #[test]

@@ -4,6 +4,7 @@
 use super::{EpisodeStart, EvalAgent, View};
 use crate::{Observation, Policy, RandomPolicy};
 use hearth_env::benchmark::solve;
+use hearth_env::episode::Goal;
 use hearth_env::expert::{Expert, Mode};
 use hearth_env::{Action, ActionKind};
 use std::collections::VecDeque;
@@ -43,8 +44,9 @@ impl EvalAgent for RandomAgent {
 }
 
 /// The privileged expert: at the start it solves the task in a copy of the
-/// episode (full state, shortest paths), then plays those actions and says Stop
-/// as soon as the instance is solved (EDH: its expected state changes).
+/// episode (full state, shortest paths; EDH: then any expected state change
+/// still unmet), then plays those actions and says Stop as soon as the
+/// instance is solved (EDH: its expected state changes).
 #[derive(Clone, Debug, Default)]
 pub struct ExpertAgent {
     plan: VecDeque<Action>,
@@ -73,8 +75,13 @@ impl EvalAgent for ExpertAgent {
         let mut copy = ep.clone();
         let mut sim = ep.sim().clone();
         let mut expert = Expert::new(Mode::Shortest);
-        // No plan: the expert says Stop at once (a failure, counted as such).
-        let steps = solve::solve(task, &mut sim, &mut expert).unwrap_or_default();
+        // EDH: the task, then any expected change still unmet. No plan: the
+        // expert says Stop at once (a failure, counted as such).
+        let steps = match ep.goal() {
+            Goal::Edh(_, expected) => solve::solve_edh(task, expected, &mut sim, &mut expert),
+            _ => solve::solve(task, &mut sim, &mut expert),
+        }
+        .unwrap_or_default();
         for r in steps {
             if copy.step(r.action).is_err() {
                 break;

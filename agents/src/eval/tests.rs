@@ -50,6 +50,23 @@ fn instances(gs: &[GeneratedGame]) -> Vec<Instance> {
 }
 
 #[test]
+fn the_expert_finishes_half_done_plates() {
+    // EDH segments of the plated families start with plates half filled in
+    // the reference's order; the expert still completes every one.
+    let gs = games_for(&["Sandwich", "Salad", "Breakfast"]);
+    let inst: Vec<Instance> = instances(&gs)
+        .into_iter()
+        .filter(|i| matches!(i, Instance::Edh(..)))
+        .collect();
+    assert!(inst.len() >= 6, "{} EDH instances", inst.len());
+    let recs = evaluate_many(&inst, 2, |_| ExpertAgent::new());
+    for r in &recs {
+        assert!(r.success, "{}: {r:?}", r.id);
+        assert_eq!(r.end, End::Stop);
+    }
+}
+
+#[test]
 fn the_expert_solves_every_instance_and_stops() {
     let gs = games();
     assert_eq!(gs.len(), 3);

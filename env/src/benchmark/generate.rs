@@ -40,7 +40,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// Version of the generator's output: bumped whenever the same arguments would
 /// give different games (scenes, tasks, expert, dialog, cutting), so that a
 /// dataset on disk is never mixed with a build that would generate another.
-pub const GENERATOR_VERSION: u32 = 2;
+pub const GENERATOR_VERSION: u32 = 3;
 /// Floorplans per room type reserved for the unseen splits (the last ids).
 pub const UNSEEN_PER_ROOM: u32 = 6;
 /// The commander checks progress after this many interaction steps.
@@ -165,7 +165,7 @@ fn verb_of(step: Step) -> Verb {
     match step {
         Step::Goto(_) => Verb::Navigate,
         Step::Pickup(_) => Verb::Pickup,
-        Step::Place(_) => Verb::Place,
+        Step::Place(_) | Step::PutDown(_) => Verb::Place,
         Step::Open(_) => Verb::Open,
         Step::Close(_) => Verb::Close,
         Step::ToggleOn(_) => Verb::ToggleOn,

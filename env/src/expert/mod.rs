@@ -31,8 +31,9 @@ mod tests;
 pub mod view;
 
 pub use plan::{
-    plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_in, plan_coffee, plan_cook,
-    plan_cook_stove, plan_fill, plan_hold, plan_pick_and_place, plan_slice, plan_toast, plan_water,
+    plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_cleared, plan_clean_in,
+    plan_coffee, plan_cook, plan_cook_stove, plan_fill, plan_hold, plan_pick_and_place,
+    plan_repack, plan_slice, plan_toast, plan_water,
 };
 
 use crate::action::{Action, ActionKind, Failure};
@@ -56,6 +57,9 @@ pub enum Step {
     Pickup(ObjectId),
     /// Place the held object on or in this receptacle.
     Place(ObjectId),
+    /// Put the held object down on this surface (a counter, a table), or, when
+    /// it is full, on the nearest other surface of its kind that takes it.
+    PutDown(ObjectId),
     /// Open it.
     Open(ObjectId),
     /// Close it.
@@ -77,6 +81,7 @@ impl Step {
             Step::Goto(t)
             | Step::Pickup(t)
             | Step::Place(t)
+            | Step::PutDown(t)
             | Step::Open(t)
             | Step::Close(t)
             | Step::ToggleOn(t)
@@ -90,7 +95,7 @@ impl Step {
         match self {
             Step::Goto(_) => None,
             Step::Pickup(_) => Some(ActionKind::Pickup),
-            Step::Place(_) => Some(ActionKind::Place),
+            Step::Place(_) | Step::PutDown(_) => Some(ActionKind::Place),
             Step::Open(_) => Some(ActionKind::Open),
             Step::Close(_) => Some(ActionKind::Close),
             Step::ToggleOn(_) => Some(ActionKind::ToggleOn),
@@ -215,6 +220,32 @@ impl Expert {
                 let goal = outermost_closed(sim, t).unwrap_or(t);
                 self.goto(sim, goal, false, &mut BTreeSet::new(), log)
                     .map(|_| ())
+            }
+            Some(ActionKind::Place) if matches!(step, Step::PutDown(_)) => {
+                match self.interact(sim, ActionKind::Place, t, log) {
+                    // Full: another surface of the same kind, nearest first.
+                    Err(Reason::Failed(Failure::ReceptacleFull)) => {
+                        let kind = sim.world().obj(t).kind;
+                        let here = sim.world().agent.position();
+                        let mut others: Vec<(f32, ObjectId)> = sim
+                            .world()
+                            .live()
+                            .filter(|o| o.kind == kind && o.id != t)
+                            .map(|o| (o.center().distance_xz(here), o.id))
+                            .collect();
+                        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                        let mut last = Reason::Failed(Failure::ReceptacleFull);
+                        for (_, o) in others.into_iter().take(3) {
+                            match self.interact(sim, ActionKind::Place, o, log) {
+                                Ok(()) => return Ok(()),
+                                Err(e @ Reason::EpisodeOver) => return Err(e),
+                                Err(e) => last = e,
+                            }
+                        }
+                        Err(last)
+                    }
+                    r => r,
+                }
             }
             Some(kind) => self.interact(sim, kind, t, log),
         }

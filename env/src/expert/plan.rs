@@ -67,13 +67,17 @@ impl<'a> Planner<'a> {
             self.open_container(p);
         }
     }
-    /// Opens `id` if it is a closed openable interior.
+    /// Opens `id` if it is a closed openable interior (switching it off first
+    /// if it is running: a microwave cannot be opened while on).
     fn open_container(&mut self, id: ObjectId) {
         let o = self.world.obj(id);
         if o.kind.has(Affordances::OPENABLE)
             && o.kind.info().surface == Surface::Inside
             && !self.is_open(id)
         {
+            if o.kind.has(Affordances::TOGGLEABLE) {
+                self.toggle(id, false);
+            }
             self.steps.push(Step::Open(id));
             self.open.insert(id, true);
         }
@@ -99,14 +103,30 @@ impl<'a> Planner<'a> {
         if self.held == Some(id) {
             return;
         }
-        if self.held.is_some() {
-            if let Some(c) = nearest(self.world, &PUT_DOWN, self.world.agent.position()) {
-                self.place(c);
+        if let Some(h) = self.held {
+            if let Some(c) = put_down(self.world, h, self.world.agent.position()) {
+                self.put_down_on(c);
             }
         }
         self.reveal(id);
         self.steps.push(Step::Pickup(id));
         self.held = Some(id);
+    }
+    /// Puts the held object down on surface `c` (or another of its kind, see
+    /// [`Step::PutDown`]).
+    fn put_down_on(&mut self, c: ObjectId) {
+        self.reveal(c);
+        self.steps.push(Step::PutDown(c));
+        self.held = None;
+    }
+    /// Puts the held object on `rec` for a while: a surface to put things
+    /// down on as [`Step::PutDown`], anything else as a Place.
+    fn aside(&mut self, rec: ObjectId) {
+        if PUT_DOWN.contains(&self.world.obj(rec).kind) {
+            self.put_down_on(rec);
+        } else {
+            self.place(rec);
+        }
     }
     /// Places the held object on or in `rec` (opening it and its containers).
     fn place(&mut self, rec: ObjectId) {
@@ -114,6 +134,23 @@ impl<'a> Planner<'a> {
         self.open_container(rec);
         self.steps.push(Step::Place(rec));
         self.held = None;
+    }
+    /// Moves every pickupable object on or in `rec` except `keep` to the
+    /// nearest surface with room for it.
+    fn clear(&mut self, rec: ObjectId, keep: ObjectId) {
+        let near = self.world.obj(rec).center();
+        let off: Vec<ObjectId> = self
+            .world
+            .children(rec)
+            .filter(|o| o.id != keep && o.kind.has(Affordances::PICKUPABLE))
+            .map(|o| o.id)
+            .collect();
+        for o in off {
+            if let Some(c) = put_down(self.world, o, near) {
+                self.hold(o);
+                self.put_down_on(c);
+            }
+        }
     }
     /// Puts `id` in the nearest sink basin and runs its faucet; `id` ends held.
     fn rinse(&mut self, id: ObjectId) -> Option<()> {
@@ -142,6 +179,34 @@ pub fn nearest(world: &World, kinds: &[ObjectType], p: Vec3) -> Option<ObjectId>
             .map(|o| (o.center().distance_xz(p), o.id))
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         if let Some((_, id)) = best {
+            return Some(id);
+        }
+    }
+    None
+}
+
+/// Where to put `obj` down near `p`: the nearest surface of the first
+/// [`PUT_DOWN`] kind present whose free area (its support area less what stands
+/// on it) is at least twice `obj`'s footprint, else the nearest such surface.
+pub fn put_down(world: &World, obj: ObjectId, p: Vec3) -> Option<ObjectId> {
+    let s = world.obj(obj).size;
+    let need = 2.0 * s.x * s.z;
+    let free = |id: ObjectId| {
+        let b = world.obj(id).support_box();
+        let used: f32 = world
+            .children(id)
+            .filter(|c| c.id != obj)
+            .map(|c| c.size.x * c.size.z)
+            .sum();
+        (b.max.x - b.min.x) * (b.max.z - b.min.z) - used
+    };
+    for k in PUT_DOWN {
+        let best = world
+            .live()
+            .filter(|o| o.kind == k && o.id != obj && !world.is_inside(o.id, obj))
+            .map(|o| (free(o.id) < need, o.center().distance_xz(p), o.id))
+            .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+        if let Some((_, _, id)) = best {
             return Some(id);
         }
     }
@@ -182,6 +247,40 @@ pub fn plan_pick_and_place(world: &World, object: ObjectId, receptacle: ObjectId
     p.steps
 }
 
+/// Make room on `receptacle` and put `object` on it: every object in `off` is
+/// moved from the receptacle to `aside`, then `object` and the objects of
+/// `back` (taken off too, to be packed again) go on the receptacle in the given
+/// order. With `back` empty this only clears `off` away.
+pub fn plan_repack(
+    world: &World,
+    object: ObjectId,
+    receptacle: ObjectId,
+    off: &[ObjectId],
+    back: &[ObjectId],
+    aside: ObjectId,
+) -> Vec<Step> {
+    let mut p = Planner::new(world);
+    if p.held.is_some_and(|h| h != object) {
+        p.aside(aside);
+    }
+    let holding = p.held == Some(object);
+    if holding {
+        p.aside(aside);
+    }
+    for &o in off.iter().chain(back) {
+        p.hold(o);
+        p.aside(aside);
+    }
+    let order: Vec<ObjectId> = std::iter::once(object)
+        .chain(back.iter().copied())
+        .collect();
+    for o in order {
+        p.hold(o);
+        p.place(receptacle);
+    }
+    p.steps
+}
+
 /// Slice `target`: get a knife (a held one, else the nearest Knife or ButterKnife,
 /// preferring the easiest to get at, see [`access_cost`]), slice, then put the knife on the nearest counter top
 /// (or table). `None` without a knife.
@@ -201,8 +300,9 @@ pub fn plan_slice(world: &World, target: ObjectId) -> Option<Vec<Step>> {
     }
     p.reveal(target);
     p.steps.push(Step::Slice(target));
-    let counter = nearest(world, &PUT_DOWN, world.obj(target).center())?;
-    p.place(counter);
+    let knife = p.held?;
+    let counter = put_down(world, knife, world.obj(target).center())?;
+    p.put_down_on(counter);
     Some(p.steps)
 }
 
@@ -335,8 +435,21 @@ pub fn plan_boil_microwave(world: &World, obj: ObjectId, bowl: ObjectId) -> Opti
 /// Clean (or fill) `dish` in the given sink or bathtub `basin` (see [`plan_clean`]).
 /// `None` when the basin has no faucet.
 pub fn plan_clean_in(world: &World, dish: ObjectId, basin: ObjectId) -> Option<Vec<Step>> {
+    clean_in(world, dish, basin, false)
+}
+
+/// Rinse `dish` under `basin`'s faucet after clearing everything else out of
+/// the basin (a cluttered sink may have no room for a plate).
+pub fn plan_clean_cleared(world: &World, dish: ObjectId, basin: ObjectId) -> Option<Vec<Step>> {
+    clean_in(world, dish, basin, true)
+}
+
+fn clean_in(world: &World, dish: ObjectId, basin: ObjectId, clear: bool) -> Option<Vec<Step>> {
     let faucet = *crate::rules::sink::faucets_of(world, basin).first()?;
     let mut p = Planner::new(world);
+    if clear {
+        p.clear(basin, dish);
+    }
     p.hold(dish);
     p.place(basin);
     p.toggle(faucet, true);

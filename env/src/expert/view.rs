@@ -8,7 +8,7 @@
 //! copy of the world with the agent (and the held object) moved there; the real
 //! world is never edited.
 
-use crate::catalog::Surface;
+use crate::catalog::{Affordances, Surface};
 use crate::geom::Pose;
 use crate::geom::Vec3;
 use crate::render::{render_region, Camera};
@@ -106,7 +106,8 @@ pub fn prefilter(world: &World, pose: Pose, target: ObjectId) -> bool {
 
 /// Orders usable pixels by preference for clicking: for Place into an interior or
 /// basin, pixels whose hit point is inside the support box come first; within a
-/// group, nearest the group's centroid first. Returns at most `n` pixels, spread out.
+/// group, nearest the group's centroid first (for Place on a pickupable surface,
+/// farthest from its middle first). Returns at most `n` pixels, spread out.
 pub fn click_order(
     world: &World,
     target: ObjectId,
@@ -136,7 +137,19 @@ pub fn click_order(
     }
     let cx = group.iter().map(|p| p.x as f32).sum::<f32>() / group.len() as f32;
     let cy = group.iter().map(|p| p.y as f32).sum::<f32>() / group.len() as f32;
-    let d2 = |p: &Pixel| (p.x as f32 - cx).powi(2) + (p.y as f32 - cy).powi(2);
+    // Small movable receptacles (a plate, a tray) are filled from a corner: the
+    // placed object lands nearest the clicked point, so clicking farthest from
+    // the middle packs objects along the rim and leaves room for the next ones.
+    let pack =
+        place && o.kind.has(Affordances::PICKUPABLE) && o.kind.info().surface == Surface::Top;
+    let mid = sb.center();
+    let d2 = |p: &Pixel| {
+        if pack {
+            -((p.hit.x - mid.x).abs() + (p.hit.z - mid.z).abs())
+        } else {
+            (p.x as f32 - cx).powi(2) + (p.y as f32 - cy).powi(2)
+        }
+    };
     let mut sorted = group.clone();
     sorted.sort_by(|a, b| d2(a).total_cmp(&d2(b)).then((a.y, a.x).cmp(&(b.y, b.x))));
     // Farthest-point spreading for the retries after the first choice.

@@ -21,9 +21,17 @@
 //! between the two; a top-level task whose run fails retries with the next
 //! instance candidate (at most [`RETRIES`] times).
 //!
+//! Half-done states (an EDH segment starts wherever the reference was): objects
+//! already in place with their properties are kept; a plate that has no room
+//! left is cleared of what the task does not need, and failing that emptied and
+//! packed again from the largest object down; a serving receptacle that is full
+//! gives way to another of its type; a cluttered basin is emptied before a
+//! rinse. [`solve_edh`] then makes each expected state change still unmet.
+//!
 //! Invariant: the same world, task and expert mode give the same actions.
 //!
-//! Census (`tests::census_all_families`, ignored: kitchens 1-30 for the kitchen
+//! Census (`tests::census_all_families`, ignored, last run with generator
+//! version 2: kitchens 1-30 for the kitchen
 //! families, every room for Water Plant, Clean All X and the Put All families,
 //! two seeds each; solved / sampled, mean actions Shortest / HumanLike): Water
 //! Plant 97% 31/79, Coffee 100% 26/92, Clean All X 79% 21/90, Put All X On Y
@@ -37,14 +45,16 @@
 #[cfg(test)]
 mod tests;
 
+use crate::benchmark::edh::{self, Change, Expectation};
 use crate::catalog::{Affordances, ObjectType};
 use crate::expert::plan::access_cost;
 use crate::expert::{
-    plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_in, plan_coffee, plan_cook,
-    plan_cook_stove, plan_fill, plan_pick_and_place, plan_slice, plan_toast, plan_water, Expert,
-    ExpertError, Mode, Step,
+    plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_cleared, plan_clean_in,
+    plan_coffee, plan_cook, plan_cook_stove, plan_fill, plan_hold, plan_pick_and_place,
+    plan_repack, plan_slice, plan_toast, plan_water, Expert, ExpertError, Mode, Step,
 };
 use crate::sim::{Sim, StepResult};
+use crate::task::check::cond_holds;
 use crate::task::{Class, Component, Count, Prop, Target, Task, TaskDef};
 use crate::world::{Liquid, ObjectId, World};
 use std::collections::{BTreeMap, BTreeSet};
@@ -108,6 +118,34 @@ pub fn solve(
     let mut s = Solver::new(sim, expert);
     s.top(task)?;
     Ok(s.log)
+}
+
+/// Completes an EDH segment in `sim`: the task as [`solve`] does (a failure
+/// there is not final), then each expected state change still unmet (a dish
+/// cleaned, an object placed on a receptacle type, an appliance switched, ...)
+/// on objects of its type. Returns every action's result once the
+/// expectations hold, else why not.
+pub fn solve_edh(
+    task: &Task,
+    expected: &[Expectation],
+    sim: &mut Sim,
+    expert: &mut Expert,
+) -> Result<Vec<StepResult>, SolveError> {
+    let mut s = Solver::new(sim, expert);
+    let first = s.top(task).err();
+    for _ in 0..2 {
+        if edh::judge(s.w(), expected) {
+            return Ok(s.log);
+        }
+        for e in expected {
+            s.meet(e);
+        }
+    }
+    if edh::judge(s.w(), expected) {
+        return Ok(s.log);
+    }
+    let (sat, total) = edh::conditions(s.w(), expected);
+    Err(first.unwrap_or(SolveError::Unsatisfied(sat, total)))
 }
 
 /// The staged solver's state.
@@ -256,20 +294,25 @@ impl<'a> Solver<'a> {
             }
             inst.insert(c.name.clone(), id);
         }
-        for c in placed {
-            let ids = self.acquire(c)?;
+        for c in &placed {
             let rel = def.relations.iter().find(|r| r.x == c.name);
+            let target = match rel {
+                None => None,
+                Some(r) => {
+                    let t = match &r.y {
+                        Target::Instance(y) | Target::Any(y) => inst.get(y).copied(),
+                        Target::Class(k) => self.rank(k, &[], &[], None).first().copied(),
+                    };
+                    Some(t.ok_or_else(|| no_plan(&c.name, "no target"))?)
+                }
+            };
+            let ids = self.acquire(c, target)?;
             for id in ids {
                 self.ensure_props(c, id)?;
-                if let Some(r) = rel {
-                    let target = match &r.y {
-                        Target::Instance(y) | Target::Any(y) => inst.get(y).copied(),
-                        Target::Class(k) => self.rank(k, &[], &[]).first().copied(),
-                    };
-                    let target = target.ok_or_else(|| no_plan(&c.name, "no target"))?;
+                if let Some(target) = target {
                     if self.w().obj(id).parent != Some(target) {
-                        let steps = plan_pick_and_place(self.w(), id, target);
-                        self.run(&format!("place {}", c.name), Some(steps))?;
+                        let alts = self.place_alts(id, target, &placed);
+                        self.run_alts(&format!("place {}", c.name), alts)?;
                     }
                 }
                 if def.root.as_deref() == Some(c.name.as_str()) {
@@ -284,7 +327,7 @@ impl<'a> Solver<'a> {
                     (Some(_), Some(s)) => Some(s),
                     (Some((_, k)), None) => {
                         let id = *self
-                            .rank(k, &[], &[])
+                            .rank(k, &[], &[], None)
                             .first()
                             .ok_or_else(|| no_plan("serve", "no serving receptacle"))?;
                         server = Some(id);
@@ -301,6 +344,88 @@ impl<'a> Solver<'a> {
         Ok(())
     }
 
+    /// Makes expectation `e` hold on enough objects of its type, as far as a
+    /// plan exists (changes that cannot be planned, such as getting a dish
+    /// dirty, are left).
+    fn meet(&mut self, e: &Expectation) {
+        let ty = e.object_type.task_class();
+        let Some(cond) = e.change.cond() else {
+            // A slice type that must exist: cut another source.
+            let have = self.w().live().filter(|o| o.kind == e.object_type).count();
+            if have < e.count as usize {
+                if let Some(src) = e.object_type.slice_source() {
+                    if let Some(&t) = self.rank(&Class::Type(src), &[], &[], None).first() {
+                        let steps = plan_slice(self.w(), t);
+                        let _ = self.run("meet", steps);
+                    }
+                }
+            }
+            return;
+        };
+        let holds = |w: &World, o: &crate::world::Object| cond_holds(w, o, cond);
+        for _ in 0..e.count {
+            let w = self.w();
+            let of_type = |o: &&crate::world::Object| o.kind.task_class() == ty;
+            let have = w.live().filter(of_type).filter(|o| holds(w, o)).count();
+            if have >= e.count as usize {
+                return;
+            }
+            // Objects of the type that lack the change, unused ones holding
+            // nothing first, then nearest; the first three are tried.
+            let here = w.agent.position();
+            let mut cands: Vec<(bool, f32, ObjectId)> = w
+                .live()
+                .filter(of_type)
+                .filter(|o| !holds(w, o))
+                .map(|o| {
+                    let busy = self.used.contains(&o.id) || w.children(o.id).next().is_some();
+                    (busy, o.center().distance_xz(here), o.id)
+                })
+                .collect();
+            cands.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+            let met = cands
+                .into_iter()
+                .take(3)
+                .any(|(_, _, id)| self.meet_one(e.change, id));
+            if !met {
+                return;
+            }
+        }
+    }
+
+    /// Gives object `id` change `c`; whether that worked (the state is
+    /// restored when it did not).
+    fn meet_one(&mut self, c: Change, id: ObjectId) -> bool {
+        let alts = match c {
+            Change::Dirty(false) => self.clean_alts(id),
+            c => vec![self.meet_plan(c, id)],
+        };
+        self.run_alts("meet", alts).is_ok()
+    }
+
+    /// A plan that gives `id` change `c`, if one exists.
+    fn meet_plan(&self, c: Change, id: ObjectId) -> Option<Vec<Step>> {
+        let w = self.w();
+        match c {
+            Change::Cooked(true) if w.obj(id).kind == ObjectType::BreadSliced => plan_toast(w, id),
+            Change::Cooked(true) => plan_cook(w, id),
+            Change::FilledWithLiquid(true) => plan_fill(w, id),
+            Change::FilledWithCoffee(true) => plan_coffee(w, id),
+            Change::Toggled(v) => Some(vec![if v {
+                Step::ToggleOn(id)
+            } else {
+                Step::ToggleOff(id)
+            }]),
+            Change::Open(v) => Some(vec![if v { Step::Open(id) } else { Step::Close(id) }]),
+            Change::PickedUp(true) => Some(plan_hold(w, id)),
+            Change::LastPlacedOn(Some(r)) => {
+                let near = w.obj(id).center();
+                crate::expert::plan::nearest(w, &[r], near).map(|t| plan_pick_and_place(w, id, t))
+            }
+            _ => None,
+        }
+    }
+
     /// Puts a root object on the serving receptacle (unless on one of its class).
     fn serve(&mut self, id: ObjectId, serve: &Option<(ObjectId, Class)>) -> Result<(), SolveError> {
         let Some((s, k)) = serve else { return Ok(()) };
@@ -308,16 +433,70 @@ impl<'a> Solver<'a> {
         if w.obj(id).parent.is_some_and(|p| k.matches(w.obj(p).kind)) {
             return Ok(());
         }
-        let steps = plan_pick_and_place(w, id, *s);
-        self.run("serve", Some(steps))
+        // Any instance of the serving class will do: the chosen one first, then
+        // the others (a counter may be too cluttered to take a plate).
+        let mut alts = vec![Some(plan_pick_and_place(w, id, *s))];
+        for other in self
+            .rank(k, &[], &[], None)
+            .into_iter()
+            .filter(|o| o != s)
+            .take(3)
+        {
+            alts.push(Some(plan_pick_and_place(w, id, other)));
+        }
+        self.run_alts("serve", alts)
+    }
+
+    /// Ways to put `id` on `target`: directly; after moving away what no
+    /// component of `placed` needs; after taking everything off and packing it
+    /// again with `id` first. The last two only for a movable receptacle (a
+    /// plate), whose contents go aside on what it stands on.
+    fn place_alts(
+        &self,
+        id: ObjectId,
+        target: ObjectId,
+        placed: &[&Component],
+    ) -> Vec<Option<Vec<Step>>> {
+        let w = self.w();
+        let mut alts = vec![Some(plan_pick_and_place(w, id, target))];
+        let t = w.obj(target);
+        let Some(aside) = t.parent.filter(|_| t.kind.has(Affordances::PICKUPABLE)) else {
+            return alts;
+        };
+        let movable = |o: &&crate::world::Object| o.kind.has(Affordances::PICKUPABLE);
+        let (keep, clutter): (Vec<ObjectId>, Vec<ObjectId>) = w
+            .children(target)
+            .filter(movable)
+            .map(|o| o.id)
+            .partition(|&o| placed.iter().any(|p| p.class.matches(w.obj(o).kind)));
+        if !clutter.is_empty() {
+            alts.push(Some(plan_repack(w, id, target, &clutter, &[], aside)));
+        }
+        if !keep.is_empty() {
+            // Largest footprint first packs best.
+            let mut back = keep;
+            let area = |o: ObjectId| {
+                let s = w.obj(o).size;
+                s.x * s.z
+            };
+            back.sort_by(|a, b| area(*b).total_cmp(&area(*a)).then(a.cmp(b)));
+            alts.push(Some(plan_repack(w, id, target, &clutter, &back, aside)));
+        }
+        alts
     }
 
     /// Live, unused objects of class `k`, best first: holding the most objects
     /// of `placed`, fewest unmet `props`, easiest to get at, nearest, lower id.
-    fn rank(&self, k: &Class, props: &[Prop], placed: &[&Component]) -> Vec<ObjectId> {
+    fn rank(
+        &self,
+        k: &Class,
+        props: &[Prop],
+        placed: &[&Component],
+        on: Option<ObjectId>,
+    ) -> Vec<ObjectId> {
         let w = self.w();
         let here = w.agent.position();
-        let mut c: Vec<(i64, usize, u32, f32, ObjectId)> = w
+        let mut c: Vec<(bool, i64, usize, u32, f32, ObjectId)> = w
             .live()
             .filter(|o| {
                 k.matches(o.kind) && !self.used.contains(&o.id) && !self.skip.contains(&o.id)
@@ -329,16 +508,17 @@ impl<'a> Solver<'a> {
                     .count() as i64;
                 let unmet = props.iter().filter(|p| !p.holds(o)).count();
                 let d = o.center().distance_xz(here);
-                (-held, unmet, access_cost(w, o.id), d, o.id)
+                let done = on.is_some() && o.parent == on && unmet == 0;
+                (!done, -held, unmet, access_cost(w, o.id), d, o.id)
             })
             .collect();
         c.sort_by(|a, b| {
-            (a.0, a.1, a.2)
-                .cmp(&(b.0, b.1, b.2))
-                .then(a.3.total_cmp(&b.3))
-                .then(a.4.cmp(&b.4))
+            (a.0, a.1, a.2, a.3)
+                .cmp(&(b.0, b.1, b.2, b.3))
+                .then(a.4.total_cmp(&b.4))
+                .then(a.5.cmp(&b.5))
         });
-        c.into_iter().map(|x| x.4).collect()
+        c.into_iter().map(|x| x.5).collect()
     }
 
     fn choose_instance(
@@ -346,14 +526,19 @@ impl<'a> Solver<'a> {
         c: &Component,
         placed: &[&Component],
     ) -> Result<ObjectId, SolveError> {
-        self.rank(&c.class, &c.props, placed)
+        self.rank(&c.class, &c.props, placed, None)
             .into_iter()
             .find(|id| !self.skip.contains(id))
             .ok_or_else(|| no_plan(&c.name, "no instance of the class"))
     }
 
     /// The objects filling component `c`'s slots, slicing sources as needed.
-    fn acquire(&mut self, c: &Component) -> Result<Vec<ObjectId>, SolveError> {
+    /// Objects already on `on` with their properties come first.
+    fn acquire(
+        &mut self,
+        c: &Component,
+        on: Option<ObjectId>,
+    ) -> Result<Vec<ObjectId>, SolveError> {
         let n = match c.count {
             Count::A => 1,
             Count::N(n) => n as usize,
@@ -368,7 +553,7 @@ impl<'a> Solver<'a> {
         };
         let mut guard = 0;
         loop {
-            let have = self.rank(&c.class, &c.props, &[]);
+            let have = self.rank(&c.class, &c.props, &[], on);
             if have.len() >= n {
                 let ids: Vec<ObjectId> = have.into_iter().take(n).collect();
                 self.used.extend(ids.iter().copied());
@@ -386,7 +571,7 @@ impl<'a> Solver<'a> {
                 return Err(no_plan(&c.name, "too few objects of the class"));
             };
             let target = *self
-                .rank(&Class::Type(src), &[], &[])
+                .rank(&Class::Type(src), &[], &[], None)
                 .first()
                 .ok_or_else(|| no_plan(&c.name, "nothing to slice"))?;
             let steps = plan_slice(self.w(), target);
@@ -475,7 +660,7 @@ impl<'a> Solver<'a> {
     /// Boils `id`: a pot of water on a burner, else a bowl of water in the microwave.
     fn boil(&mut self, id: ObjectId) -> Result<(), SolveError> {
         let w = self.w();
-        let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[]).into_iter();
+        let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[], None).into_iter();
         let mut alts = self.stove_alts(ObjectType::Pot, |pot, b| plan_boil_stove(w, id, pot, b));
         for bowl in first(ObjectType::Bowl).take(2) {
             alts.push(plan_boil_microwave(w, id, bowl));
@@ -491,7 +676,7 @@ impl<'a> Solver<'a> {
         f: impl Fn(ObjectId, ObjectId) -> Option<Vec<Step>>,
     ) -> Vec<Option<Vec<Step>>> {
         let w = self.w();
-        let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[]).into_iter();
+        let first = |k: ObjectType| self.rank(&Class::Type(k), &[], &[], None).into_iter();
         let burners: Vec<ObjectId> = first(ObjectType::StoveBurner).collect();
         let free = burners
             .iter()
@@ -506,7 +691,8 @@ impl<'a> Solver<'a> {
             .collect()
     }
 
-    /// Cleaning plans: the nearest basin first, then every other one by distance.
+    /// Cleaning plans: the expert's own choice of basin first, then every
+    /// basin by distance, then the cluttered ones cleared out.
     fn clean_alts(&self, id: ObjectId) -> Vec<Option<Vec<Step>>> {
         let w = self.w();
         let near = w.obj(id).center();
@@ -517,11 +703,13 @@ impl<'a> Solver<'a> {
             .collect();
         basins.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut alts = vec![plan_clean(w, id)];
+        alts.extend(basins.iter().map(|(_, b)| plan_clean_in(w, id, *b)));
+        // Then each basin again with its clutter moved out first.
         alts.extend(
             basins
-                .into_iter()
-                .skip(1)
-                .map(|(_, b)| plan_clean_in(w, id, b)),
+                .iter()
+                .filter(|(_, b)| w.children(*b).any(|c| c.id != id))
+                .map(|(_, b)| plan_clean_cleared(w, id, *b)),
         );
         alts
     }

@@ -79,6 +79,57 @@ fn coffee_is_solved_in_a_kitchen() {
 }
 
 #[test]
+fn an_edh_segment_gets_the_changes_its_task_does_not_need() {
+    // The reference cleaned a plate on the way to the coffee; the task alone
+    // leaves every plate dirty, the EDH solver cleans one.
+    let (mut sim, task) = setup("Coffee", 1, 0).unwrap();
+    sim.edit(|w| {
+        for o in w.objects.iter_mut() {
+            if o.kind == ObjectType::Plate {
+                o.state.dirty = true;
+            }
+        }
+    });
+    assert!(sim.world().live().any(|o| o.kind == ObjectType::Plate));
+    let expected = [
+        Expectation {
+            object_type: ObjectType::Plate,
+            change: Change::Dirty(false),
+            count: 1,
+        },
+        Expectation {
+            object_type: ObjectType::Mug,
+            change: Change::FilledWithCoffee(true),
+            count: 1,
+        },
+    ];
+    let mut plain = sim.clone();
+    solve(&task, &mut plain, &mut Expert::new(Mode::Shortest)).unwrap();
+    assert!(!edh::judge(plain.world(), &expected));
+    let log = solve_edh(&task, &expected, &mut sim, &mut Expert::new(Mode::Shortest)).unwrap();
+    assert!(edh::judge(sim.world(), &expected));
+    assert!(!log.is_empty());
+    // Deterministic: the same state gives the same actions.
+    let (mut again, _) = setup("Coffee", 1, 0).unwrap();
+    again.edit(|w| {
+        for o in w.objects.iter_mut() {
+            if o.kind == ObjectType::Plate {
+                o.state.dirty = true;
+            }
+        }
+    });
+    let log2 = solve_edh(
+        &task,
+        &expected,
+        &mut again,
+        &mut Expert::new(Mode::Shortest),
+    )
+    .unwrap();
+    let acts = |l: &[StepResult]| l.iter().map(|r| r.action).collect::<Vec<_>>();
+    assert_eq!(acts(&log), acts(&log2));
+}
+
+#[test]
 fn plan_task_replays_to_the_same_end() {
     let (sim, task) = setup("Plate Of Toast", 2, 0).unwrap();
     let steps = plan_task(&task, sim.world()).expect("plate of toast plans");
