@@ -14,8 +14,8 @@
 
 use hearth_env::benchmark::generate::par_map;
 use hearth_env::scene::{floorplan_ids, generate};
+use hearth_env::task::drawable_tasks;
 use hearth_env::task::families::FAMILIES;
-use hearth_env::task::sample::drawable_tasks;
 use hearth_env::task::sample_task;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -12,7 +12,7 @@ use hearth_env::benchmark::generate::{
     GENERATOR_VERSION,
 };
 use hearth_env::scene;
-use hearth_env::task::{families::FAMILIES, params::param_names, Task};
+use hearth_env::task::{param_names, Task, FAMILIES};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 

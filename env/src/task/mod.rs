@@ -23,23 +23,29 @@
 //! goal-condition fraction of that end state is 1 - 3 / 5 = 0.4.
 
 pub mod check;
-pub mod definition;
-pub mod export;
+mod definition;
+mod export;
 pub mod families;
-pub mod metrics;
-pub mod params;
-pub mod plan;
-pub mod sample;
+mod metrics;
+mod params;
+mod plan;
+mod sample;
 #[cfg(test)]
 mod tests;
 
 use crate::catalog::ObjectType;
 use crate::world::{Liquid, Object, World};
 
-pub use check::Report;
-pub use definition::Definition;
+pub use check::{check, cond_holds, Report};
+pub use definition::{
+    Cond, Definition, Determiner, Flag, ObjectsPart, Part, PartKind, Placement, Tail,
+};
+pub use export::{object_id, teach_objects};
+pub use families::FAMILIES;
 pub use metrics::{InstanceResult, SplitMetrics};
-pub use sample::{families_for, sample_task, sample_task_staged};
+pub use params::param_names;
+pub use plan::plan_of;
+pub use sample::{drawable_tasks, families_for, sample_task, sample_task_staged};
 /// An object class: one type or a named class set.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Class {

@@ -3,8 +3,8 @@
 use super::expect::{Change, Expectation, FLAGS};
 use crate::catalog::ObjectType;
 use crate::task::check;
-use crate::task::definition::{Cond, Definition, Part, PartKind};
 use crate::task::Class;
+use crate::task::{Cond, Definition, Part, PartKind};
 use crate::world::{Object, ObjectId, World};
 use std::collections::BTreeMap;
 

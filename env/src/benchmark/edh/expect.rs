@@ -4,8 +4,8 @@
 
 use crate::catalog::ObjectType;
 use crate::task::check::{self, Report};
-use crate::task::definition::{Cond, Definition, Determiner, Flag, ObjectsPart, Part, PartKind};
 use crate::task::Class;
+use crate::task::{Cond, Definition, Determiner, Flag, ObjectsPart, Part, PartKind};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};

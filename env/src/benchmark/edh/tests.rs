@@ -88,7 +88,7 @@ fn expect(expected: &[Expectation], w: &World, want: (bool, u32, u32)) {
         let line = serde_json::json!({
             "case": std::panic::Location::caller().to_string(),
             "state_changes": teach_state_changes(expected),
-            "objects": crate::task::export::teach_objects(w),
+            "objects": crate::task::teach_objects(w),
             "expected": [want.0, want.1, want.2],
         });
         let mut f = std::fs::OpenOptions::new()

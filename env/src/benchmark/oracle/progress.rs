@@ -9,8 +9,8 @@
 use crate::catalog::ObjectType;
 use crate::sim::Sim;
 use crate::task::check::{Need, Step, Subgoal, SubgoalKind};
-use crate::task::definition::{Cond, Determiner, Flag};
 use crate::task::{Class, Definition, Task};
+use crate::task::{Cond, Determiner, Flag};
 use crate::world::{ObjectId, World};
 
 /// The result of a progress check.
