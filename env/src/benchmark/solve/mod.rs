@@ -30,17 +30,15 @@
 //!
 //! Invariant: the same world, task and expert mode give the same actions.
 //!
-//! Census (`tests::census_all_families`, ignored, last run with generator
-//! version 2: kitchens 1-30 for the kitchen
-//! families, every room for Water Plant, Clean All X and the Put All families,
-//! two seeds each; solved / sampled, mean actions Shortest / HumanLike): Water
-//! Plant 97% 31/79, Coffee 100% 26/92, Clean All X 79% 21/90, Put All X On Y
-//! 98% 22/59, Put All X In One Y 98% 22/58, Boil X 85% 41/178, Plate Of Toast
-//! 92% 45/185, N Slices 90% 44/163, N Cooked Slices 80% 66/297, Sandwich 77%
-//! 114/463, Salad 80% 83/348, Breakfast 75% 104/428. The failures are objects
-//! no pose reaches and full or colliding receptacles (a cluttered sink basin, a
-//! plate too small for a sandwich's slices side by side); the generator drops
-//! them.
+//! Census (`tests::census_all_families`, ignored, about a minute in release:
+//! kitchens 1-30 for the kitchen families, every room for Water Plant, Clean
+//! All X and the Put All families, two seeds each; solved / sampled, mean
+//! actions Shortest / HumanLike): Water Plant 97% 30/77, Coffee 98% 24/89,
+//! Clean All X 89% 20/89, Put All X On Y 98% 20/57, Put All X In One Y 98%
+//! 20/57, Boil X 85% 38/165, Plate Of Toast 97% 43/194, N Slices 93% 42/162,
+//! N Cooked Slices 95% 65/322, Sandwich 95% 107/488, Salad 90% 78/344,
+//! Breakfast 90% 108/477. The failures are objects no pose reaches (inside or
+//! behind furniture); the generator drops them.
 
 #[cfg(test)]
 mod tests;
