@@ -136,12 +136,82 @@ pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Opti
             }
             p
         }
+        "Breakfast" => breakfast_arguments(text),
         _ => {
             let _ = dialog;
             return None;
         }
     };
     Some(Task { family, params })
+}
+
+/// Breakfast's 14 parameters from its statement ("a coffee, two plates of
+/// toast, a bowl with two cooked potato slices, a plate with an apple slice, a
+/// sandwich and a salad, all on the counter"): counts per item, the dishes'
+/// receptacles, and the serving receptacle (the last one named). A sandwich
+/// and a salad default to one slice of each of their foods (the statement does
+/// not say).
+fn breakfast_arguments(text: &str) -> Vec<String> {
+    let lower = text.to_lowercase();
+    let receptacle = |t: &T| t.has(Affordances::RECEPTACLE);
+    let serve = mentions(text)
+        .into_iter()
+        .rev()
+        .map(|(_, t)| t)
+        .find(|t| receptacle(t) && !matches!(t, T::Plate | T::Bowl))
+        .unwrap_or(T::CounterTop);
+    let (mut coffee, mut toast, mut potato, mut apple, mut sandwich, mut salad) =
+        (0, 0, 0, 0, 0, 0);
+    let (mut potato_y, mut apple_y) = (T::Plate, T::Plate);
+    let segments = lower
+        .split([',', ';', '.', ':', '!'])
+        .flat_map(|s| s.split(" and "))
+        .collect::<Vec<_>>();
+    for seg in segments {
+        let ws = words(seg);
+        let n = ws.iter().find_map(|w| count_word(w)).unwrap_or(1);
+        let has = |k: &str| ws.iter().any(|w| super::lexicon::word_matches(w, k));
+        let dish = || {
+            mentions(seg)
+                .into_iter()
+                .map(|(_, t)| t)
+                .find(|t| matches!(t, T::Plate | T::Bowl))
+                .unwrap_or(T::Plate)
+        };
+        if has("toast") {
+            toast = n;
+        } else if has("coffee") && !has("table") {
+            coffee = n;
+        } else if has("potato") {
+            potato = n;
+            potato_y = dish();
+        } else if has("apple") {
+            apple = n;
+            apple_y = dish();
+        } else if has("sandwich") {
+            sandwich = n;
+        } else if has("salad") {
+            salad = n;
+        }
+    }
+    let one = |k: u32| if k > 0 { "1" } else { "0" };
+    [
+        coffee.to_string(),
+        toast.to_string(),
+        potato.to_string(),
+        potato_y.name().to_string(),
+        apple.to_string(),
+        apple_y.name().to_string(),
+        sandwich.to_string(),
+        one(sandwich).into(),
+        one(sandwich).into(),
+        salad.to_string(),
+        one(salad).into(),
+        one(salad).into(),
+        one(salad).into(),
+        serve.name().to_string(),
+    ]
+    .to_vec()
 }
 
 /// The first of `options` the commander mentions, else `default`.
@@ -324,39 +394,103 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
             }
         }
         "Sandwich" | "Salad" => {
-            let (nl, nt) = (n(p, 0), n(p, 1));
             let np = if task.family == "Salad" { n(p, 2) } else { 0 };
-            let mut foods = vec![];
-            if task.family == "Sandwich" {
-                foods.push(T::Bread);
+            let sandwich = task.family == "Sandwich";
+            plated(&mut out, sandwich, n(p, 0), n(p, 1), np, &mentioned);
+        }
+        "Breakfast" => {
+            let serve = p
+                .get(13)
+                .and_then(|s| T::from_name(s))
+                .unwrap_or(T::CounterTop);
+            let dish = |i: usize| p.get(i).and_then(|s| T::from_name(s)).unwrap_or(T::Plate);
+            // Each item in the order the parameters list them; a dish goes on
+            // the serving receptacle before it is filled, as a person would.
+            let serve_it = |out: &mut Vec<Subgoal>, x: T| {
+                out.extend([sg(Verb::Pickup, x), sg(Verb::Place, serve)]);
+            };
+            for _ in 0..n(p, 0) {
+                out.extend([
+                    sg(Verb::Pickup, T::Mug),
+                    sg(Verb::Place, T::CoffeeMachine),
+                    sg(Verb::ToggleOn, T::CoffeeMachine),
+                ]);
+                serve_it(&mut out, T::Mug);
             }
-            for (k, f) in [(nl, T::Lettuce), (nt, T::Tomato), (np, T::Potato)] {
-                if k > 0 {
-                    foods.push(f);
-                }
-            }
-            slice_all(&mut out, &foods, &mentioned);
-            if task.family == "Sandwich" {
-                for _ in 0..2 {
-                    out.push(sg(Verb::Pickup, T::BreadSliced));
-                    cook_held(&mut out, T::BreadSliced, &[T::Toaster]);
-                    out.push(sg(Verb::Place, T::Plate));
-                }
-            }
-            for (k, s) in [(nl, T::LettuceSliced), (nt, T::TomatoSliced)] {
-                for _ in 0..k {
-                    out.extend([sg(Verb::Pickup, s), sg(Verb::Place, T::Plate)]);
-                }
-            }
-            for _ in 0..np {
-                out.push(sg(Verb::Pickup, T::PotatoSliced));
-                cook_held(&mut out, T::PotatoSliced, &mentioned);
+            for _ in 0..n(p, 1) {
+                serve_it(&mut out, T::Plate);
+                slice_all(&mut out, &[T::Bread], &mentioned);
+                out.push(sg(Verb::Pickup, T::BreadSliced));
+                cook_held(&mut out, T::BreadSliced, &[T::Toaster]);
                 out.push(sg(Verb::Place, T::Plate));
+            }
+            for _ in 0..n(p, 2) {
+                let y = dish(3);
+                serve_it(&mut out, y);
+                slice_all(&mut out, &[T::Potato], &mentioned);
+                for _ in 0..2 {
+                    out.push(sg(Verb::Pickup, T::PotatoSliced));
+                    cook_held(&mut out, T::PotatoSliced, &mentioned);
+                    out.push(sg(Verb::Place, y));
+                }
+            }
+            for _ in 0..n(p, 4) {
+                let y = dish(5);
+                serve_it(&mut out, y);
+                slice_all(&mut out, &[T::Apple], &mentioned);
+                out.extend([sg(Verb::Pickup, T::AppleSliced), sg(Verb::Place, y)]);
+            }
+            for _ in 0..n(p, 6) {
+                serve_it(&mut out, T::Plate);
+                plated(&mut out, true, n(p, 7), n(p, 8), 0, &mentioned);
+            }
+            for _ in 0..n(p, 9) {
+                serve_it(&mut out, T::Plate);
+                plated(&mut out, false, n(p, 10), n(p, 11), n(p, 12), &mentioned);
             }
         }
         _ => {}
     }
     out
+}
+
+/// A sandwich (two toasted bread slices and `nl` lettuce, `nt` tomato slices)
+/// or a salad (`nl` lettuce, `nt` tomato, `np` cooked potato slices) on a plate.
+fn plated(
+    out: &mut Vec<Subgoal>,
+    sandwich: bool,
+    nl: usize,
+    nt: usize,
+    np: usize,
+    mentioned: &[T],
+) {
+    let mut foods = vec![];
+    if sandwich {
+        foods.push(T::Bread);
+    }
+    for (k, f) in [(nl, T::Lettuce), (nt, T::Tomato), (np, T::Potato)] {
+        if k > 0 {
+            foods.push(f);
+        }
+    }
+    slice_all(out, &foods, mentioned);
+    if sandwich {
+        for _ in 0..2 {
+            out.push(sg(Verb::Pickup, T::BreadSliced));
+            cook_held(out, T::BreadSliced, &[T::Toaster]);
+            out.push(sg(Verb::Place, T::Plate));
+        }
+    }
+    for (k, s) in [(nl, T::LettuceSliced), (nt, T::TomatoSliced)] {
+        for _ in 0..k {
+            out.extend([sg(Verb::Pickup, s), sg(Verb::Place, T::Plate)]);
+        }
+    }
+    for _ in 0..np {
+        out.push(sg(Verb::Pickup, T::PotatoSliced));
+        cook_held(out, T::PotatoSliced, mentioned);
+        out.push(sg(Verb::Place, T::Plate));
+    }
 }
 
 #[cfg(test)]
@@ -423,6 +557,62 @@ mod tests {
         )
         .unwrap();
         assert_eq!(t.params, vec!["1", "2", "0"]);
+    }
+
+    #[test]
+    fn breakfast_statements_give_their_items_and_serving_spot() {
+        let text = "Prepare breakfast: a coffee, two plates of toast, a bowl with two cooked \
+                    potato slices, a plate with an apple slice and a salad, all on the dining table.";
+        let t = arguments("Breakfast", text, &[say(text)]).unwrap();
+        assert_eq!(
+            t.params,
+            [
+                "1",
+                "2",
+                "1",
+                "Bowl",
+                "1",
+                "Plate",
+                "0",
+                "0",
+                "0",
+                "1",
+                "1",
+                "1",
+                "1",
+                "DiningTable"
+            ]
+        );
+        let g = expand(&t, &[say(text)]);
+        let serve = sg(Verb::Place, T::DiningTable);
+        // The mug, two toast plates, the bowl, the apple plate and the salad plate are served.
+        assert_eq!(g.iter().filter(|x| **x == serve).count(), 6);
+        assert_eq!(
+            g[..4],
+            [
+                sg(Verb::Pickup, T::Mug),
+                sg(Verb::Place, T::CoffeeMachine),
+                sg(Verb::ToggleOn, T::CoffeeMachine),
+                sg(Verb::Pickup, T::Mug),
+            ]
+        );
+        // Each cooked slice is picked up twice (to cook it, then to plate it).
+        let pickups = |c: T| {
+            g.iter()
+                .filter(|x| x.verb == Verb::Pickup && x.class == c)
+                .count()
+        };
+        assert_eq!(pickups(T::BreadSliced), 2 * 2);
+        assert_eq!(
+            pickups(T::PotatoSliced),
+            2 * 2 + 2,
+            "two for the dish, one for the salad"
+        );
+        assert_eq!(pickups(T::AppleSliced), 1);
+        let sandwich = "Can you make breakfast? A sandwich, served on the counter.";
+        let t = arguments("Breakfast", sandwich, &[say(sandwich)]).unwrap();
+        assert_eq!(t.params[6..9], ["1", "1", "1"]);
+        assert_eq!(t.params[13], "CounterTop");
     }
 
     #[test]
