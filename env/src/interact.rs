@@ -173,13 +173,24 @@ pub fn place(
         }
     }
     let spot = spot.ok_or(Failure::ReceptacleFull)?;
+    put_at(world, held, target, spot, events);
+    Ok(())
+}
+
+/// Moves the held object (with its contents) to `spot` on `target` and empties the hand.
+fn put_at(
+    world: &mut World,
+    held: ObjectId,
+    target: ObjectId,
+    spot: Vec3,
+    events: &mut Vec<Event>,
+) {
     world.translate(held, spot - world.obj(held).pos);
     world.obj_mut(held).pos = spot;
     world.obj_mut(held).parent = Some(target);
     world.obj_mut(held).state.placed = true;
     world.agent.held = None;
     events.push(Event::Placed(held, target));
-    Ok(())
 }
 
 /// A burner holds one object, centred on it whatever its footprint (a pan is
@@ -198,13 +209,7 @@ fn place_on_burner(
         return Err(Failure::PlaceCollision);
     }
     let c = sb.center();
-    let spot = Vec3::new(c.x, sb.min.y, c.z);
-    world.translate(held, spot - world.obj(held).pos);
-    world.obj_mut(held).pos = spot;
-    world.obj_mut(held).parent = Some(burner);
-    world.obj_mut(held).state.placed = true;
-    world.agent.held = None;
-    events.push(Event::Placed(held, burner));
+    put_at(world, held, burner, Vec3::new(c.x, sb.min.y, c.z), events);
     Ok(())
 }
 

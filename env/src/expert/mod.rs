@@ -221,34 +221,41 @@ impl Expert {
                 self.goto(sim, goal, false, &mut BTreeSet::new(), log)
                     .map(|_| ())
             }
-            Some(ActionKind::Place) if matches!(step, Step::PutDown(_)) => {
-                match self.interact(sim, ActionKind::Place, t, log) {
-                    // Full: another surface of the same kind, nearest first.
-                    Err(Reason::Failed(Failure::ReceptacleFull)) => {
-                        let kind = sim.world().obj(t).kind;
-                        let here = sim.world().agent.position();
-                        let mut others: Vec<(f32, ObjectId)> = sim
-                            .world()
-                            .live()
-                            .filter(|o| o.kind == kind && o.id != t)
-                            .map(|o| (o.center().distance_xz(here), o.id))
-                            .collect();
-                        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                        let mut last = Reason::Failed(Failure::ReceptacleFull);
-                        for (_, o) in others.into_iter().take(3) {
-                            match self.interact(sim, ActionKind::Place, o, log) {
-                                Ok(()) => return Ok(()),
-                                Err(e @ Reason::EpisodeOver) => return Err(e),
-                                Err(e) => last = e,
-                            }
-                        }
-                        Err(last)
-                    }
-                    r => r,
-                }
-            }
+            Some(_) if matches!(step, Step::PutDown(_)) => self.put_down(sim, t, log),
             Some(kind) => self.interact(sim, kind, t, log),
         }
+    }
+
+    /// Puts the held object down on surface `t`, or, when `t` is full, on the
+    /// nearest of (at most three) other surfaces of its kind that takes it.
+    fn put_down(
+        &mut self,
+        sim: &mut Sim,
+        t: ObjectId,
+        log: &mut Vec<StepResult>,
+    ) -> Result<(), Reason> {
+        let full = Reason::Failed(Failure::ReceptacleFull);
+        match self.interact(sim, ActionKind::Place, t, log) {
+            Err(e) if e == full => {}
+            r => return r,
+        }
+        let (kind, here) = (sim.world().obj(t).kind, sim.world().agent.position());
+        let mut others: Vec<(f32, ObjectId)> = sim
+            .world()
+            .live()
+            .filter(|o| o.kind == kind && o.id != t)
+            .map(|o| (o.center().distance_xz(here), o.id))
+            .collect();
+        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut last = full;
+        for (_, o) in others.into_iter().take(3) {
+            match self.interact(sim, ActionKind::Place, o, log) {
+                Err(Reason::EpisodeOver) => return Err(Reason::EpisodeOver),
+                Err(e) => last = e,
+                ok => return ok,
+            }
+        }
+        Err(last)
     }
 
     /// Navigates to `t` and applies interaction `kind` to it.

@@ -562,7 +562,7 @@ impl<'a> Solver<'a> {
             }
             guard += 1;
             let source = match &c.class {
-                Class::Type(t) => slice_source(*t),
+                Class::Type(t) => t.slice_source(),
                 Class::Set(..) => None,
             };
             let Some(src) = source.filter(|_| guard <= 4) else {
@@ -711,12 +711,4 @@ impl<'a> Solver<'a> {
         );
         alts
     }
-}
-
-/// The type whose slices are `product`, if `product` is a slice type.
-fn slice_source(product: ObjectType) -> Option<ObjectType> {
-    ObjectType::ALL
-        .iter()
-        .copied()
-        .find(|t| t.info().slices_into.is_some_and(|(p, _)| p == product))
 }
