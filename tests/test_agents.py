@@ -9,7 +9,7 @@ import gymnasium as gym
 import pytest
 
 import hearth
-from hearth import evaluate
+from hearth import evaluation as evaluate
 from hearth.agents import Jarvis
 
 

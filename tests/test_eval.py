@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 import hearth
-from hearth import cli, evaluate
+from hearth import cli
+from hearth import evaluation as evaluate
 
 
 def _ids(folder: Path) -> list[str]:

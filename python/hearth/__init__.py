@@ -4,7 +4,8 @@ The compiled core lives in :mod:`hearth._core`; this package re-exports it and a
 the command line (``python -m hearth``), the datasets (:mod:`hearth.data`), the
 Gymnasium environments (``hearth/Household-v0``, ``hearth/Pickup-v0``, ...; registered
 on import, see :mod:`hearth.envs`), learner wrappers (:mod:`hearth.wrappers`) and an
-SB3 vector env (:mod:`hearth.sb3`).
+SB3 vector env (:mod:`hearth.sb3`), and the evaluator of any policy
+(:func:`hearth.evaluate`, :class:`hearth.Policy`).
 
 Example:
     >>> import hearth
@@ -62,6 +63,8 @@ from hearth._core import (
     task_params,
     write_png,
 )
+from hearth.evaluation import Summary, evaluate
+from hearth.policy import Policy
 
 __all__ = [
     "GAME_FORMAT_VERSION",
@@ -84,9 +87,11 @@ __all__ = [
     "InvalidSnapshotError",
     "InvalidTaskError",
     "OracleError",
+    "Policy",
     "ReplayError",
     "Sim",
     "Snapshot",
+    "Summary",
     "UnknownFloorplanError",
     "UnknownSplitError",
     "VecCore",
@@ -96,6 +101,7 @@ __all__ = [
     "decode_png",
     "dialog_vocabulary",
     "encode_png",
+    "evaluate",
     "failure_codes",
     "failure_info",
     "floorplan_ids",

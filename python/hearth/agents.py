@@ -65,9 +65,13 @@ class Jarvis:
             f"success={c['success']!r})"
         )
 
-    def reset(self) -> None:
-        """Forgets the episode; call between episodes."""
-        self._core.reset()
+    #: Its name in evaluation records.
+    name: ClassVar[str] = "jarvis"
+
+    def reset(self, seed: int | None = None) -> None:
+        """Forgets the episode; call between episodes. ``seed`` reseeds its random choices
+        (``hearth.evaluate`` gives each instance its own, as ``hearth eval`` does)."""
+        self._core.reset(seed)
 
     @property
     def plan(self) -> list[tuple[str, str]]:
@@ -96,9 +100,15 @@ class Jarvis:
             )
         if not self._core.started:
             self._start(info)
-        last = None
-        if self._success == "sim_flag" and info.get("action", -1) != -1:
-            last = bool(info.get("action_success"))
+        # TATC: what the commander said since the last action (with its location hint).
+        hints = info.get("heard_hints") or []
+        for k, text in enumerate(info.get("heard") or []):
+            h = hints[k] if k < len(hints) else None
+            hint = None if h is None else (h["requested"], h["object_type"], h["ahead"], h["left"])
+            self._core.hear(str(text), hint)
+        # Whether the previous action went through: TEACh followers learn it (JARVIS
+        # records it); only the "sim_flag" ablation uses it to judge success.
+        last = bool(info["action_success"]) if info.get("action", -1) != -1 else None
         a, x, y = self._core.act(
             np.ascontiguousarray(obs["rgb"], dtype=np.uint8),
             np.ascontiguousarray(obs["depth"], dtype=np.float32),

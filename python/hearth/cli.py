@@ -178,7 +178,8 @@ DEMO_AGENTS: tuple[str, ...] = ("jarvis", "expert", "random")
 
 def _demo_benchmark(args: argparse.Namespace, out: Path) -> None:
     """Evaluates the demo agents on the first instances of valid_unseen EDH."""
-    from hearth import cli_eval, evaluate
+    from hearth import cli_eval
+    from hearth import evaluation as evaluate
 
     print(f"\n== EDH valid_unseen, first {args.limit} instances (default dataset)")
     folders = []

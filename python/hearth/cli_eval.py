@@ -1,6 +1,6 @@
 """``hearth eval`` and ``hearth report``.
 
-``hearth eval`` runs an agent on a benchmark split (see :mod:`hearth.evaluate`)
+``hearth eval`` runs an agent on a benchmark split (see :mod:`hearth.evaluation`)
 and prints the paper's tables; ``hearth report DIR...`` puts several runs side by
 side (Markdown, and bar charts with ``--plots`` when matplotlib is installed).
 """
@@ -13,7 +13,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from hearth import data, evaluate
+from hearth import data
+from hearth import evaluation as evaluate
 from hearth._core import DatasetError
 
 
@@ -148,12 +149,22 @@ def cmd_report(args: argparse.Namespace) -> int:
 def add_parsers(sub: Any) -> None:
     """Adds ``eval`` and ``report`` to the subcommands."""
     e = sub.add_parser("eval", help="evaluate an agent on EDH, TfD or TATC")
-    e.add_argument("--agent", required=True, choices=list(evaluate.AGENTS))
+    e.add_argument(
+        "--agent",
+        required=True,
+        metavar="AGENT",
+        help=f"the agent: {evaluate.AGENT_FORMS}",
+    )
     e.add_argument("--benchmark", required=True, choices=list(evaluate.BENCHMARKS))
     e.add_argument("--split", required=True, choices=list(data.SPLITS))
     e.add_argument("--out", required=True, help="results folder (resumed if it exists)")
     e.add_argument("--limit", type=int, help="only the first N instances")
-    e.add_argument("--workers", type=int, default=0, help="threads (default: one per core)")
+    e.add_argument(
+        "--workers",
+        type=int,
+        default=0,
+        help="threads (Rust agents) or processes (Python policies); default: one per core",
+    )
     e.add_argument("--ablation", choices=list(evaluate.ABLATIONS), help="a JARVIS ablation")
     e.add_argument(
         "--dialogs",

@@ -4,11 +4,13 @@
 //! env's depth and semantic images), exactly what a TEACh agent may see.
 
 use crate::errors::{self, Kind};
+use hearth_agents::commander::{Hint, Message};
+use hearth_agents::eval::{EvalAgent, JarvisAgent};
 use hearth_agents::executor::SuccessMode;
-use hearth_agents::jarvis::{ExplorerKind, Jarvis, JarvisConfig};
-use hearth_agents::Observation;
+use hearth_agents::jarvis::{ExplorerKind, JarvisConfig};
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::{Speaker, Utterance};
+use hearth_env::render::Frame;
 use hearth_env::subgoal::ActionRecord;
 use hearth_env::ActionKind;
 use numpy::{PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
@@ -18,11 +20,24 @@ use pyo3::types::{PyDict, PyList};
 /// Depth at or beyond this is "nothing" (the envs clamp infinity to 20 m).
 const FAR: f32 = 19.99;
 
-/// JARVIS for Python envs.
+/// JARVIS for Python envs: the evaluator's own JARVIS agent, fed from arrays.
 #[pyclass(name = "JarvisCore", module = "hearth._core", unsendable)]
 pub struct JarvisCore {
     cfg: JarvisConfig,
-    agent: Option<Jarvis>,
+    agent: Option<JarvisAgent>,
+}
+
+fn object_type(name: &str, what: &str) -> PyResult<ObjectType> {
+    ObjectType::ALL
+        .iter()
+        .copied()
+        .find(|o| o.name() == name)
+        .ok_or_else(|| {
+            errors::err(
+                Kind::InvalidOption,
+                format!("unknown object type {name:?} in {what}: see hearth.object_types()"),
+            )
+        })
 }
 
 fn speaker(s: &str) -> PyResult<Speaker> {
@@ -72,8 +87,13 @@ impl JarvisCore {
         })
     }
 
-    /// Forgets the episode (the next `act` starts a new one from its `info`).
-    fn reset(&mut self) {
+    /// Forgets the episode (the next `act` starts a new one from its `info`);
+    /// `seed` replaces the seed of its random choices.
+    #[pyo3(signature = (seed = None))]
+    fn reset(&mut self, seed: Option<u64>) {
+        if let Some(s) = seed {
+            self.cfg.seed = s;
+        }
         self.agent = None;
     }
 
@@ -118,10 +138,31 @@ impl JarvisCore {
                 })
             })
             .collect::<PyResult<Vec<_>>>()?;
-        let mut j = Jarvis::new(self.cfg.clone());
-        errors::guard("Jarvis.reset", || j.reset(&dialog, &history))?;
+        let mut j = JarvisAgent::with_config(self.cfg.clone(), "jarvis".into());
+        errors::guard("Jarvis.reset", || j.begin(&dialog, &history, &[]))?;
         self.agent = Some(j);
         Ok(())
+    }
+
+    /// TATC: the commander said `text`, with an optional location hint
+    /// `(requested type, object type, metres ahead, metres left)`.
+    #[pyo3(signature = (text, hint = None))]
+    fn hear(&mut self, text: String, hint: Option<(String, String, f32, f32)>) -> PyResult<()> {
+        let agent = self
+            .agent
+            .as_mut()
+            .ok_or_else(|| errors::err(Kind::EpisodeFinished, "call start() before hear()"))?;
+        let hint = match hint {
+            Some((req, obj, ahead, left)) => Some(Hint {
+                requested: object_type(&req, "the hint")?,
+                object_type: object_type(&obj, "the hint")?,
+                ahead,
+                left,
+                hotspots: Vec::new(),
+            }),
+            None => None,
+        };
+        errors::guard("Jarvis.hear", || agent.hear(&Message { text, hint }))
     }
 
     /// One step from the env's arrays: returns (action id, x, y).
@@ -157,32 +198,30 @@ impl JarvisCore {
                 ),
             ));
         }
-        let rgb: Vec<u8> = rgb.as_array().iter().copied().collect();
-        let depth: Vec<f32> = depth
-            .as_array()
-            .iter()
-            .map(|&d| if d >= FAR { f32::INFINITY } else { d })
-            .collect();
+        let frame = Frame {
+            width: w,
+            height: h,
+            rgb: rgb.as_array().iter().copied().collect(),
+            depth: depth
+                .as_array()
+                .iter()
+                .map(|&d| if d >= FAR { f32::INFINITY } else { d })
+                .collect(),
+            instance: instance
+                .as_array()
+                .iter()
+                .map(|&c| u32::try_from(c).unwrap_or(0))
+                .collect(),
+        };
         let sem: Vec<u16> = semantic
             .as_array()
             .iter()
             .map(|&c| u16::try_from(c).unwrap_or(0))
             .collect();
-        let inst: Vec<u32> = instance
-            .as_array()
-            .iter()
-            .map(|&c| u32::try_from(c).unwrap_or(0))
-            .collect();
-        let obs = Observation {
-            rgb: &rgb,
-            depth: &depth,
-            semantic: &sem,
-            instance: &inst,
-            width: w,
-            height: h,
-            last_success,
-        };
-        let (k, x, y) = errors::guard("Jarvis.act", || agent.act(&obs))?;
+        let a = errors::guard("Jarvis.act", || {
+            agent.act_on(&frame, Some(&sem), last_success)
+        })?;
+        let (k, x, y) = (a.kind, a.point[0], a.point[1]);
         Ok((k.id(), x, y))
     }
 
@@ -190,7 +229,7 @@ impl JarvisCore {
     fn plan<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let out = PyList::empty(py);
         if let Some(a) = &self.agent {
-            for g in a.plan() {
+            for g in a.jarvis().plan() {
                 out.append((format!("{:?}", g.verb), g.class.name()))?;
             }
         }

@@ -140,7 +140,11 @@ pub fn metrics<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict
 }
 
 /// `{"actions": [[id, x, y, success, failure, target type], ...], "frames": [rgb, ...]}`.
-fn history<'py>(py: Python<'py>, ep: &Episode, h: History) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn history<'py>(
+    py: Python<'py>,
+    ep: &Episode,
+    h: History,
+) -> PyResult<Bound<'py, PyDict>> {
     let actions = PyList::empty(py);
     let world = ep.world();
     for r in &h.results {

@@ -5,18 +5,19 @@
 use crate::errors::{self, Kind};
 use hearth_agents::eval::planning::score_by_family;
 use hearth_agents::eval::{
-    evaluate_many_with, EvalRecord, ExpertAgent, IdealExecutor, InfoLevel, Instance, JarvisAgent,
-    RandomAgent, ABLATIONS,
+    evaluate_many_with, EvalRecord, EvalRun, ExpertAgent, IdealExecutor, InfoLevel, Instance,
+    JarvisAgent, Message, RandomAgent, ABLATIONS,
 };
 use hearth_agents::eval::{human_dialogs, human_instance};
 use hearth_agents::planner::{Lexicon, Planner};
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::game::Game;
 use hearth_env::benchmark::tatc::TatcInstance;
+use hearth_env::episode::{EnvConfig, ObsKeys};
 use hearth_env::subgoal::Subgoal;
 use hearth_env::task::SplitMetrics;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use std::collections::BTreeMap;
 
 /// The agents `evaluate` can run.
@@ -111,15 +112,7 @@ fn evaluate(
             ));
         }
     }
-    let level = InfoLevel::from_name(commander).ok_or_else(|| {
-        errors::err(
-            Kind::InvalidOption,
-            format!(
-                "unknown commander information level {commander:?}: expected one of {:?}",
-                InfoLevel::ALL.map(|l| l.name())
-            ),
-        )
-    })?;
+    let level = level_of(commander)?;
     if !AGENTS.contains(&agent) {
         return Err(errors::err(
             Kind::InvalidOption,
@@ -254,5 +247,236 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(split_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(human_tfd_instances, m)?)?;
     m.add_function(wrap_pyfunction!(planner_quality, m)?)?;
+    m.add_function(wrap_pyfunction!(instance_seed, m)?)?;
+    m.add_class::<EvalSession>()?;
     Ok(())
+}
+
+/// One instance played a step at a time by a Python policy, through the same
+/// [`EvalRun`] as the Rust agents (same config, limits, commander and judging).
+#[pyclass(name = "EvalSession", module = "hearth._core", unsendable)]
+pub struct EvalSession {
+    cfg: EnvConfig,
+    run: Result<EvalRun, Box<EvalRecord>>,
+    heard: Vec<Message>,
+    started: bool,
+}
+
+impl EvalSession {
+    fn run(&self) -> PyResult<&EvalRun> {
+        self.run
+            .as_ref()
+            .map_err(|r| errors::err(Kind::Dataset, r.error.clone().unwrap_or_default()))
+    }
+
+    fn commander_turn(&mut self) {
+        self.heard.clear();
+        if let Ok(run) = self.run.as_mut() {
+            if !run.is_over() {
+                if let Some(m) = run.commander_turn() {
+                    self.heard.push(m);
+                }
+            }
+        }
+    }
+
+    fn view<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        let run = self.run()?;
+        let ep = &run.ep;
+        let o = py.detach(|| errors::guard("observe", || ep.observe()))?;
+        let info = crate::env::info(py, ep)?;
+        let inst = run.instance();
+        info.set_item("instance", inst.id())?;
+        info.set_item("benchmark", inst.benchmark().name())?;
+        info.set_item("ref_len", inst.ref_len())?;
+        let heard = PyList::empty(py);
+        let hints = PyList::empty(py);
+        for m in &self.heard {
+            heard.append(m.text.as_str())?;
+            match &m.hint {
+                Some(h) => {
+                    let d = PyDict::new(py);
+                    d.set_item("requested", h.requested.name())?;
+                    d.set_item("object_type", h.object_type.name())?;
+                    d.set_item("ahead", h.ahead)?;
+                    d.set_item("left", h.left)?;
+                    d.set_item(
+                        "hotspots",
+                        h.hotspots.iter().map(|p| (p[0], p[1])).collect::<Vec<_>>(),
+                    )?;
+                    hints.append(d)?;
+                }
+                None => hints.append(py.None())?,
+            }
+        }
+        info.set_item("heard", heard)?;
+        info.set_item("heard_hints", hints)?;
+        Ok((crate::obs::single(py, &self.cfg, o)?, info))
+    }
+}
+
+#[pymethods]
+impl EvalSession {
+    /// `EvalSession(benchmark, record, game=None, agent="python", size=300,
+    /// observations=None, commander="full")`: the instance of JSON `record` of
+    /// `benchmark` (an EDH record needs its game's JSON), for a policy that sees
+    /// `observations` (default rgb, depth, instance, semantic) at `size` px.
+    /// An instance that cannot start gives a crashed record (see `record`).
+    #[new]
+    #[pyo3(signature = (benchmark, record, game = None, agent = "python", size = 300, observations = None, commander = "full"))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        benchmark: &str,
+        record: &str,
+        game: Option<&str>,
+        agent: &str,
+        size: i64,
+        observations: Option<Vec<String>>,
+        commander: &str,
+    ) -> PyResult<Self> {
+        let level = level_of(commander)?;
+        let inst = instance_of(benchmark, record, |_| game)?;
+        let mut cfg = EnvConfig::evaluation(true)
+            .with_resolution(size, size)
+            .map_err(errors::config_error)?;
+        if let Some(o) = observations {
+            cfg.obs = ObsKeys::from_names(&o).map_err(errors::config_error)?;
+        }
+        let c = cfg.clone();
+        let name = agent.to_string();
+        let run = py.detach(|| EvalRun::start_with(&inst, name, c, level));
+        let mut s = EvalSession {
+            cfg,
+            run,
+            heard: Vec::new(),
+            started: false,
+        };
+        s.commander_turn();
+        Ok(s)
+    }
+
+    /// Whether the instance started (otherwise `record()` is its crashed record).
+    #[getter]
+    fn ok(&self) -> bool {
+        self.run.is_ok()
+    }
+
+    /// Whether the episode is over (Stop, 1000 actions or 30 failures).
+    #[getter]
+    fn done(&self) -> bool {
+        self.run.as_ref().map_or(true, |r| r.is_over())
+    }
+
+    /// The first `(obs, info)`; EDH's `info["history"]` holds the history
+    /// actions `[[id, x, y, success, failure, target type], ...]` and subgoals.
+    fn start<'py>(
+        &mut self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        if self.started {
+            return Err(errors::err(
+                Kind::EpisodeFinished,
+                "start() was already called",
+            ));
+        }
+        self.started = true;
+        let (obs, info) = self.view(py)?;
+        let run = self.run()?;
+        let h = crate::env::history(
+            py,
+            &run.ep,
+            hearth_env::episode::History {
+                results: run.history.results.clone(),
+                frames: Vec::new(),
+            },
+        )?;
+        h.del_item("frames")?;
+        let subgoals = PyList::empty(py);
+        for g in run.instance().history_subgoals() {
+            // The dataset's spelling (as `hearth.data.Subgoal` reads it).
+            let v =
+                serde_json::to_value(g).map_err(|e| errors::err(Kind::Internal, e.to_string()))?;
+            subgoals.append((
+                v["verb"].as_str().unwrap_or_default().to_string(),
+                v["class"].as_str().unwrap_or_default().to_string(),
+            ))?;
+        }
+        h.set_item("subgoals", subgoals)?;
+        info.set_item("history", h)?;
+        Ok((obs, info))
+    }
+
+    /// Takes action id `action` (0..=16) at image point (x, y); returns
+    /// `(obs, info, done)` (TATC: `info["heard"]` is what the commander then said).
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+        x: &Bound<'py, PyAny>,
+        y: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>, bool)> {
+        if !self.started {
+            return Err(errors::err(
+                Kind::EpisodeFinished,
+                "call start() before step()",
+            ));
+        }
+        let allowed = "an action id in 0..=16; see hearth.action_names()";
+        let id = crate::sim::int_arg(action, Kind::InvalidAction, "action", allowed)?;
+        if !(0..=16).contains(&id) {
+            return Err(errors::err(
+                Kind::InvalidAction,
+                format!("unknown action id {id}: valid ids are 0-16 (the 17 follower actions)"),
+            ));
+        }
+        let a = hearth_env::sim::Sim::decode_action(
+            id,
+            crate::sim::coord_arg(x, "x")?,
+            crate::sim::coord_arg(y, "y")?,
+        )
+        .map_err(errors::sim_error)?;
+        let run = self
+            .run
+            .as_mut()
+            .map_err(|r| errors::err(Kind::Dataset, r.error.clone().unwrap_or_default()))?;
+        py.detach(|| errors::guard("step", || run.step(a)))?
+            .map_err(errors::episode_error)?;
+        self.commander_turn();
+        let (obs, info) = self.view(py)?;
+        let done = self.done();
+        Ok((obs, info, done))
+    }
+
+    /// The instance's record (JSON, as `evaluate` returns); `error` makes it a
+    /// crashed record with that reason (the policy failed).
+    #[pyo3(signature = (error = None))]
+    fn record(&self, error: Option<String>) -> PyResult<String> {
+        let r = match (&self.run, error) {
+            (Err(r), _) => (**r).clone(),
+            (Ok(run), Some(e)) => run.crash(e),
+            (Ok(run), None) => run.record(),
+        };
+        serde_json::to_string(&r).map_err(|e| errors::err(Kind::Internal, e.to_string()))
+    }
+}
+
+fn level_of(commander: &str) -> PyResult<InfoLevel> {
+    InfoLevel::from_name(commander).ok_or_else(|| {
+        errors::err(
+            Kind::InvalidOption,
+            format!(
+                "unknown commander information level {commander:?}: expected one of {:?}",
+                InfoLevel::ALL.map(|l| l.name())
+            ),
+        )
+    })
+}
+
+/// The seed of an instance's agent: `hearth eval --seed S` gives the agent of
+/// instance `id` this seed, whatever the batching.
+#[pyfunction]
+#[pyo3(signature = (id, seed = 0))]
+fn instance_seed(id: &str, seed: u64) -> u64 {
+    id_seed(id) ^ seed
 }

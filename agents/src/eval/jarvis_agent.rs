@@ -9,7 +9,8 @@ use crate::jarvis::{ExplorerKind, Jarvis, JarvisConfig, PlannerKind};
 use crate::Observation;
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::{Speaker, Utterance};
-use hearth_env::subgoal::{extract, ActionRecord};
+use hearth_env::render::Frame;
+use hearth_env::subgoal::{extract, ActionRecord, Subgoal};
 use hearth_env::{Action, ActionKind};
 
 /// The ablations of the paper's Table 4 that run JARVIS itself (the language
@@ -56,15 +57,89 @@ impl JarvisAgent {
             None => "jarvis".to_string(),
             Some(a) => format!("jarvis ({a})"),
         };
-        Some(JarvisAgent {
+        let mut agent = JarvisAgent::with_config(cfg, name);
+        agent.ground_truth = ground_truth;
+        Some(agent)
+    }
+
+    /// JARVIS with a given configuration (its planner is the configured one).
+    pub fn with_config(cfg: JarvisConfig, name: String) -> JarvisAgent {
+        JarvisAgent {
             jarvis: Jarvis::new(cfg.clone()),
             cfg,
-            ground_truth,
+            ground_truth: false,
             name,
             dialog: Vec::new(),
             records: Vec::new(),
             last_click: None,
-        })
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &JarvisConfig {
+        &self.cfg
+    }
+
+    /// The running JARVIS (its plan and progress).
+    pub fn jarvis(&self) -> &Jarvis {
+        &self.jarvis
+    }
+
+    /// Starts an episode from the dialog so far, the history as the follower saw
+    /// it and (read only by the ground-truth ablations) the reference's future subgoals.
+    pub fn begin(&mut self, dialog: &[Utterance], history: &[ActionRecord], future: &[Subgoal]) {
+        let mut cfg = self.cfg.clone();
+        if self.ground_truth {
+            cfg.planner = PlannerKind::GroundTruth(future.to_vec());
+        }
+        self.jarvis = Jarvis::new(cfg);
+        self.dialog = dialog.to_vec();
+        self.records = history.to_vec();
+        self.last_click = None;
+        self.jarvis.reset(&self.dialog, &self.records);
+    }
+
+    /// The next action on a frame with its ground-truth semantic image, given
+    /// whether the previous action went through (`None` at the first step).
+    pub fn act_on(
+        &mut self,
+        frame: &Frame,
+        semantic: Option<&[u16]>,
+        last_success: Option<bool>,
+    ) -> Action {
+        if let (Some(ok), Some((kind, target))) = (last_success, self.last_click.take()) {
+            // TEACh followers learn whether their action went through.
+            self.records.push(ActionRecord {
+                kind,
+                success: ok,
+                target,
+            });
+        }
+        let obs = Observation {
+            rgb: &frame.rgb,
+            depth: &frame.depth,
+            semantic: semantic.unwrap_or(&[]),
+            instance: &frame.instance,
+            width: frame.width,
+            height: frame.height,
+            last_success: match self.cfg.success {
+                SuccessMode::SimFlag => last_success,
+                _ => None,
+            },
+        };
+        let (kind, x, y) = self.jarvis.act(&obs);
+        // The class under the click, from the frame it was chosen on.
+        let px = ((y * frame.height as f32) as usize).min(frame.height.saturating_sub(1))
+            * frame.width
+            + ((x * frame.width as f32) as usize).min(frame.width.saturating_sub(1));
+        let target = kind
+            .is_interaction()
+            .then(|| semantic.and_then(|s| s.get(px)))
+            .flatten()
+            .and_then(|&c| c.checked_sub(1))
+            .and_then(ObjectType::from_id);
+        self.last_click = Some((kind, target));
+        Action::at(kind, x, y)
     }
 }
 
@@ -79,53 +154,20 @@ impl EvalAgent for JarvisAgent {
         true
     }
     fn start(&mut self, start: &EpisodeStart<'_>) {
-        let mut cfg = self.cfg.clone();
-        if self.ground_truth {
-            cfg.planner = PlannerKind::GroundTruth(start.future_subgoals.to_vec());
-        }
-        self.jarvis = Jarvis::new(cfg);
-        self.dialog = start.dialog.to_vec();
-        self.records = start.history_records.to_vec();
-        self.last_click = None;
-        self.jarvis.reset(&self.dialog, &self.records);
+        self.begin(start.dialog, start.history_records, start.future_subgoals);
     }
     fn act(&mut self, view: &View<'_>) -> Action {
-        if let (Some(last), Some((kind, target))) = (view.last, self.last_click.take()) {
-            // TEACh followers learn whether their action went through.
-            self.records.push(ActionRecord {
-                kind,
-                success: last.success,
-                target,
-            });
-        }
         let Some(frame) = view.frame else {
+            if let (Some(last), Some((kind, target))) = (view.last, self.last_click.take()) {
+                self.records.push(ActionRecord {
+                    kind,
+                    success: last.success,
+                    target,
+                });
+            }
             return Action::motion(ActionKind::Stop);
         };
-        let obs = Observation {
-            rgb: &frame.rgb,
-            depth: &frame.depth,
-            semantic: view.semantic.unwrap_or(&[]),
-            instance: &frame.instance,
-            width: frame.width,
-            height: frame.height,
-            last_success: match self.cfg.success {
-                SuccessMode::SimFlag => view.last.map(|r| r.success),
-                _ => None,
-            },
-        };
-        let (kind, x, y) = self.jarvis.act(&obs);
-        // The class under the click, from the frame it was chosen on.
-        let px = ((y * frame.height as f32) as usize).min(frame.height.saturating_sub(1))
-            * frame.width
-            + ((x * frame.width as f32) as usize).min(frame.width.saturating_sub(1));
-        let target = kind
-            .is_interaction()
-            .then(|| view.semantic.and_then(|s| s.get(px)))
-            .flatten()
-            .and_then(|&c| c.checked_sub(1))
-            .and_then(ObjectType::from_id);
-        self.last_click = Some((kind, target));
-        Action::at(kind, x, y)
+        self.act_on(frame, view.semantic, view.last.map(|r| r.success))
     }
     fn hear(&mut self, message: &Message) {
         if let Some(h) = &message.hint {

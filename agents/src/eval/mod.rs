@@ -213,114 +213,206 @@ pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
 
 /// Runs `agent` on one instance; a TATC instance gets a commander at `level`.
 pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLevel) -> EvalRecord {
-    let t0 = Instant::now();
     let name = agent.name();
-    let cfg = EnvConfig {
-        width: FRAME_SIZE,
-        height: FRAME_SIZE,
-        ..EnvConfig::evaluation(agent.wants_frames() || agent.wants_semantic())
+    let frames = agent.wants_frames() || agent.wants_semantic();
+    let mut run = match EvalRun::start(inst, name, FRAME_SIZE, frames, level) {
+        Ok(r) => r,
+        Err(rec) => return *rec,
     };
-    let (mut ep, history) = match Episode::of_instance(cfg, inst, false) {
-        Ok(x) => x,
-        Err(e) => return crashed(inst, name, e.to_string(), t0),
-    };
-    let run = catch_unwind(AssertUnwindSafe(|| {
-        let records = history.records(ep.world());
+    let played = catch_unwind(AssertUnwindSafe(|| {
+        let records = run.history.records(run.ep.world());
         agent.start(&EpisodeStart {
             benchmark: inst.benchmark(),
             dialog: inst.dialog(),
-            history: &history.results,
+            history: &run.history.results,
             history_records: &records,
             history_subgoals: inst.history_subgoals(),
             future_subgoals: inst.future_subgoals(),
-            episode: &ep,
+            episode: &run.ep,
         });
-        let mut by_reason: BTreeMap<String, u32> = BTreeMap::new();
-        let mut last: Option<StepResult> = None;
-        let mut stopped = false;
-        let mut commander = match (inst, ep.goal().task()) {
-            (Instance::Tatc(_), Some(task)) => Some(Commander::new(task.clone(), level)),
-            _ => None,
-        };
-        let mut said = 0u32;
-        while !ep.is_over() {
-            if let Some(c) = commander.as_mut() {
-                if let Some(m) = c.act(ep.sim()) {
-                    agent.hear(&m);
-                    said += 1;
-                }
+        while !run.is_over() {
+            if let Some(m) = run.commander_turn() {
+                agent.hear(&m);
             }
-            let frame = ep.frame();
+            let frame = run.ep.frame();
             let semantic = match (&frame, agent.wants_semantic()) {
-                (Some(f), true) => Some(render::semantic_image(ep.world(), &f.instance)),
+                (Some(f), true) => Some(render::semantic_image(run.ep.world(), &f.instance)),
                 _ => None,
             };
             let action = agent.act(&View {
                 frame: frame.as_ref(),
                 semantic: semantic.as_deref(),
-                last: last.as_ref(),
+                last: run.last.as_ref(),
             });
-            let r = ep.step(action)?.result;
-            if let Some(f) = r.failure {
-                *by_reason.entry(f.code().to_string()).or_default() += 1;
-            }
-            stopped |= action.kind == ActionKind::Stop;
-            last = Some(r);
+            run.step(action)?;
         }
-        Ok((
-            by_reason,
-            stopped,
-            commander.map(|c| c.level().name().to_string()),
-            said,
-        ))
+        Ok(())
     }));
-    let (by_reason, stopped, commander, utterances) = match run {
-        Ok(Ok(x)) => x,
+    match played {
+        Ok(Ok(())) => run.record(),
         Ok(Err(e)) => {
             let e: hearth_env::episode::EpisodeError = e;
-            return crashed(inst, name, e.to_string(), t0);
+            run.crash(e.to_string())
         }
-        Err(p) => {
-            let why = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "panic".into());
-            return crashed(inst, name, format!("panic: {why}"), t0);
+        Err(p) => run.crash(format!("panic: {}", panic_text(&*p))),
+    }
+}
+
+/// The message of a caught panic.
+pub fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "panic".into())
+}
+
+/// One instance being evaluated, a step at a time: the episode under the
+/// evaluation config, the TATC commander, and the counts a record needs. The
+/// Rust agents ([`evaluate_with`]) and the Python policies (`hearth.evaluate`)
+/// both play through it, so they are judged the same way.
+pub struct EvalRun {
+    inst: Instance,
+    agent: String,
+    /// The episode (the agent's own limits; an EDH history is already replayed).
+    pub ep: Episode,
+    /// EDH: the replayed history.
+    pub history: hearth_env::episode::History,
+    /// The previous step's result.
+    pub last: Option<StepResult>,
+    by_reason: BTreeMap<String, u32>,
+    stopped: bool,
+    commander: Option<Commander>,
+    said: u32,
+    t0: Instant,
+}
+
+impl EvalRun {
+    /// Starts `inst` for agent `agent` with `size` x `size` frames (when
+    /// `frames`); a TATC instance gets a commander at `level`. An instance that
+    /// cannot start gives its crashed record.
+    pub fn start(
+        inst: &Instance,
+        agent: String,
+        size: usize,
+        frames: bool,
+        level: InfoLevel,
+    ) -> Result<EvalRun, Box<EvalRecord>> {
+        let cfg = EnvConfig {
+            width: size,
+            height: size,
+            ..EnvConfig::evaluation(frames)
+        };
+        EvalRun::start_with(inst, agent, cfg, level)
+    }
+
+    /// [`EvalRun::start`] with a given config (it must come from
+    /// [`EnvConfig::evaluation`]; only its frame size and observation keys may differ).
+    pub fn start_with(
+        inst: &Instance,
+        agent: String,
+        cfg: EnvConfig,
+        level: InfoLevel,
+    ) -> Result<EvalRun, Box<EvalRecord>> {
+        let t0 = Instant::now();
+        let started = catch_unwind(AssertUnwindSafe(|| Episode::of_instance(cfg, inst, false)));
+        let (ep, history) = match started {
+            Ok(Ok(x)) => x,
+            Ok(Err(e)) => return Err(Box::new(crashed(inst, agent, e.to_string(), t0))),
+            Err(p) => {
+                let why = format!("panic: {}", panic_text(&*p));
+                return Err(Box::new(crashed(inst, agent, why, t0)));
+            }
+        };
+        let commander = match (inst, ep.goal().task()) {
+            (Instance::Tatc(_), Some(task)) => Some(Commander::new(task.clone(), level)),
+            _ => None,
+        };
+        Ok(EvalRun {
+            inst: inst.clone(),
+            agent,
+            ep,
+            history,
+            last: None,
+            by_reason: BTreeMap::new(),
+            stopped: false,
+            commander,
+            said: 0,
+            t0,
+        })
+    }
+
+    /// The instance.
+    pub fn instance(&self) -> &Instance {
+        &self.inst
+    }
+
+    /// Whether the episode is over (Stop, 1000 actions or 30 failures).
+    pub fn is_over(&self) -> bool {
+        self.ep.is_over()
+    }
+
+    /// TATC: the commander's turn before the follower's next action (what it
+    /// says, if anything). Other benchmarks: nothing.
+    pub fn commander_turn(&mut self) -> Option<Message> {
+        let m = self.commander.as_mut()?.act(self.ep.sim())?;
+        self.said += 1;
+        Some(m)
+    }
+
+    /// Takes the agent's action.
+    pub fn step(&mut self, action: Action) -> Result<(), hearth_env::episode::EpisodeError> {
+        let r = self.ep.step(action)?.result;
+        if let Some(f) = r.failure {
+            *self.by_reason.entry(f.code().to_string()).or_default() += 1;
         }
-    };
-    let r = ep.result();
-    let sim = ep.sim();
-    let end = if stopped {
-        End::Stop
-    } else if sim.failures() >= MAX_FAILURES {
-        End::MaxFailures
-    } else {
-        debug_assert!(sim.steps() >= MAX_STEPS);
-        End::MaxSteps
-    };
-    EvalRecord {
-        id: inst.id().to_string(),
-        benchmark: inst.benchmark().name().into(),
-        family: inst.task().family.clone(),
-        agent: name,
-        success: r.succeeded(),
-        init_sat: r.init_sat,
-        init_total: r.init_total,
-        final_sat: r.final_sat,
-        final_total: r.final_total,
-        gc: r.gc(),
-        path_len: r.path_len,
-        ref_len: r.ref_len,
-        weight: r.weight(),
-        steps: sim.steps(),
-        failures: sim.failures(),
-        failures_by_reason: by_reason,
-        end,
-        error: None,
-        commander,
-        utterances,
-        wall_ms: t0.elapsed().as_millis() as u64,
+        self.stopped |= action.kind == ActionKind::Stop;
+        self.last = Some(r);
+        Ok(())
+    }
+
+    /// The crashed record of this instance (the agent failed with `why`).
+    pub fn crash(&self, why: String) -> EvalRecord {
+        crashed(&self.inst, self.agent.clone(), why, self.t0)
+    }
+
+    /// The record of the finished (or abandoned) episode.
+    pub fn record(&self) -> EvalRecord {
+        let r = self.ep.result();
+        let sim = self.ep.sim();
+        let end = if self.stopped {
+            End::Stop
+        } else if sim.failures() >= MAX_FAILURES {
+            End::MaxFailures
+        } else {
+            debug_assert!(sim.steps() >= MAX_STEPS);
+            End::MaxSteps
+        };
+        EvalRecord {
+            id: self.inst.id().to_string(),
+            benchmark: self.inst.benchmark().name().into(),
+            family: self.inst.task().family.clone(),
+            agent: self.agent.clone(),
+            success: r.succeeded(),
+            init_sat: r.init_sat,
+            init_total: r.init_total,
+            final_sat: r.final_sat,
+            final_total: r.final_total,
+            gc: r.gc(),
+            path_len: r.path_len,
+            ref_len: r.ref_len,
+            weight: r.weight(),
+            steps: sim.steps(),
+            failures: sim.failures(),
+            failures_by_reason: self.by_reason.clone(),
+            end,
+            error: None,
+            commander: self
+                .commander
+                .as_ref()
+                .map(|c| c.level().name().to_string()),
+            utterances: self.said,
+            wall_ms: self.t0.elapsed().as_millis() as u64,
+        }
     }
 }
 

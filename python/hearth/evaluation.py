@@ -1,0 +1,647 @@
+"""``hearth eval``: run an agent on a benchmark split and write TEACh's tables.
+
+An evaluation folder holds ``run.json`` (what is being evaluated: agent,
+benchmark, split, dataset version and manifest checksum, limit, ablation),
+``results.jsonl`` (one record per instance: success, goal conditions, L, L*,
+failures by reason, steps, how it ended, wall time) and, when done,
+``summary.json`` and ``summary.md``.
+
+Invariants:
+
+- Results are appended a chunk at a time and flushed to disk; a run that is
+  interrupted resumes where it stopped (a torn last line is dropped and its
+  instance re-run). Summaries are written atomically (temporary file + rename).
+- A folder never mixes runs: resuming with different settings is refused.
+- Records do not depend on ``workers`` (wall time aside): the Rust agents run
+  on worker threads, Python policies in worker processes, and records come back
+  in instance order.
+- A Python policy (:class:`hearth.Policy`) plays every instance through the same
+  core evaluation session as the Rust agents (:class:`hearth._core.EvalSession`:
+  the same config, limits, TATC commander and judging), so its records mean what
+  theirs mean. An exception in a policy becomes that instance's crashed record
+  (with the traceback); the run goes on.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import inspect
+import json
+import multiprocessing
+import os
+import pickle
+import tempfile
+import traceback
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from hearth import _core, data
+from hearth._core import DatasetError, InvalidOptionError
+from hearth._progress import Progress
+from hearth.policy import OBSERVATIONS, observation_size
+
+#: The agents the evaluator runs in Rust.
+AGENTS: tuple[str, ...] = tuple(_core.EVAL_AGENTS)
+#: Named Python policies: name -> ``module:factory``.
+NAMED_POLICIES: dict[str, str] = {"et": "hearth.learn.et:load_policy"}
+#: How ``--agent`` may name an agent (for error messages).
+AGENT_FORMS = (
+    f"one of {', '.join((*AGENTS, *NAMED_POLICIES))}, a checkpoint file (.pt) "
+    "or module:factory (an importable callable returning a hearth.Policy)"
+)
+#: Benchmark names and the dataset kind of their instances.
+BENCHMARKS: dict[str, str] = {"edh": "edh", "tfd": "tfd", "tatc": "tatc"}
+#: JARVIS's ablations (Table 4).
+ABLATIONS: tuple[str, ...] = tuple(_core.JARVIS_ABLATIONS)
+#: Dialog sources: the dataset's generated dialogs, or the hand-written human-style ones.
+DIALOGS = ("generated", "human")
+#: The TATC commander's information levels (Table 2).
+COMMANDER_LEVELS: tuple[str, ...] = tuple(_core.COMMANDER_LEVELS)
+#: Failure-count buckets of Table 5.
+OUTCOMES = ("no failures", "fewer than 30", "reached 30")
+
+
+def _atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _read_results(path: Path) -> list[str]:
+    """Complete lines of `path`; a torn last line (interrupted write) is cut off."""
+    if not path.exists():
+        return []
+    raw = path.read_bytes()
+    end = raw.rfind(b"\n") + 1
+    if end < len(raw):
+        with open(path, "r+b") as f:
+            f.truncate(end)
+    return [line for line in raw[:end].decode("utf-8").splitlines() if line]
+
+
+def _manifest_digest(root: Path) -> str:
+    return hashlib.sha256((root / data.MANIFEST).read_bytes()).hexdigest()[:16]
+
+
+def run(
+    agent: str | Any,
+    benchmark: str,
+    split: str,
+    out: str | os.PathLike[str],
+    *,
+    limit: int | None = None,
+    workers: int = 0,
+    seed: int = 0,
+    ablation: str | None = None,
+    commander: str = "full",
+    dialogs: str = "generated",
+    dataset: str | os.PathLike[str] | None = None,
+    progress: bool = True,
+) -> Summary:
+    """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
+
+    `agent` is a Rust agent (:data:`AGENTS`), a Python policy's name, checkpoint
+    file or ``module:factory`` (see :func:`policy_factory`), a policy object, or a
+    callable returning one (see :func:`evaluate`).
+
+    TATC episodes get a commander at information level `commander` (one of
+    :data:`COMMANDER_LEVELS`); the other benchmarks ignore it. ``dialogs="human"``
+    (TfD only) evaluates on the hand-written human-style dialogs instead of the
+    split's instances (each in the first unseen home where its task is feasible).
+    """
+    rust = isinstance(agent, str) and agent in AGENTS
+    if isinstance(agent, str):
+        factory: Any = None if rust else policy_factory(agent)
+        label = agent
+    else:  # a Policy object, or a callable that makes one
+        if hasattr(agent, "act") or not callable(agent):
+            check_policy(agent)
+        factory = agent
+        label = str(
+            getattr(agent, "name", None) or getattr(agent, "__name__", None) or type(agent).__name__
+        )
+    if benchmark not in BENCHMARKS:
+        raise InvalidOptionError(f"unknown benchmark {benchmark!r}: expected one of edh, tfd, tatc")
+    if limit is not None and limit < 1:
+        raise InvalidOptionError("limit must be a positive number of instances")
+    if ablation is not None and (agent != "jarvis" or ablation not in ABLATIONS):
+        raise InvalidOptionError(
+            f"agent {agent!r} has no ablation {ablation!r}: jarvis has {', '.join(ABLATIONS)}"
+        )
+    if dialogs not in DIALOGS:
+        raise InvalidOptionError(f"unknown dialogs {dialogs!r}: expected 'generated' or 'human'")
+    if dialogs == "human" and benchmark != "tfd":
+        raise InvalidOptionError("the human-style dialogs are TfD instances: use benchmark='tfd'")
+    if commander not in COMMANDER_LEVELS:
+        raise InvalidOptionError(
+            f"unknown commander level {commander!r}: expected one of {', '.join(COMMANDER_LEVELS)}"
+        )
+    part = data.load(split, dataset)
+    if dialogs == "human":
+        instances = [data.TfdInstance.from_json(r) for r in _core.human_tfd_instances()]
+    else:
+        instances = part.instances(BENCHMARKS[benchmark])
+    if limit is not None:
+        instances = instances[:limit]
+    games = {g.id: g.raw for g in part.instances("games")} if benchmark == "edh" else None
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    config = {
+        "agent": label,
+        "benchmark": benchmark,
+        "split": split,
+        "ablation": ablation,
+        "commander": commander if benchmark == "tatc" else None,
+        "dialogs": dialogs,
+        "limit": limit,
+        "seed": seed,
+        "dataset": data.DATASET_VERSION,
+        "manifest_sha256": _manifest_digest(part.root),
+        "instances": len(instances),
+    }
+    run_file = folder / "run.json"
+    if run_file.exists():
+        old = json.loads(run_file.read_text(encoding="utf-8"))
+        if old != config:
+            diff = sorted(k for k in config if old.get(k) != config[k])
+            raise DatasetError(
+                f"{folder} holds another evaluation (differs in {', '.join(diff)}); "
+                f"use a new --out folder"
+            )
+    else:
+        _atomic_write(run_file, json.dumps(config, indent=1, sort_keys=True) + "\n")
+    results_file = folder / "results.jsonl"
+    lines = _read_results(results_file)
+    done = {json.loads(line)["id"] for line in lines}
+    todo = [i for i in instances if i.id not in done]
+    bar = (
+        Progress(f"{label} {benchmark} {split}", len(instances), "instances") if progress else None
+    )
+    if bar is not None:
+        bar.update(len(done))
+    if rust:
+        batches = _rust_batches(agent, benchmark, todo, games, seed, workers, commander, ablation)
+    else:
+        assert factory is not None
+        jobs = [(i.raw, games[i.game] if games else None) for i in todo]
+        batches = _policy_batches(factory, label, benchmark, jobs, seed, workers, commander)
+    with open(results_file, "a", encoding="utf-8") as f:
+        for got in batches:
+            f.write("".join(r + "\n" for r in got))
+            f.flush()
+            os.fsync(f.fileno())
+            lines.extend(got)
+            if bar is not None:
+                bar.update(len(lines))
+    if bar is not None:
+        bar.close()
+    summary = summarize(lines, config)
+    _atomic_write(folder / "summary.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
+    _atomic_write(folder / "summary.md", render_summary(summary) + "\n")
+    return summary
+
+
+def _rust_batches(
+    agent: str,
+    benchmark: str,
+    todo: Sequence[Any],
+    games: dict[str, str] | None,
+    seed: int,
+    workers: int,
+    commander: str,
+    ablation: str | None,
+) -> Iterator[list[str]]:
+    chunk = max(4, 4 * (workers or os.cpu_count() or 1))
+    for k in range(0, len(todo), chunk):
+        yield _core.evaluate(
+            benchmark,
+            [i.raw for i in todo[k : k + chunk]],
+            agent,
+            games,
+            seed,
+            workers,
+            commander=commander,
+            ablation=ablation,
+        )
+
+
+# ---------------------------------------------------------------------------
+# Python policies
+
+PolicyFactory = Callable[[], Any]
+
+
+def _import(spec: str) -> Any:
+    module, _, attr = spec.partition(":")
+    try:
+        obj: Any = importlib.import_module(module)
+    except ImportError as e:
+        raise InvalidOptionError(f"agent {spec!r}: cannot import {module!r} ({e})") from None
+    for part in attr.split("."):
+        if not hasattr(obj, part):
+            raise InvalidOptionError(f"agent {spec!r}: {module!r} has no attribute {attr!r}")
+        obj = getattr(obj, part)
+    if not callable(obj):
+        raise InvalidOptionError(f"agent {spec!r}: {attr!r} is not callable")
+    return obj
+
+
+def policy_factory(spec: str) -> PolicyFactory:
+    """A no-argument callable that makes the policy `spec` names: a name of
+    :data:`NAMED_POLICIES`, a checkpoint file, or ``module:factory``."""
+    spec = str(spec)
+    if spec in NAMED_POLICIES:
+        return _SpecFactory(NAMED_POLICIES[spec])
+    if spec.endswith(".pt") or (os.path.sep in spec and not _looks_like_module(spec)):
+        path = Path(spec)
+        if not path.is_file():
+            raise InvalidOptionError(f"agent {spec!r}: no such checkpoint file")
+        return _SpecFactory("hearth.learn:load_policy", str(path.resolve()))
+    if _looks_like_module(spec):
+        _import(spec)  # fails early, in the caller's process, with a clear message
+        return _SpecFactory(spec)
+    raise InvalidOptionError(f"unknown agent {spec!r}: expected {AGENT_FORMS}")
+
+
+def _looks_like_module(spec: str) -> bool:
+    module, colon, attr = spec.partition(":")
+    return bool(colon and module and attr and "/" not in module)
+
+
+class _Copy:
+    """Picklable factory of a pickled policy object."""
+
+    def __init__(self, blob: bytes) -> None:
+        self.blob = blob
+
+    def __call__(self) -> Any:
+        return pickle.loads(self.blob)
+
+
+class _SpecFactory:
+    """Picklable: worker processes rebuild the policy from the import spec."""
+
+    def __init__(self, spec: str, *args: Any) -> None:
+        self.spec = spec
+        self.args = args
+
+    def __call__(self) -> Any:
+        return _import(self.spec)(*self.args)
+
+
+def check_policy(policy: Any) -> tuple[str, ...]:
+    """Its observation keys; an InvalidOptionError says what a policy lacks."""
+    missing = [m for m in ("reset", "act") if not callable(getattr(policy, m, None))]
+    if missing or not hasattr(policy, "required_observations"):
+        raise InvalidOptionError(
+            f"{type(policy).__name__} is not a hearth.Policy: it needs reset(), act(obs, info) "
+            f"and required_observations (missing {missing or ['required_observations']})"
+        )
+    keys = tuple(str(k) for k in policy.required_observations)
+    bad = [k for k in keys if k not in OBSERVATIONS]
+    if bad:
+        raise InvalidOptionError(
+            f"{type(policy).__name__}.required_observations has unknown keys {bad}: "
+            f"allowed are {list(OBSERVATIONS)}"
+        )
+    return keys
+
+
+def _reset(policy: Any, seed: int) -> None:
+    try:
+        takes_seed = "seed" in inspect.signature(policy.reset).parameters
+    except (TypeError, ValueError):
+        takes_seed = False
+    if takes_seed:
+        policy.reset(seed=seed)
+    else:
+        policy.reset()
+
+
+def _action(a: Any) -> tuple[int, float, float]:
+    if isinstance(a, Mapping) and "action" in a:
+        point = a.get("point")
+        x, y = (0.5, 0.5) if point is None else (float(point[0]), float(point[1]))
+        return int(a["action"]), x, y
+    raise InvalidOptionError(
+        f"act() returned {a!r}: expected the env's action dict {{'action': id, 'point': (x, y)}}"
+    )
+
+
+def play(
+    policy: Any,
+    benchmark: str,
+    record: str,
+    game: str | None = None,
+    *,
+    seed: int = 0,
+    commander: str = "full",
+    name: str | None = None,
+    split: str | None = None,
+) -> str:
+    """Plays one instance (its JSON `record`) with `policy`; returns the JSON record."""
+    keys = check_policy(policy)
+    agent = name or str(getattr(policy, "name", type(policy).__name__))
+    session = _core.EvalSession(
+        benchmark, record, game, agent, observation_size(policy), list(keys), commander
+    )
+    if not session.ok:
+        return session.record()
+    try:
+        iid = json.loads(record)["id"]
+        _reset(policy, _core.instance_seed(iid, seed))
+        obs, info = session.start()
+        info["split"] = split
+        while not session.done:
+            a, x, y = _action(policy.act(obs, info))
+            obs, info, _ = session.step(a, x, y)
+            info["split"] = split
+    except Exception:  # any policy failure is this instance's crash
+        return session.record(traceback.format_exc(limit=8))
+    return session.record()
+
+
+_WORKER: dict[str, Any] = {}
+
+
+def _worker_init(factory: PolicyFactory, agent: str) -> None:
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
+    _WORKER["policy"] = factory()
+    _WORKER["agent"] = agent
+
+
+def _worker_play(job: tuple[str, str, str | None, int, str]) -> str:
+    benchmark, record, game, seed, commander = job
+    p = _WORKER["policy"]
+    name = getattr(p, "name", None) or _WORKER["agent"]
+    return play(p, benchmark, record, game, seed=seed, commander=commander, name=name)
+
+
+def _policy_batches(
+    factory: PolicyFactory | Any,
+    agent: str,
+    benchmark: str,
+    jobs: Sequence[tuple[str, str | None]],
+    seed: int,
+    workers: int,
+    commander: str,
+) -> Iterator[list[str]]:
+    workers = workers or os.cpu_count() or 1
+    is_object = hasattr(factory, "act")
+    if workers <= 1 or len(jobs) <= 1:
+        policy = factory if is_object else factory()
+        check_policy(policy)
+        name = getattr(policy, "name", None) or agent
+        for record, game in jobs:
+            yield [play(policy, benchmark, record, game, seed=seed, commander=commander, name=name)]
+        return
+    # Worker processes, one torch thread each; results in instance order.
+    if is_object:
+        try:
+            factory = _Copy(pickle.dumps(factory))
+        except Exception as e:  # any pickling failure
+            raise InvalidOptionError(
+                f"{agent}: a policy object must pickle to run with workers > 1 ({e}); "
+                "pass 'module:factory' or a factory function instead"
+            ) from None
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    ctx = multiprocessing.get_context("spawn")
+    work = [(benchmark, r, g, seed, commander) for r, g in jobs]
+    with ctx.Pool(workers, initializer=_worker_init, initargs=(factory, agent)) as pool:
+        for line in pool.imap(_worker_play, work, chunksize=1):
+            yield [line]
+
+
+class Summary(dict):  # type: ignore[type-arg]
+    """An evaluation's summary: the ``summary.json`` dict, with shortcuts.
+
+    ``s.sr``, ``s.gc``, ``s.tlw_sr``, ``s.tlw_gc`` and ``s.n`` are the split metrics,
+    ``s.records`` the per-instance records (dicts, in instance order) and
+    ``s.markdown()`` the tables ``hearth eval`` prints.
+    """
+
+    records: list[dict[str, Any]]
+
+    @property
+    def sr(self) -> float:
+        """Success rate."""
+        return float(self["overall"]["sr"])
+
+    @property
+    def gc(self) -> float:
+        """Goal-condition success."""
+        return float(self["overall"]["gc"])
+
+    @property
+    def tlw_sr(self) -> float:
+        """Path-length-weighted success rate."""
+        return float(self["overall"]["tlw_sr"])
+
+    @property
+    def tlw_gc(self) -> float:
+        """Path-length-weighted goal-condition success."""
+        return float(self["overall"]["tlw_gc"])
+
+    @property
+    def n(self) -> int:
+        """Instances evaluated."""
+        return int(self["overall"]["n"])
+
+    def markdown(self) -> str:
+        """The paper's tables (as ``summary.md``)."""
+        return render_summary(self)
+
+
+def evaluate(
+    policy: Any,
+    benchmark: str = "edh",
+    split: str = "valid_unseen",
+    limit: int | None = None,
+    workers: int = 1,
+    out: str | os.PathLike[str] | None = None,
+    *,
+    seed: int = 0,
+    commander: str = "full",
+    dialogs: str = "generated",
+    dataset: str | os.PathLike[str] | None = None,
+    progress: bool = False,
+) -> Summary:
+    """Evaluates `policy` on a benchmark split exactly as ``hearth eval`` does.
+
+    Args:
+        policy: a :class:`hearth.Policy` object, a no-argument callable returning
+            one, or a name ``hearth eval --agent`` accepts (``"jarvis"``, ``"et"``,
+            a checkpoint path, ``"module:factory"``).
+        benchmark: "edh", "tfd" or "tatc".
+        split: the dataset split (e.g. "valid_seen", "valid_unseen").
+        limit: only the first `limit` instances.
+        workers: worker processes for Python policies (threads for the Rust agents);
+            0 = one per core. A policy object must pickle to run with several.
+        out: a results folder (``results.jsonl``, ``summary.json``, ``summary.md``;
+            resumed if it exists); ``None`` keeps nothing on disk.
+        seed: seed of stochastic policies (each instance's ``reset(seed=...)`` gets
+            its own seed from this one and its id).
+        commander: TATC commander information level.
+        dialogs: "generated" or "human" (TfD only).
+        dataset: a dataset folder (default: the cache).
+        progress: show a progress bar.
+
+    Returns:
+        The :class:`Summary` (SR, GC, TLW, per family, failure reasons, records).
+    """
+    kw: dict[str, Any] = dict(
+        limit=limit,
+        workers=workers,
+        seed=seed,
+        commander=commander,
+        dialogs=dialogs,
+        dataset=dataset,
+        progress=progress,
+    )
+    if out is not None:
+        return run(policy, benchmark, split, out, **kw)
+    with tempfile.TemporaryDirectory(prefix="hearth-eval-") as tmp:
+        return run(policy, benchmark, split, tmp, **kw)
+
+
+def summarize(lines: Sequence[str], config: dict[str, Any]) -> Summary:
+    """TEACh's tables from result records (JSON lines)."""
+    records = [json.loads(line) for line in lines]
+    overall = _core.split_metrics(list(lines))
+    by_family: dict[str, Any] = {}
+    for fam in sorted({r["family"] for r in records}):
+        mine = [line for line, r in zip(lines, records, strict=True) if r["family"] == fam]
+        by_family[fam] = _core.split_metrics(mine)
+    outcomes = {o: {"episodes": 0, "successes": 0} for o in OUTCOMES}
+    reasons: dict[str, int] = {}
+    for r in records:
+        n = r["failures"]
+        o = OUTCOMES[0] if n == 0 else OUTCOMES[2] if n >= _core.MAX_FAILURES else OUTCOMES[1]
+        outcomes[o]["episodes"] += 1
+        outcomes[o]["successes"] += int(r["success"])
+        for code, k in r["failures_by_reason"].items():
+            reasons[code] = reasons.get(code, 0) + k
+    total_failed = sum(reasons.values())
+    failure_reasons = {
+        code: {
+            "count": k,
+            "share": k / total_failed,
+            "category": _core.failure_info(code)[1],
+        }
+        for code, k in sorted(reasons.items(), key=lambda kv: (-kv[1], kv[0]))
+    }
+    ends: dict[str, int] = {}
+    for r in records:
+        ends[r["end"]] = ends.get(r["end"], 0) + 1
+    summary = Summary(
+        {
+            "config": config,
+            "complete": len(records) == config["instances"],
+            "overall": overall,
+            "by_family": by_family,
+            "outcomes": outcomes,
+            "failure_reasons": failure_reasons,
+            "failed_actions": total_failed,
+            "ends": dict(sorted(ends.items())),
+            "crashed": sum(1 for r in records if r["end"] == "crashed"),
+            "mean_steps": sum(r["steps"] for r in records) / len(records) if records else 0.0,
+            "wall_s": sum(r["wall_ms"] for r in records) / 1000.0,
+        }
+    )
+    summary.records = records
+    return summary
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f}"
+
+
+def render_summary(s: dict[str, Any]) -> str:
+    """The Markdown tables of one summary (the paper's layouts)."""
+    c, o = s["config"], s["overall"]
+    title = f"{c['agent']}" + (f" ({c['ablation']})" if c["ablation"] else "")
+    if c.get("commander"):
+        title += f", commander: {c['commander']}"
+    if c.get("dialogs") == "human":
+        title += ", hand-written dialogs"
+    out = [
+        f"# {title} on {c['benchmark'].upper()} {c['split']}",
+        "",
+        f"{o['n']} instances{'' if s['complete'] else ' (incomplete run)'}, "
+        f"{s['crashed']} crashed, mean {s['mean_steps']:.1f} actions per episode.",
+        "",
+        "| split | SR [TLW] | GC [TLW] |",
+        "|---|---|---|",
+        f"| {c['split']} | {_pct(o['sr'])} [{_pct(o['tlw_sr'])}] "
+        f"| {_pct(o['gc'])} [{_pct(o['tlw_gc'])}] |",
+        "",
+        "Success per task family",
+        "",
+        "| family | n | SR [TLW] | GC [TLW] |",
+        "|---|---:|---|---|",
+    ]
+    for fam, m in s["by_family"].items():
+        out.append(
+            f"| {fam} | {m['n']} | {_pct(m['sr'])} [{_pct(m['tlw_sr'])}] "
+            f"| {_pct(m['gc'])} [{_pct(m['tlw_gc'])}] |"
+        )
+    out += ["", "Episode outcomes by failed actions", "", "| failures | episodes | SR |"]
+    out.append("|---|---:|---:|")
+    for name, v in s["outcomes"].items():
+        sr = v["successes"] / v["episodes"] if v["episodes"] else 0.0
+        out.append(f"| {name} | {v['episodes']} | {_pct(sr)} |")
+    out += [
+        "",
+        f"Failure reasons ({s['failed_actions']} failed actions)",
+        "",
+        "| reason | category | share |",
+        "|---|---|---:|",
+    ]
+    for code, v in s["failure_reasons"].items():
+        out.append(f"| {code} | {v['category']} | {_pct(v['share'])} % |")
+    return "\n".join(out)
+
+
+def planner_quality(
+    split: str, dataset: str | os.PathLike[str] | None = None
+) -> dict[str, dict[str, Any]]:
+    """The lexicon planner's future-subgoal accuracy on `split`'s EDH and TfD instances
+    and on the hand-written dialogs: ``{"edh": {family: scores}, "tfd": ..., "human": ...}``."""
+    part = data.load(split, dataset)
+    return {
+        "edh": _core.planner_quality("edh", [i.raw for i in part.instances("edh")]),
+        "tfd": _core.planner_quality("tfd", [i.raw for i in part.instances("tfd")]),
+        "human": _core.planner_quality("tfd", _core.human_tfd_instances()),
+    }
+
+
+def render_planner_quality(q: dict[str, dict[str, Any]]) -> str:
+    """Markdown: exact-match and edit-distance accuracy per family, side by side."""
+    fams = [*sorted({f for v in q.values() for f in v if f != "all"}), "all"]
+    cols = list(q)
+    out = [
+        "| family | " + " | ".join(f"{c} exact / edit (no nav)" for c in cols) + " |",
+        "|---|" + "---|" * len(cols),
+    ]
+    for fam in fams:
+        cells = []
+        for c in cols:
+            v = q[c].get(fam)
+            cells.append(
+                "-"
+                if v is None
+                else f"{_pct(v['exact'])} / {_pct(v['edit'])} "
+                f"({_pct(v['exact_no_nav'])} / {_pct(v['edit_no_nav'])}), n={v['n']}"
+            )
+        out.append(f"| {fam} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
