@@ -116,7 +116,7 @@ def run(
     """
     rust = isinstance(agent, str) and agent in AGENTS
     if isinstance(agent, str):
-        factory: Any = None if rust else policy_factory(agent)
+        factory: Any = None if rust else policy_factory(agent, dataset)
         label = agent
     else:  # a Policy object, or a callable that makes one
         if hasattr(agent, "act") or not callable(agent):
@@ -251,17 +251,19 @@ def _import(spec: str) -> Any:
     return obj
 
 
-def policy_factory(spec: str) -> PolicyFactory:
+def policy_factory(spec: str, dataset: str | os.PathLike[str] | None = None) -> PolicyFactory:
     """A no-argument callable that makes the policy `spec` names: a name of
-    :data:`NAMED_POLICIES`, a checkpoint file, or ``module:factory``."""
+    :data:`NAMED_POLICIES`, a checkpoint file, or ``module:factory``. A checkpoint
+    is checked against `dataset` (default: the default dataset)."""
     spec = str(spec)
+    data_kw = {} if dataset is None else {"data": str(dataset)}
     if spec in NAMED_POLICIES:
-        return _SpecFactory(NAMED_POLICIES[spec])
+        return _SpecFactory(NAMED_POLICIES[spec], **data_kw)
     if spec.endswith(".pt") or (os.path.sep in spec and not _looks_like_module(spec)):
         path = Path(spec)
         if not path.is_file():
             raise InvalidOptionError(f"agent {spec!r}: no such checkpoint file")
-        return _SpecFactory("hearth.learn:load_policy", str(path.resolve()))
+        return _SpecFactory("hearth.learn:load_policy", str(path.resolve()), **data_kw)
     if _looks_like_module(spec):
         _import(spec)  # fails early, in the caller's process, with a clear message
         return _SpecFactory(spec)
@@ -286,12 +288,13 @@ class _Copy:
 class _SpecFactory:
     """Picklable: worker processes rebuild the policy from the import spec."""
 
-    def __init__(self, spec: str, *args: Any) -> None:
+    def __init__(self, spec: str, *args: Any, **kwargs: Any) -> None:
         self.spec = spec
         self.args = args
+        self.kwargs = kwargs
 
     def __call__(self) -> Any:
-        return _import(self.spec)(*self.args)
+        return _import(self.spec)(*self.args, **self.kwargs)
 
 
 def check_policy(policy: Any) -> tuple[str, ...]:

@@ -100,7 +100,7 @@ def _floorplan(v: Any) -> int:
     return int(v)
 
 
-def _task(v: Any) -> tuple[str, list[str]]:
+def _task(v: Any, draw_params: bool = False) -> tuple[str, list[str] | None]:
     if not isinstance(v, Mapping) or "family" not in v:
         raise InvalidTaskError(
             f'option \'task\' must be a dict {{"family": str, "params": [str, ...]}}, got {v!r:.80}'
@@ -111,6 +111,8 @@ def _task(v: Any) -> tuple[str, list[str]]:
     family, params = v["family"], v.get("params", [])
     if not isinstance(family, str):
         raise InvalidTaskError(f"task 'family' must be a string, got {type(family).__name__}")
+    if draw_params and "params" not in v:
+        return family, None
     if isinstance(params, str) or not isinstance(params, Sequence):
         raise InvalidTaskError(
             f"task 'params' must be a list of strings, got {type(params).__name__}"
@@ -146,8 +148,17 @@ def _dialog(v: Any) -> list[tuple[str, str]]:
     return out
 
 
-def parse_options(options: Mapping[str, Any] | None, extra: Sequence[str] = ()) -> dict[str, Any]:
-    """Validated reset options as keyword arguments of ``EnvCore.reset``."""
+def parse_options(
+    options: Mapping[str, Any] | None, extra: Sequence[str] = (), draw_params: bool = False
+) -> dict[str, Any]:
+    """Validated reset options as keyword arguments of ``EnvCore.reset``.
+
+    Args:
+        options: the reset options.
+        extra: further option names the caller handles.
+        draw_params: a task without ``params`` comes back as ``(family, None)`` (the env
+            draws them) instead of ``(family, [])``.
+    """
     if options is None:
         return {}
     if not isinstance(options, Mapping):
@@ -163,7 +174,7 @@ def parse_options(options: Mapping[str, Any] | None, extra: Sequence[str] = ()) 
     if options.get("floorplan") is not None:
         out["floorplan"] = _floorplan(options["floorplan"])
     if options.get("task") is not None:
-        out["task"] = _task(options["task"])
+        out["task"] = _task(options["task"], draw_params)
     if options.get("dialog") is not None:
         out["dialog"] = _dialog(options["dialog"])
     return out

@@ -29,6 +29,8 @@ class HearthEnv(gym.Env):
 
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array", "ansi"], "render_fps": 4}
     _kind: ClassVar[str] = "household"
+    #: Whether a reset's task may omit ``params`` (the env then draws them).
+    _draws_params: ClassVar[bool] = False
 
     def __init__(
         self,
@@ -87,11 +89,18 @@ class HearthEnv(gym.Env):
     ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         """Starts an episode; see the class docstring for the options."""
         super().reset(seed=seed)
-        opts = _common.parse_options(options)
+        opts = _common.parse_options(options, draw_params=self._draws_params)
         episode_seed = int(self.np_random.integers(0, 2**63))
-        obs, info = self._core.reset(episode_seed, **opts)
+        obs, info = self._start(episode_seed, opts)
         self._started, self._ended = True, False
         return obs, info
+
+    def _start(
+        self, seed: int, opts: dict[str, Any]
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        """Starts the core's episode of an episode seed and parsed options (a subclass may
+        choose the start differently, e.g. restricted to a task family)."""
+        return self._core.reset(seed, **opts)
 
     def reset_to(
         self,

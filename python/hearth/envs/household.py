@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from collections.abc import Sequence
+from typing import Any, ClassVar
 
+import numpy as np
+
+from hearth.envs import _family
 from hearth.envs.base import HearthEnv
 
 
@@ -50,8 +54,11 @@ class HouseholdEnv(HearthEnv):
     parameter order), ``dialog`` (``[[speaker, text], ...]`` with speakers "Commander" and
     "Follower", replacing the generated one). With no task, a family feasible in the scene
     is sampled from the seed; with a task but no floorplan, a floorplan where the task is
-    feasible is drawn from the seed. If the expert cannot play a given task, the dialog is
-    the task statement alone (``info["dialog_generated"]`` is False).
+    feasible is drawn from the seed. A task with a family and no ``params`` (or an env
+    made with ``family=``) gets parameters feasible in the scene, drawn from the seed
+    (see ``hearth.envs._family``: the core's own default choice restricted to the
+    family). If the expert cannot play a given task, the dialog is the task statement
+    alone (``info["dialog_generated"]`` is False).
 
     ## Episode End
 
@@ -66,7 +73,9 @@ class HouseholdEnv(HearthEnv):
     300 x 300), ``observations``, ``max_steps``, ``floorplans`` (the pool sampled when a
     reset names no floorplan; default all 120), ``generate_dialog`` (False skips the
     expert run and uses the task statement as dialog), ``target_slots`` (the flat action
-    view's visible-object slots, set by ``FlatActions``).
+    view's visible-object slots, set by ``FlatActions``), ``family`` (restricts every reset
+    to one of ``hearth.task_families()``; a reset asking for another family raises
+    ``hearth.InvalidTaskError``).
 
     ``info`` carries: floorplan, seed, task_family, task_params, task_description, dialog,
     dialog_generated, steps, failures, goal_satisfied, goal_total, progress, success,
@@ -80,6 +89,50 @@ class HouseholdEnv(HearthEnv):
     """
 
     _kind: ClassVar[str] = "household"
+    _draws_params: ClassVar[bool] = True
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        width: int | None = None,
+        height: int | None = None,
+        observations: Sequence[str] | None = None,
+        max_steps: int | None = None,
+        floorplans: Sequence[int] | None = None,
+        generate_dialog: bool | None = None,
+        render_top_down: bool = False,
+        target_slots: int = 0,
+        family: str | None = None,
+    ) -> None:
+        self.family = None if family is None else _family.check_family(family)
+        super().__init__(
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            observations=observations,
+            max_steps=max_steps,
+            floorplans=floorplans,
+            generate_dialog=generate_dialog,
+            render_top_down=render_top_down,
+            target_slots=target_slots,
+        )
+        self._sampler: _family.FamilySampler | None = None
+
+    def _start(
+        self, seed: int, opts: dict[str, Any]
+    ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+        draw, opts = _family.family_request(opts, self.family)
+        if draw is not None:
+            if self._sampler is None:
+                self._sampler = _family.FamilySampler(self.config.floorplans)
+            seed, floorplan, task = self._sampler.draw(draw, seed, opts.get("floorplan"))
+            opts = {**opts, "floorplan": floorplan, "task": task}
+        return self._core.reset(seed, **opts)
+
+    def __getstate__(self) -> dict[str, Any]:
+        d = super().__getstate__()
+        d["_sampler"] = None  # rebuilt on demand (it holds a core)
+        return d
 
 
 class PickupEnv(HearthEnv):

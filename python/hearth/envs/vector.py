@@ -20,7 +20,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from hearth._core import InvalidActionError, InvalidOptionError, InvalidPointError, VecCore
-from hearth.envs import _common
+from hearth.envs import _common, _family
 
 #: Keys of the numeric info arrays.
 INFO_KEYS = (
@@ -54,6 +54,8 @@ class HearthVectorEnv(VectorEnv):
         "render_fps": 4,
     }
     _kind: ClassVar[str] = "household"
+    #: Whether a reset's task may omit ``params`` (the env then draws them).
+    _draws_params: ClassVar[bool] = False
 
     def __init__(
         self,
@@ -148,15 +150,27 @@ class HearthVectorEnv(VectorEnv):
         mask = np.ones(self.num_envs, bool) if mask is None else np.asarray(mask, dtype=bool)
         if mask.shape != (self.num_envs,):
             raise InvalidOptionError(f"reset_mask must have shape ({self.num_envs},)")
-        opts = _common.parse_options(options)
+        opts = _common.parse_options(options, draw_params=self._draws_params)
         for i, s in enumerate(self._seed_list(seed)):
             if mask[i] and (s is not None or self._rngs[i] is None):
                 self._rngs[i], _ = seeding.np_random(s)
         seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
-        out = self._core.reset(seeds, mask.tolist(), **opts)
+        out = self._reset_envs(seeds, mask, opts)
         self._needs_reset[mask] = False
         self._started = True
         return out["obs"], self._info(out["info"])
+
+    def _reset_envs(
+        self, seeds: list[int], mask: np.ndarray, opts: dict[str, Any]
+    ) -> dict[str, Any]:
+        """Resets the envs of ``mask`` (the core's output for all envs); a subclass may
+        choose the starts differently (e.g. restricted to a task family)."""
+        return self._core.reset(seeds, mask.tolist(), **opts)
+
+    def _custom_autoreset(self) -> bool:
+        """Whether autoresets must go through :meth:`_reset_envs` (the core's own reset
+        inside a step always makes a plain start)."""
+        return False
 
     def _info(self, raw: dict[str, np.ndarray]) -> dict[str, Any]:
         info: dict[str, Any] = {}
@@ -213,6 +227,14 @@ class HearthVectorEnv(VectorEnv):
             out = self._core.step_flat(acts, seeds, mask.tolist())
         else:
             out = self._core.step(acts, pts, seeds, mask.tolist())
+        if mask.any() and self._custom_autoreset():
+            # The core restarted these envs with a plain start: start them again the
+            # way this env chooses its starts and take their rows from that output.
+            again = self._reset_envs(seeds, mask, {})
+            for k, v in again["obs"].items():
+                out["obs"][k][mask] = v[mask]
+            for k, v in again["info"].items():
+                out["info"][k][mask] = v[mask]
         obs, reward = out["obs"], out["reward"]
         terminated, truncated = out["terminated"], out["truncated"]
         info = self._info(out["info"])
@@ -224,7 +246,7 @@ class HearthVectorEnv(VectorEnv):
                 final_obs[i] = {k: v[i].copy() for k, v in obs.items()}
                 final_info[i] = {k: info[k][i] for k in INFO_KEYS}
             seeds = [self._episode_seed(i) if done[i] else 0 for i in range(self.num_envs)]
-            again = self._core.reset(seeds, done.tolist())
+            again = self._reset_envs(seeds, done, {})
             obs = again["obs"]
             info = self._info(again["info"])
             info["final_obs"], info["_final_obs"] = final_obs, done.copy()
@@ -249,9 +271,45 @@ class HearthVectorEnv(VectorEnv):
 
 
 class HouseholdVectorEnv(HearthVectorEnv):
-    """Vector form of ``hearth/Household-v0``."""
+    """Vector form of ``hearth/Household-v0``.
+
+    Args:
+        num_envs: number of envs.
+        family: restricts every reset (and autoreset) to one of ``hearth.task_families()``,
+            as ``HouseholdEnv(family=...)`` does; env ``i`` seeded with ``s`` starts what a
+            single restricted env seeded with ``s`` starts.
+        **kwargs: the arguments of :class:`HearthVectorEnv`.
+    """
 
     _kind: ClassVar[str] = "household"
+    _draws_params: ClassVar[bool] = True
+
+    def __init__(self, num_envs: int = 1, *, family: str | None = None, **kwargs: Any) -> None:
+        self.family = None if family is None else _family.check_family(family)
+        super().__init__(num_envs, **kwargs)
+        self._sampler: _family.FamilySampler | None = None
+
+    def _custom_autoreset(self) -> bool:
+        return self.family is not None
+
+    def _reset_envs(
+        self, seeds: list[int], mask: np.ndarray, opts: dict[str, Any]
+    ) -> dict[str, Any]:
+        draw, opts = _family.family_request(opts, self.family)
+        if draw is None:
+            return self._core.reset(seeds, mask.tolist(), **opts)
+        if self._sampler is None:
+            self._sampler = _family.FamilySampler(self.config.floorplans)
+        which = np.flatnonzero(mask).tolist()
+        if not which:
+            return self._core.reset(seeds, mask.tolist())
+        out: dict[str, Any] = {}
+        for i in which:  # one start each: the core takes one task per call
+            seed, floorplan, task = self._sampler.draw(draw, seeds[i], opts.get("floorplan"))
+            one = [j == i for j in range(self.num_envs)]
+            row_seeds = [seed if j == i else 0 for j in range(self.num_envs)]
+            out = self._core.reset(row_seeds, one, **{**opts, "floorplan": floorplan, "task": task})
+        return out  # the last output holds every env's current rows
 
 
 class PickupVectorEnv(HearthVectorEnv):
