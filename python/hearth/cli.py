@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 import hearth
-from hearth import cli_data, cli_eval
+from hearth import cli_data, cli_eval, fewshot
 
 #: One floorplan of each room type, shown by ``hearth demo``.
 DEMO_FLOORPLANS: tuple[tuple[str, int], ...] = (
@@ -344,6 +344,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     cli_data.add_parser(sub)
     cli_eval.add_parsers(sub)
+    fewshot.add_parser(sub)
     return p
 
 

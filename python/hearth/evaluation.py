@@ -24,6 +24,7 @@ Invariants:
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
 import inspect
@@ -31,6 +32,7 @@ import json
 import multiprocessing
 import os
 import pickle
+import sys
 import tempfile
 import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -372,6 +374,22 @@ def play(
 _WORKER: dict[str, Any] = {}
 
 
+@contextlib.contextmanager
+def _one_torch_thread() -> Iterator[None]:
+    """One torch thread while a policy plays in this process (as in the workers); the
+    caller's setting comes back afterwards."""
+    torch = sys.modules.get("torch")
+    if torch is None:
+        yield
+        return
+    old = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(old)
+
+
 def _worker_init(factory: PolicyFactory, agent: str) -> None:
     try:
         import torch
@@ -405,8 +423,11 @@ def _policy_batches(
         policy = factory if is_object else factory()
         check_policy(policy)
         name = getattr(policy, "name", None) or agent
-        for record, game in jobs:
-            yield [play(policy, benchmark, record, game, seed=seed, commander=commander, name=name)]
+        with _one_torch_thread():
+            for record, game in jobs:
+                yield [
+                    play(policy, benchmark, record, game, seed=seed, commander=commander, name=name)
+                ]
         return
     # Worker processes, one torch thread each; results in instance order.
     if is_object:

@@ -1,0 +1,308 @@
+"""``hearth fewshot``: the few-shot comparison of the JARVIS paper (its Table 1) in one command.
+
+It draws the few-shot subset (``per_family`` train games of each of the 12 task families,
+seeded: :func:`hearth.learn.fewshot_subset`), trains every learned policy on it (E.T., on
+the subset's EDH instances, with ``python -m hearth.train.et``), evaluates the learned
+policies trained on all data (the checkpoint given, by default the shipped E.T.), their
+few-shot versions and JARVIS on EDH and TfD valid_seen and valid_unseen with ``hearth
+eval``'s evaluator, and writes ``table1.md``, ``table1.json`` and ``table1.png``. Both E.T.
+models are trained on EDH instances and play TfD too (a TfD episode is an EDH episode with
+the whole dialog and no history).
+
+JARVIS as shipped is symbolic: its language planner is a lexicon and its perception the
+oracle, so it learns nothing from the subset and its few-shot row is its full-data run
+(the table says so). A learned JARVIS module, when one exists, is trained here too.
+
+Everything lands under ``OUT``: ``subset.json`` (the drawn game ids), ``et_fewshot/``
+(checkpoint and curve; the checkpoint names the game ids it saw) and
+``eval/<row>_<bench>_<split>/`` (``hearth eval`` folders). A rerun reuses what is there,
+so an interrupted run resumes; the same command and seed give the same subset and, on
+the same machine, the same numbers (training runs a fixed number of epochs and is
+deterministic on the CPU).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from hearth import data
+from hearth import evaluation as ev
+from hearth._core import DatasetError, InvalidOptionError
+
+#: The benchmarks and splits of the table.
+BENCHMARKS = ("edh", "tfd")
+SPLITS = ("valid_seen", "valid_unseen")
+#: The paper's Table 1 (JARVIS paper, TEACh validation), SR [TLW] in %, for reference.
+PAPER = {
+    ("E.T.", "full"): {"edh": ("8.4-10.2", "6.1-7.8"), "tfd": ("1.0", "0.5")},
+    ("E.T.", "few-shot"): {"edh": ("6.1 [1.0]", "6.0 [0.9]"), "tfd": ("0.0", "0.0")},
+    ("JARVIS", "full"): {"edh": ("15.1 [3.3]", "15.8 [2.6]"), "tfd": ("1.7 [0.2]", "1.8 [0.3]")},
+    ("JARVIS", "few-shot"): {
+        "edh": ("10.7 [1.5]", "13.7 [1.7]"),
+        "tfd": ("0.6 [0.0]", "0.3 [0.0]"),
+    },
+}
+
+
+def _atomic_json(path: Path, obj: Any) -> None:
+    ev._atomic_write(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
+
+
+def _subset(out: Path, per_family: int, seed: int, dataset: Any) -> list[str]:
+    from hearth.learn import fewshot_subset, manifest_sha256
+
+    ids = fewshot_subset("train", per_family=per_family, seed=seed, data=dataset)
+    record = {
+        "per_family": per_family,
+        "seed": seed,
+        "dataset": data.DATASET_VERSION,
+        "manifest_sha256": manifest_sha256(dataset),
+        "games": ids,
+    }
+    path = out / "subset.json"
+    if path.exists():
+        old = json.loads(path.read_text(encoding="utf-8"))
+        if old != record:
+            raise DatasetError(
+                f"{path} holds another few-shot draw (per_family/seed/dataset differ); "
+                "use a new --out folder"
+            )
+    else:
+        _atomic_json(path, record)
+    return ids
+
+
+#: Few-shot training of E.T.: a fixed number of epochs (no time limit, so it is reproducible).
+TRAIN_ARGS = ("--epochs", "20")
+
+
+def _train_et(
+    out: Path, per_family: int, seed: int, dataset: Any, train_args: Sequence[str]
+) -> Path:
+    folder = out / "et_fewshot"
+    ckpt = folder / "et.pt"
+    if ckpt.exists():
+        return ckpt
+    from hearth.train import et as train_et
+
+    argv = ["--benchmark", "edh", "--per-family", str(per_family), "--seed", str(seed)]
+    argv += ["--out", str(folder), *TRAIN_ARGS, *train_args]
+    if dataset is not None:
+        argv += ["--data", str(dataset)]
+    code = train_et.main(argv)
+    if code != 0 or not ckpt.exists():
+        raise DatasetError(f"few-shot E.T. training failed (exit {code}); see {folder}")
+    return ckpt
+
+
+def _row_cells(s: dict[str, Any]) -> dict[str, float]:
+    o = s["overall"]
+    return {k: float(o[k]) for k in ("sr", "tlw_sr", "gc", "tlw_gc")} | {"n": int(o["n"])}
+
+
+def run(
+    out: str | os.PathLike[str],
+    *,
+    per_family: int = 10,
+    seed: int = 0,
+    limit: int | None = None,
+    workers: int = 0,
+    full: str | None = None,
+    train_args: Sequence[str] = (),
+    dataset: str | os.PathLike[str] | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Runs the few-shot comparison into `out`; returns the table as a dict.
+
+    Args:
+        out: the output folder (resumed if it exists).
+        per_family: train games per task family in the few-shot subset.
+        seed: the subset draw's seed and the training seed.
+        limit: evaluate only the first `limit` instances of each split.
+        workers: evaluation workers (0: one per core).
+        full: the full-data E.T. checkpoint (default: the shipped one, ``--agent et``).
+        train_args: extra arguments of ``python -m hearth.train.et`` for the few-shot
+            training, after :data:`TRAIN_ARGS` (e.g. ``["--epochs", "5"]``).
+        dataset: a dataset folder (default: the cache).
+        progress: progress bars.
+    """
+    if per_family < 1:
+        raise InvalidOptionError("per_family must be a positive number of games")
+    if limit is not None and limit < 1:
+        raise InvalidOptionError("limit must be a positive number of instances")
+    full_agent = "et" if full is None else str(full)
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    games = _subset(folder, per_family, seed, dataset)
+    timings: dict[str, float] = {}
+    t = time.monotonic()
+    few = str(_train_et(folder, per_family, seed, dataset, train_args))
+    timings["train et_fewshot"] = time.monotonic() - t
+    rows: list[dict[str, Any]] = []
+    plan = [("E.T.", "full", full_agent), ("E.T.", "few-shot", few), ("JARVIS", "full", "jarvis")]
+    results: dict[tuple[str, str], dict[str, Any]] = {}
+    for model, regime, agent in plan:
+        cells: dict[str, Any] = {}
+        for bench in BENCHMARKS:
+            for split in SPLITS:
+                name = f"{model.replace('.', '').lower()}_{regime.replace('-', '')}"
+                target = folder / "eval" / f"{name}_{bench}_{split}"
+                t = time.monotonic()
+                s = ev.run(agent, bench, split, target, limit=limit, workers=workers,
+                           seed=seed, dataset=dataset, progress=progress)  # fmt: skip
+                timings[f"eval {name} {bench} {split}"] = time.monotonic() - t
+                cells[f"{bench} {split}"] = _row_cells(s) | {"folder": str(target)}
+        results[(model, regime)] = cells
+    # JARVIS learns nothing from the subset: its few-shot row is the same run.
+    results[("JARVIS", "few-shot")] = results[("JARVIS", "full")]
+    for (model, regime), cells in results.items():
+        rows.append({"model": model, "regime": regime, "cells": cells})
+    table = {
+        "per_family": per_family,
+        "seed": seed,
+        "limit": limit,
+        "subset_games": len(games),
+        "dataset": data.DATASET_VERSION,
+        "rows": rows,
+        "notes": {
+            "JARVIS few-shot": "JARVIS is symbolic (lexicon planner, oracle perception): it "
+            "learns nothing from the subset, so its few-shot row is its full-data run."
+        },
+        "drop": _drops(results),
+        "timings_s": {k: round(v, 1) for k, v in timings.items()},
+        "total_s": round(time.monotonic() - t0, 1),
+    }
+    _atomic_json(folder / "table1.json", table)
+    ev._atomic_write(folder / "table1.md", render(table) + "\n")
+    plot(table, folder / "table1.png")
+    return table
+
+
+def _drops(results: dict[tuple[str, str], dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """Full-data SR minus few-shot SR per model and column (the paper's finding: E.T.
+    loses more than JARVIS)."""
+    out: dict[str, dict[str, float]] = {}
+    for model in ("E.T.", "JARVIS"):
+        f, s = results[(model, "full")], results[(model, "few-shot")]
+        out[model] = {col: f[col]["sr"] - s[col]["sr"] for col in f}
+    return out
+
+
+def _pct(x: float) -> str:
+    return f"{100 * x:.1f}"
+
+
+def render(table: dict[str, Any]) -> str:
+    """Table 1 as Markdown: SR [TLW] and GC [TLW] per benchmark and split, the paper's
+    numbers beside, and the full minus few-shot drop."""
+    cols = [f"{b} {s}" for b in BENCHMARKS for s in SPLITS]
+    head = " | ".join(f"{c.upper().replace('VALID_', '')} SR [TLW] / GC [TLW]" for c in cols)
+    lim = f"first {table['limit']} instances of each split" if table["limit"] else "whole splits"
+    out = [
+        f"# Few-shot comparison ({table['per_family']} train games per family, seed "
+        f"{table['seed']}; {table['subset_games']} games; {lim}; dataset {table['dataset']})",
+        "",
+        f"| model | data | {head} |",
+        "|---|---|" + "---|" * len(cols),
+    ]
+    for r in table["rows"]:
+        cells = []
+        for c in cols:
+            v = r["cells"][c]
+            cells.append(
+                f"{_pct(v['sr'])} [{_pct(v['tlw_sr'])}] / {_pct(v['gc'])} [{_pct(v['tlw_gc'])}]"
+            )
+        tag = (
+            " (same run: learns nothing)"
+            if r["model"] == "JARVIS" and r["regime"] == "few-shot"
+            else ""
+        )
+        out.append(f"| {r['model']} | {r['regime']}{tag} | " + " | ".join(cells) + " |")
+    out += ["", "Published (JARVIS paper, TEACh validation, SR [TLW]):", ""]
+    out.append("| model | data | EDH SEEN | EDH UNSEEN | TFD SEEN | TFD UNSEEN |")
+    out.append("|---|---|---|---|---|---|")
+    for (model, regime), v in PAPER.items():
+        out.append(f"| {model} | {regime} | {' | '.join((*v['edh'], *v['tfd']))} |")
+    out += ["", "SR drop, full data minus few-shot (points):", ""]
+    out.append("| model | " + " | ".join(cols) + " |")
+    out.append("|---|" + "---:|" * len(cols))
+    for model, d in table["drop"].items():
+        out.append(f"| {model} | " + " | ".join(f"{100 * d[c]:.1f}" for c in cols) + " |")
+    return "\n".join(out)
+
+
+def plot(table: dict[str, Any], path: Path) -> Path:
+    """A bar chart of SR per column for every row (needs matplotlib)."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise DatasetError("the few-shot chart needs matplotlib: pip install matplotlib") from None
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cols = [f"{b} {s}" for b in BENCHMARKS for s in SPLITS]
+    rows = [r for r in table["rows"] if not (r["model"] == "JARVIS" and r["regime"] == "few-shot")]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    width = 0.8 / len(rows)
+    for i, r in enumerate(rows):
+        ys = [100 * r["cells"][c]["sr"] for c in cols]
+        ax.bar([j + i * width for j in range(len(cols))], ys, width,
+               label=f"{r['model']} {r['regime']}")  # fmt: skip
+    ax.set_xticks([j + 0.4 - width / 2 for j in range(len(cols))])
+    ax.set_xticklabels(cols)
+    ax.set_ylabel("SR (%)")
+    ax.set_title(f"Full data vs few-shot ({table['per_family']} games per family)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}.png")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, path)
+    return path
+
+
+def cmd_fewshot(args: argparse.Namespace) -> int:
+    """Runs ``hearth fewshot``."""
+    table = run(
+        args.out,
+        per_family=args.per_family,
+        seed=args.seed,
+        limit=args.limit,
+        workers=args.workers,
+        full=args.full,
+        train_args=args.train_args.split() if args.train_args else (),
+        dataset=args.data,
+        progress=not args.quiet,
+    )
+    print(render(table))
+    print()
+    print(f"table in {Path(args.out) / 'table1.md'} ({table['total_s']:.0f} s)")
+    return 0
+
+
+def add_parser(sub: Any) -> None:
+    """Adds ``fewshot`` to the subcommands."""
+    f = sub.add_parser("fewshot", help="the paper's few-shot comparison (Table 1)")
+    f.add_argument("--out", required=True, help="output folder (resumed if it exists)")
+    f.add_argument("--per-family", type=int, default=10, help="train games per family")
+    f.add_argument("--seed", type=int, default=0, help="subset draw and training seed")
+    f.add_argument("--limit", type=int, help="only the first N instances of each split")
+    f.add_argument("--workers", type=int, default=0, help="evaluation workers")
+    f.add_argument(
+        "--full", metavar="CHECKPOINT", help="the full-data E.T. (default: the shipped one)"
+    )
+    f.add_argument(
+        "--train-args",
+        help='extra arguments of python -m hearth.train.et, e.g. "--epochs 5"',
+    )
+    f.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
+    f.add_argument("--quiet", action="store_true", help="no progress bars")
+    f.set_defaults(func=cmd_fewshot)

@@ -1,0 +1,86 @@
+"""``hearth fewshot``: the subset, training, evaluation and Table 1, reproducible."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from hearth import cli, data, fewshot
+from hearth.learn import load_checkpoint
+from hearth.train import et as train_et
+
+#: A tiny E.T. so that training takes seconds.
+TINY = ["--epochs", "1", "--size", "32", "--d-model", "32", "--layers", "1", "--heads", "2"]
+TINY += ["--ff", "64", "--max-steps", "24", "--max-history", "16", "--no-unseen", "--quiet"]
+
+
+def _numbers(table: dict[str, Any]) -> list[Any]:
+    return [
+        (
+            r["model"],
+            r["regime"],
+            {c: {k: v for k, v in x.items() if k != "folder"} for c, x in r["cells"].items()},
+        )
+        for r in table["rows"]
+    ]
+
+
+@pytest.mark.slow
+def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path) -> None:
+    full = tmp_path / "full"
+    assert (
+        train_et.main(["--benchmark", "edh", "--out", str(full), "--data", str(dataset), *TINY])
+        == 0
+    )
+    ckpt = str(full / "et.pt")
+    tables = []
+    for k in range(2):
+        out = tmp_path / f"run{k}"
+        argv = ["fewshot", "--out", str(out), "--per-family", "1", "--limit", "2", "--seed", "5"]
+        argv += ["--full", ckpt, "--workers", "1"]
+        argv += ["--train-args", " ".join(TINY), "--data", str(dataset), "--quiet"]
+        assert cli.main(argv) == 0
+        table = json.loads((out / "table1.json").read_text())
+        tables.append(table)
+        assert (out / "table1.png").stat().st_size > 1000
+        md = (out / "table1.md").read_text()
+        assert "| E.T. | few-shot |" in md and "Published" in md
+        subset = json.loads((out / "subset.json").read_text())
+        # One game of each family of the (small) train split.
+        games = data.load("train", dataset).instances("games")
+        fams = {g.task.family for g in games}
+        assert len(subset["games"]) == table["subset_games"] == len(fams)
+        assert {g.task.family for g in games if g.id in subset["games"]} == fams
+        # E.T. trains on the drawn games' EDH segments (and only on those games).
+        m = json.loads((out / "et_fewshot" / "curve.json").read_text())
+        assert 1 <= m["train_games"] <= len(fams)
+        seen = load_checkpoint(out / "et_fewshot" / "et.pt", dataset).manifest["dataset"]
+        assert seen["fewshot_game_ids"] and set(seen["fewshot_game_ids"]) <= set(subset["games"])
+        rows = {(r["model"], r["regime"]): r for r in table["rows"]}
+        assert set(rows) == {(m, r) for m in ("E.T.", "JARVIS") for r in ("full", "few-shot")}
+        for r in rows.values():
+            assert {c: r["cells"][c]["n"] for c in r["cells"]} == {
+                f"{b} {s}": 2 for b in ("edh", "tfd") for s in ("valid_seen", "valid_unseen")
+            }
+        assert rows[("JARVIS", "few-shot")]["cells"] == rows[("JARVIS", "full")]["cells"]
+        # The few-shot E.T. was evaluated from its own checkpoint, not the full one.
+        run = json.loads((out / "eval" / "et_fewshot_edh_valid_seen" / "run.json").read_text())
+        assert run["agent"].endswith("et_fewshot/et.pt")
+    assert _numbers(tables[0]) == _numbers(tables[1])
+    a = (tmp_path / "run0" / "subset.json").read_text()
+    assert a == (tmp_path / "run1" / "subset.json").read_text()
+
+
+def test_fewshot_refuses_bad_arguments(dataset: Path, tmp_path: Path) -> None:
+    import hearth
+
+    with pytest.raises(hearth.InvalidOptionError, match="per_family"):
+        fewshot.run(tmp_path, per_family=0, dataset=dataset)
+    with pytest.raises(hearth.InvalidOptionError, match="limit"):
+        fewshot.run(tmp_path, limit=0, dataset=dataset)
+    fewshot._subset(tmp_path, 1, 0, dataset)
+    with pytest.raises(hearth.DatasetError, match="another few-shot draw"):
+        fewshot._subset(tmp_path, 1, 1, dataset)
