@@ -389,3 +389,18 @@ def test_history_frames_are_the_envs(dataset: Path) -> None:
     frames = info["history"]["frames"]
     assert item["history_rgb"].shape == (len(frames), SIZE, SIZE, 3)
     assert all(np.array_equal(f, g) for f, g in zip(frames, item["history_rgb"], strict=True))
+
+
+def test_et_policy_hears_the_tatc_commander(dataset: Path, tmp_path: Path) -> None:
+    path = tmp_path / "et.pt"
+    _save_tiny(path, dataset)
+    policy = et.ETPolicy.load(path, dataset)
+    obs = {"rgb": np.zeros((SIZE, SIZE, 3), np.uint8), "semantic": np.zeros((SIZE, SIZE))}
+    policy.reset()
+    policy.act(obs, {"dialog": [], "benchmark": "tatc", "heard": []})
+    quiet = policy._dialog.copy()
+    policy.act(obs, {"dialog": [], "benchmark": "tatc", "heard": ["pick up the mug"]})
+    told = policy._dialog.copy()
+    assert len(told) > len(quiet)
+    policy.act(obs, {"dialog": [], "benchmark": "tatc", "heard": []})
+    assert np.array_equal(policy._dialog, told)  # what was said stays in the dialog

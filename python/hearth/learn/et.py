@@ -621,6 +621,7 @@ class ETPolicy:
         del seed
         self._started = False
         self._dialog_key: Any = None
+        self._heard: list[tuple[str, str]] = []
         self._dialog = np.zeros(1, dtype=np.int64)
         self._past: list[tuple[int, int]] = []  # (action, input class) before the episode
         self._own: list[tuple[int, int]] = []  # the episode's actions
@@ -641,8 +642,10 @@ class ETPolicy:
         self._started = True
 
     def _set_dialog(self, info: Mapping[str, Any]) -> bool:
+        # TATC: what the commander says joins the dialog as Commander turns.
+        self._heard.extend(("Commander", str(t)) for t in info.get("heard") or [])
         dialog = info.get("dialog") or []
-        key = tuple((str(s), str(t)) for s, t in dialog)
+        key = tuple((str(s), str(t)) for s, t in dialog) + tuple(self._heard)
         if key == self._dialog_key:
             return False
         self._dialog_key = key
