@@ -59,6 +59,8 @@ def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path
         assert 1 <= m["train_games"] <= len(fams)
         seen = load_checkpoint(out / "et_fewshot" / "et.pt", dataset).manifest["dataset"]
         assert seen["fewshot_game_ids"] and set(seen["fewshot_game_ids"]) <= set(subset["games"])
+        beside = json.loads((out / "et_fewshot" / "fewshot_games.json").read_text())
+        assert beside["games"] == seen["fewshot_game_ids"] and beside["seed"] == 5
         rows = {(r["model"], r["regime"]): r for r in table["rows"]}
         assert set(rows) == {(m, r) for m in ("E.T.", "JARVIS") for r in ("full", "few-shot")}
         for r in rows.values():

@@ -253,9 +253,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         "checkpoint": str(path),
         "checkpoint_bytes": path.stat().st_size,
     }
-    tmp = out / f".curve.json.tmp-{os.getpid()}"
-    tmp.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
-    os.replace(tmp, out / "curve.json")
+    files = {"curve.json": report}
+    if args.per_family is not None:  # the few-shot games, next to the checkpoint too
+        files["fewshot_games.json"] = {
+            "per_family": args.per_family,
+            "seed": subset_seed,
+            "games": train.game_ids,
+        }
+    for name, obj in files.items():
+        tmp = out / f".{name}.tmp-{os.getpid()}"
+        tmp.write_text(json.dumps(obj, indent=1) + "\n", encoding="utf-8")
+        os.replace(tmp, out / name)
     say(
         f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); trained {train_s / 60:.1f} min, "
         f"best epoch {best_epoch}"
