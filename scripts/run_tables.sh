@@ -29,6 +29,6 @@ done
 t jarvis_edh_valid_unseen_300 $E --agent jarvis --benchmark edh --split valid_unseen --limit 300 --out $R/jarvis_edh_valid_unseen_300
 t jarvis_tfd_human $E --agent jarvis --benchmark tfd --split valid_unseen --dialogs human --out $R/jarvis_tfd_human
 t planner .venv/bin/python -m hearth planner --split valid_unseen --data $D
-# Table 1 (few-shot): trains the few-shot E.T. (about 10 min), evaluates on the first 150 instances.
-t fewshot .venv/bin/python -m hearth fewshot --out $R/fewshot --limit 150 --workers 2 --data $D --quiet
+# Table 1 (few-shot): trains the few-shot E.T. (about 10 min), evaluates on the first 300 instances.
+t fewshot .venv/bin/python -m hearth fewshot --out $R/fewshot --limit 300 --workers 2 --data $D --quiet
 echo done >> $R/times.txt
