@@ -56,7 +56,6 @@ class Jarvis:
         seed: int = 0,
     ) -> None:
         self._core = JarvisCore(explorer, commonsense, success, seed)
-        self._success = success
 
     def __repr__(self) -> str:
         c = self._core.config()

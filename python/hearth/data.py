@@ -593,6 +593,27 @@ def _write(path: Path, data: bytes) -> None:
         os.fsync(f.fileno())
 
 
+def atomic_write(path: str | os.PathLike[str], payload: str | bytes) -> Path:
+    """Writes `payload` (text as UTF-8) to `path` all at once: a temporary file next to
+    it, flushed to disk, then renamed over it, so a crash never leaves half a file."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(f".{target.name}.tmp-{os.getpid()}")
+    try:
+        _write(tmp, payload.encode("utf-8") if isinstance(payload, str) else payload)
+        os.replace(tmp, target)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return target
+
+
+def manifest_sha256(root: str | os.PathLike[str]) -> str:
+    """The sha256 (hex) of the manifest of the dataset at `root`: it names the dataset,
+    since the manifest holds the sha256 of every file."""
+    return hashlib.sha256((Path(root) / MANIFEST).read_bytes()).hexdigest()
+
+
 def _encode(lines: list[str]) -> bytes:
     return "".join(line + "\n" for line in lines).encode("utf-8")
 

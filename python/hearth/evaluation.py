@@ -25,7 +25,6 @@ Invariants:
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import importlib
 import inspect
 import json
@@ -66,12 +65,7 @@ OUTCOMES = ("no failures", "fewer than 30", "reached 30")
 
 
 def _atomic_write(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    data.atomic_write(path, text)
 
 
 def _read_results(path: Path) -> list[str]:
@@ -87,7 +81,7 @@ def _read_results(path: Path) -> list[str]:
 
 
 def _manifest_digest(root: Path) -> str:
-    return hashlib.sha256((root / data.MANIFEST).read_bytes()).hexdigest()[:16]
+    return data.manifest_sha256(root)[:16]
 
 
 def run(

@@ -24,6 +24,7 @@ deterministic on the CPU).
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import os
 import time
@@ -51,7 +52,7 @@ PAPER = {
 
 
 def _atomic_json(path: Path, obj: Any) -> None:
-    ev._atomic_write(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
+    data.atomic_write(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
 
 
 def _subset(out: Path, per_family: int, seed: int, dataset: Any) -> list[str]:
@@ -180,7 +181,7 @@ def run(
         "total_s": round(time.monotonic() - t0, 1),
     }
     _atomic_json(folder / "table1.json", table)
-    ev._atomic_write(folder / "table1.md", render(table) + "\n")
+    data.atomic_write(folder / "table1.md", render(table) + "\n")
     plot(table, folder / "table1.png")
     return table
 
@@ -262,11 +263,10 @@ def plot(table: dict[str, Any], path: Path) -> Path:
     ax.set_title(f"Full data vs few-shot ({table['per_family']} games per family)")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}.png")
-    fig.savefig(tmp, dpi=100)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
     plt.close(fig)
-    os.replace(tmp, path)
-    return path
+    return data.atomic_write(path, buf.getvalue())
 
 
 def cmd_fewshot(args: argparse.Namespace) -> int:

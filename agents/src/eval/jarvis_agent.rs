@@ -99,6 +99,18 @@ impl JarvisAgent {
         self.jarvis.reset(&self.dialog, &self.records);
     }
 
+    /// Records the previous action with whether it went through (TEACh followers
+    /// learn it); `None` at the first step.
+    fn record_last(&mut self, last_success: Option<bool>) {
+        if let (Some(ok), Some((kind, target))) = (last_success, self.last_click.take()) {
+            self.records.push(ActionRecord {
+                kind,
+                success: ok,
+                target,
+            });
+        }
+    }
+
     /// The next action on a frame with its ground-truth semantic image, given
     /// whether the previous action went through (`None` at the first step).
     pub fn act_on(
@@ -107,14 +119,7 @@ impl JarvisAgent {
         semantic: Option<&[u16]>,
         last_success: Option<bool>,
     ) -> Action {
-        if let (Some(ok), Some((kind, target))) = (last_success, self.last_click.take()) {
-            // TEACh followers learn whether their action went through.
-            self.records.push(ActionRecord {
-                kind,
-                success: ok,
-                target,
-            });
-        }
+        self.record_last(last_success);
         let obs = Observation {
             rgb: &frame.rgb,
             depth: &frame.depth,
@@ -158,13 +163,7 @@ impl EvalAgent for JarvisAgent {
     }
     fn act(&mut self, view: &View<'_>) -> Action {
         let Some(frame) = view.frame else {
-            if let (Some(last), Some((kind, target))) = (view.last, self.last_click.take()) {
-                self.records.push(ActionRecord {
-                    kind,
-                    success: last.success,
-                    target,
-                });
-            }
+            self.record_last(view.last.map(|r| r.success));
             return Action::motion(ActionKind::Stop);
         };
         self.act_on(frame, view.semantic, view.last.map(|r| r.success))

@@ -160,19 +160,7 @@ def save_checkpoint(
         raise InvalidOptionError(f"checkpoint manifest values must be plain JSON ({e})") from None
     buf = io.BytesIO()
     torch.save({"manifest": manifest, "state_dict": state}, buf)
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_name(f".{target.name}.tmp-{os.getpid()}")
-    try:
-        with open(tmp, "wb") as f:
-            f.write(buf.getvalue())
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, target)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return target
+    return hdata.atomic_write(path, buf.getvalue())
 
 
 def load_checkpoint(

@@ -107,7 +107,7 @@ def manifest_sha256(data: Any = None) -> str:
     digits). Raises :class:`hearth.DatasetError` when there is no valid dataset there."""
     root = dataset_root(data)
     hdata.read_manifest(root)  # a clear error for a missing or foreign dataset
-    return hashlib.sha256((root / hdata.MANIFEST).read_bytes()).hexdigest()
+    return hdata.manifest_sha256(root)
 
 
 def _check_families(families: Sequence[str] | None) -> tuple[str, ...] | None:
@@ -295,7 +295,7 @@ class _Cache:
                     f"or delete that one"
                 )
         else:
-            _atomic_bytes(key_file, (json.dumps(key, indent=1, sort_keys=True) + "\n").encode())
+            hdata.atomic_write(key_file, json.dumps(key, indent=1, sort_keys=True) + "\n")
         self.dir = root / folder
         self.dir.mkdir(exist_ok=True)
 
@@ -324,15 +324,6 @@ class _Cache:
         with open(tmp, "wb") as f:
             np.savez(f, **meta)
         os.replace(tmp, self._file(iid, "meta.npz"))
-
-
-def _atomic_bytes(path: Path, payload: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "wb") as f:
-        f.write(payload)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
 
 
 # ---------------------------------------------------------------------------

@@ -23,13 +23,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import os
 import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from hearth.data import atomic_write
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -261,9 +262,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "games": train.game_ids,
         }
     for name, obj in files.items():
-        tmp = out / f".{name}.tmp-{os.getpid()}"
-        tmp.write_text(json.dumps(obj, indent=1) + "\n", encoding="utf-8")
-        os.replace(tmp, out / name)
+        atomic_write(out / name, json.dumps(obj, indent=1) + "\n")
     say(
         f"wrote {path} ({path.stat().st_size / 1e6:.1f} MB); trained {train_s / 60:.1f} min, "
         f"best epoch {best_epoch}"
