@@ -19,7 +19,8 @@ $(STAMP):
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet "maturin==1.16.*" numpy pytest ruff
 	$(BIN)/python -m pip install --quiet "gymnasium==1.4.*" "pettingzoo==1.27.*" \
-		"stable-baselines3==2.9.*" "sb3-contrib==2.9.*" "torch==2.15.*" matplotlib
+		"stable-baselines3==2.9.*" "sb3-contrib==2.9.*" "torch==2.15.*" matplotlib \
+		"onnx==1.23.*" "onnxruntime==1.31.*"
 	touch $(STAMP)
 
 build: setup

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 import hearth
-from hearth import cli
+from hearth import _core, cli
 from hearth import evaluation as evaluate
 
 
@@ -136,7 +136,19 @@ def test_hand_written_dialogs_and_planner_quality(dataset: Path, tmp_path: Path)
                      dialogs="human")  # fmt: skip
     q = evaluate.planner_quality("valid_seen", dataset)
     assert q["edh"]["all"]["n"] == len(hearth.data.load("valid_seen", dataset).instances("edh"))
-    assert q["tfd"]["all"]["n"] == 12 and q["human"]["all"]["n"] == 36
+    assert q["tfd"]["all"]["n"] == 12 and q["human"]["all"]["n"] == 96
+    assert q["human_heldout"]["all"]["n"] == 36
+    # The control: the same instances (ids, homes, tasks) with the generator's dialogs.
+    human = [json.loads(r) for r in _core.human_tfd_instances()]
+    gen = [json.loads(r) for r in _core.human_tfd_instances(True)]
+    assert [h["id"] for h in human] == [g["id"] for g in gen]
+    pairs = list(zip(human, gen, strict=True))
+    assert all(h["task"] == g["task"] and h["seed"] == g["seed"] for h, g in pairs)
+    assert sum(h["dialog"] != g["dialog"] for h, g in pairs) == len(human)
+    held = evaluate.run("expert", "tfd", "valid_seen", tmp_path / "hh", dataset=dataset,
+                        dialogs="human-heldout", limit=2, progress=False)  # fmt: skip
+    heldout_ids = [h["id"] for h, x in zip(human, _core.human_dialogs_heldout(), strict=True) if x]
+    assert _ids(tmp_path / "hh") == heldout_ids[:2] and held["overall"]["sr"] == 1.0
     for scores in q.values():
         for v in scores.values():
             assert 0 <= v["exact"] <= v["edit"] <= 1 and 0 <= v["exact_no_nav"] <= 1

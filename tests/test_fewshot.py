@@ -15,6 +15,7 @@ from hearth.train import et as train_et
 #: A tiny E.T. so that training takes seconds.
 TINY = ["--epochs", "1", "--size", "32", "--d-model", "32", "--layers", "1", "--heads", "2"]
 TINY += ["--ff", "64", "--max-steps", "24", "--max-history", "16", "--no-unseen", "--quiet"]
+TINY_PLANNER = ["--epochs", "2", "--d-model", "16", "--hidden", "16", "--ff", "32", "--heads", "2"]
 
 
 def _numbers(table: dict[str, Any]) -> list[Any]:
@@ -42,6 +43,7 @@ def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path
         argv = ["fewshot", "--out", str(out), "--per-family", "1", "--limit", "2", "--seed", "5"]
         argv += ["--full", ckpt, "--workers", "1"]
         argv += ["--train-args", " ".join(TINY), "--data", str(dataset), "--quiet"]
+        argv += ["--jarvis-planner", "lexicon", "--planner-args", " ".join(TINY_PLANNER)]
         assert cli.main(argv) == 0
         table = json.loads((out / "table1.json").read_text())
         tables.append(table)
@@ -67,7 +69,16 @@ def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path
             assert {c: r["cells"][c]["n"] for c in r["cells"]} == {
                 f"{b} {s}": 2 for b in ("edh", "tfd") for s in ("valid_seen", "valid_unseen")
             }
-        assert rows[("JARVIS", "few-shot")]["cells"] == rows[("JARVIS", "full")]["cells"]
+        # JARVIS few-shot plans with planners trained on the drawn games only.
+        for bench in ("edh", "tfd"):
+            pm = json.loads((out / "planner_fewshot" / f"planner_{bench}" / "manifest.json")
+                            .read_text())  # fmt: skip
+            assert set(pm["dataset"]["fewshot_game_ids"]) <= set(subset["games"])
+        jrun = json.loads((out / "eval" / "jarvis_fewshot_tfd_valid_seen" / "run.json").read_text())
+        assert jrun["planner"].endswith("planner_fewshot")
+        full_dir = out / "eval" / "jarvis_full_tfd_valid_seen"
+        full_run = json.loads((full_dir / "run.json").read_text())
+        assert "planner" not in full_run  # --jarvis-planner lexicon
         # The few-shot E.T. was evaluated from its own checkpoint, not the full one.
         run = json.loads((out / "eval" / "et_fewshot_edh_valid_seen" / "run.json").read_text())
         assert run["agent"].endswith("et_fewshot/et.pt")

@@ -3,28 +3,54 @@
 //! the map and let the action-level executor pick the action for the current subgoal,
 //! advancing when it reports the subgoal done or given up. Stop when the plan is done.
 //!
-//! Ablations are [`JarvisConfig`] switches: the planner (lexicon or ground-truth
-//! subgoals), success detection (pixel change or the simulator's flag), the explorer
+//! Ablations are [`JarvisConfig`] switches: the planner (lexicon, learned or
+//! ground-truth subgoals), success detection (pixel change or the simulator's flag), the explorer
 //! (frontier or random), task-level common sense on or off.
 
 use crate::commonsense;
 use crate::executor::{Decision, Executor, ExecutorConfig, SuccessMode};
 use crate::explore::{Explorer, Frontier, RandomGoal};
 use crate::perception::{Oracle, Perception};
+use crate::planner::learned::LearnedPlanner;
 use crate::planner::{GroundTruth, Lexicon, Planner};
 use crate::{Observation, Policy};
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::Utterance;
 use hearth_env::subgoal::{extract, ActionRecord, Subgoal, Verb};
 use hearth_env::{Action, ActionKind};
+use std::sync::Arc;
 
 /// Which planner JARVIS uses.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum PlannerKind {
     /// The lexicon-and-recipe planner.
     Lexicon,
     /// These subgoals (the ground-truth ablation).
     GroundTruth(Vec<Subgoal>),
+    /// A trained sequence-to-sequence planner (shared by the evaluator's workers).
+    Learned(Arc<LearnedPlanner>),
+}
+
+impl PartialEq for PlannerKind {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (PlannerKind::Lexicon, PlannerKind::Lexicon) => true,
+            (PlannerKind::GroundTruth(a), PlannerKind::GroundTruth(b)) => a == b,
+            (PlannerKind::Learned(a), PlannerKind::Learned(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
+}
+
+impl PlannerKind {
+    /// Future subgoals from the dialog and the subgoals already done.
+    pub fn plan(&self, dialog: &[Utterance], done: &[Subgoal]) -> Vec<Subgoal> {
+        match self {
+            PlannerKind::Lexicon => Lexicon.plan(dialog, done),
+            PlannerKind::GroundTruth(g) => GroundTruth(g.clone()).plan(dialog, done),
+            PlannerKind::Learned(p) => p.plan(dialog, done),
+        }
+    }
 }
 
 /// Which explorer JARVIS uses.
@@ -150,10 +176,7 @@ impl Jarvis {
             }
         }
         let hist = extract(history);
-        let raw = match &self.cfg.planner {
-            PlannerKind::Lexicon => Lexicon.plan(dialog, &hist),
-            PlannerKind::GroundTruth(g) => GroundTruth(g.clone()).plan(dialog, &hist),
-        };
+        let raw = self.cfg.planner.plan(dialog, &hist);
         self.plan = if self.cfg.commonsense {
             wash_in_sink(&commonsense::repair(&raw, held), held)
         } else {
@@ -171,10 +194,7 @@ impl Jarvis {
     /// (dropped from the new plan by the planner).
     pub fn replan(&mut self, dialog: &[Utterance], done: &[Subgoal]) {
         let held = self.exec.held();
-        let raw = match &self.cfg.planner {
-            PlannerKind::Lexicon => Lexicon.plan(dialog, done),
-            PlannerKind::GroundTruth(g) => GroundTruth(g.clone()).plan(dialog, done),
-        };
+        let raw = self.cfg.planner.plan(dialog, done);
         self.plan = if self.cfg.commonsense {
             commonsense::repair(&raw, held)
         } else {

@@ -7,7 +7,10 @@
 //! per-family recipe ([`recipes`]), and drops the prefix the history shows done.
 //! With a history (EDH) it stops after the step the latest instruction asks for.
 //! [`GroundTruth`] returns given subgoals (the "ground-truth subgoals" ablation).
+//! [`learned::LearnedPlanner`] is a trained sequence-to-sequence network run
+//! through ONNX Runtime.
 
+pub mod learned;
 pub mod lexicon;
 pub mod recipes;
 
@@ -55,12 +58,16 @@ pub fn drop_done(plan: &[Subgoal], history: &[Subgoal]) -> Vec<Subgoal> {
     plan[at.min(plan.len())..].to_vec()
 }
 
-impl Planner for Lexicon {
-    fn plan(&self, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal> {
-        let Some(task) = self.task(dialog) else {
-            return vec![];
-        };
-        let full = recipes::expand(&task, dialog);
+impl Lexicon {
+    /// The plan of a known task: its recipe, less what the history shows done,
+    /// and for EDH cut after the step the latest instruction asks for.
+    pub fn plan_task(
+        &self,
+        task: &Task,
+        dialog: &[Utterance],
+        history: &[Subgoal],
+    ) -> Vec<Subgoal> {
+        let full = recipes::expand(task, dialog);
         let rest = drop_done(&full, history);
         if history.is_empty() {
             return rest;
@@ -86,6 +93,15 @@ impl Planner for Lexicon {
                 }
             }
             None => rest,
+        }
+    }
+}
+
+impl Planner for Lexicon {
+    fn plan(&self, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal> {
+        match self.task(dialog) {
+            Some(task) => self.plan_task(&task, dialog, history),
+            None => vec![],
         }
     }
 }

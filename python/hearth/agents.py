@@ -43,6 +43,13 @@ class Jarvis:
         success: "pixel" (success from pixel change, as TEACh agents must) or
             "sim_flag" (the env's ``info["action_success"]``, an oracle ablation).
         seed: seed of its random choices.
+        planner: "lexicon" (default), "learned" (the shipped sequence-to-sequence
+            planners: the EDH one for episodes with a history, the TfD one otherwise,
+            as ``hearth eval`` picks them by benchmark) or "learned:DIR" (a folder written
+            by ``python -m hearth.train.planner``, or one holding ``planner_edh`` and
+            ``planner_tfd``). Learned planners need ``onnxruntime``.
+        data: the dataset a learned planner must have been trained on (default: the
+            default dataset).
     """
 
     #: The observation keys it needs (pass them as the env's ``observations`` kwarg).
@@ -54,14 +61,24 @@ class Jarvis:
         commonsense: bool = True,
         success: str = "pixel",
         seed: int = 0,
+        planner: str = "lexicon",
+        data: Any = None,
     ) -> None:
         self._core = JarvisCore(explorer, commonsense, success, seed)
+        self._planner = planner
+        self._data = data
+        self._planners: dict[str, Any] = {}
+        if planner != "lexicon":
+            from hearth.learn import planner as lp
+
+            for bench in ("edh", "tfd"):  # fail now, not at the first episode
+                self._planners[bench] = lp.load(planner, bench, data)
 
     def __repr__(self) -> str:
         c = self._core.config()
         return (
             f"Jarvis(explorer={c['explorer']!r}, commonsense={c['commonsense']}, "
-            f"success={c['success']!r})"
+            f"success={c['success']!r}, planner={self._planner!r})"
         )
 
     #: Its name in evaluation records.
@@ -87,7 +104,8 @@ class Jarvis:
             (int(a[0]), bool(a[3]), a[5] if len(a) > 5 else None)
             for a in info.get("history", {}).get("actions", [])
         ]
-        self._core.start(dialog, history)
+        planner = self._planners.get("edh" if history else "tfd")
+        self._core.start(dialog, history, planner)
 
     def act(self, obs: Mapping[str, np.ndarray], info: Mapping[str, Any]) -> dict[str, Any]:
         """The next action ``{"action": id, "point": float32 (x, y)}`` for the env."""

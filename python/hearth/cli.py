@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 import hearth
-from hearth import cli_data, cli_eval, fewshot
+from hearth import cli_data, cli_eval, cli_train, fewshot
 
 #: One floorplan of each room type, shown by ``hearth demo``.
 DEMO_FLOORPLANS: tuple[tuple[str, int], ...] = (
@@ -345,6 +345,7 @@ def build_parser() -> argparse.ArgumentParser:
     cli_data.add_parser(sub)
     cli_eval.add_parsers(sub)
     fewshot.add_parser(sub)
+    cli_train.add_parser(sub)
     return p
 
 

@@ -34,6 +34,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         dialogs=args.dialogs,
         dataset=args.data,
         progress=not args.quiet,
+        planner=args.planner,
     )
     print(evaluate.render_summary(summary))
     print()
@@ -54,8 +55,10 @@ def _load_summary(folder: str) -> dict[str, Any]:
 def _label(s: dict[str, Any]) -> str:
     c = s["config"]
     tail = f" ({c['ablation']})" if c["ablation"] else ""
-    if c.get("dialogs") == "human":
-        tail += " [hand-written dialogs]"
+    if c.get("planner"):
+        tail += f" [planner: {c['planner']}]"
+    if c.get("dialogs", "generated") != "generated":
+        tail += f" [{c['dialogs']} dialogs]"
     if c.get("commander"):
         tail += f" [{c['commander']}]"
     return f"{c['agent']}{tail} {c['benchmark']} {c['split']}"
@@ -129,7 +132,13 @@ def plots(folders: list[str], out: Path) -> list[Path]:
 
 def cmd_planner(args: argparse.Namespace) -> int:
     """Runs ``hearth planner``."""
-    print(evaluate.render_planner_quality(evaluate.planner_quality(args.split, args.data)))
+    names = ["lexicon"] if args.planner == "lexicon" else ["lexicon", args.planner]
+    for name in names:
+        print(f"### planner: {name} ({args.split}; human = the hand-written TfD dialogs)")
+        print()
+        q = evaluate.planner_quality(args.split, args.data, name)
+        print(evaluate.render_planner_quality(q))
+        print()
     return 0
 
 
@@ -170,7 +179,16 @@ def add_parsers(sub: Any) -> None:
         "--dialogs",
         choices=list(evaluate.DIALOGS),
         default="generated",
-        help="TfD: the dataset's dialogs (default) or the hand-written human-style ones",
+        help="TfD: the dataset's dialogs (default), the hand-written human-style ones "
+        "(human, or only the held-out ones: human-heldout), or the same instances with the "
+        "generator's dialogs (human-generated)",
+    )
+    e.add_argument(
+        "--planner",
+        default="lexicon",
+        metavar="PLANNER",
+        help="JARVIS's language planner: lexicon (default), learned (the shipped one) or "
+        "learned:DIR",
     )
     e.add_argument("--seed", type=int, default=0, help="seed of stochastic agents")
     e.add_argument(
@@ -186,6 +204,13 @@ def add_parsers(sub: Any) -> None:
     q = sub.add_parser("planner", help="language-planner accuracy (exact / edit distance)")
     q.add_argument("--split", default="valid_unseen", choices=list(data.SPLITS))
     q.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
+    q.add_argument(
+        "--planner",
+        default="lexicon",
+        metavar="PLANNER",
+        help="lexicon (default), learned or learned:DIR; a learned planner's table is "
+        "printed after the lexicon's",
+    )
     q.set_defaults(func=cmd_planner)
 
     r = sub.add_parser("report", help="compare evaluation folders side by side")

@@ -56,8 +56,10 @@ AGENT_FORMS = (
 BENCHMARKS: dict[str, str] = {"edh": "edh", "tfd": "tfd", "tatc": "tatc"}
 #: JARVIS's ablations (Table 4).
 ABLATIONS: tuple[str, ...] = tuple(_core.JARVIS_ABLATIONS)
-#: Dialog sources: the dataset's generated dialogs, or the hand-written human-style ones.
-DIALOGS = ("generated", "human")
+#: Dialog sources: the dataset's generated dialogs; the hand-written human-style ones
+#: ("human"), or only their held-out part ("human-heldout"); the same instances with the
+#: generator's dialogs ("human-generated", the control: same homes and tasks).
+DIALOGS = ("generated", "human", "human-heldout", "human-generated")
 #: The TATC commander's information levels (Table 2).
 COMMANDER_LEVELS: tuple[str, ...] = tuple(_core.COMMANDER_LEVELS)
 #: Failure-count buckets of Table 5.
@@ -98,8 +100,13 @@ def run(
     dialogs: str = "generated",
     dataset: str | os.PathLike[str] | None = None,
     progress: bool = True,
+    planner: str = "lexicon",
 ) -> Summary:
     """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
+
+    JARVIS's language planner is `planner`: "lexicon" (default), "learned" (the shipped
+    planner of the benchmark) or "learned:DIR" (see :func:`hearth.learn.planner.resolve`);
+    it also drives the ``ideal_executor`` ablation.
 
     `agent` is a Rust agent (:data:`AGENTS`), a Python policy's name, checkpoint
     file or ``module:factory`` (see :func:`policy_factory`), a policy object, or a
@@ -108,7 +115,9 @@ def run(
     TATC episodes get a commander at information level `commander` (one of
     :data:`COMMANDER_LEVELS`); the other benchmarks ignore it. ``dialogs="human"``
     (TfD only) evaluates on the hand-written human-style dialogs instead of the
-    split's instances (each in the first unseen home where its task is feasible).
+    split's instances (each in the first unseen home where its task is feasible);
+    ``"human-heldout"`` on their held-out part; ``"human-generated"`` on the same
+    instances with the generator's dialogs (the control for the dialogs' effect).
     """
     rust = isinstance(agent, str) and agent in AGENTS
     if isinstance(agent, str):
@@ -131,15 +140,29 @@ def run(
         )
     if dialogs not in DIALOGS:
         raise InvalidOptionError(f"unknown dialogs {dialogs!r}: expected 'generated' or 'human'")
-    if dialogs == "human" and benchmark != "tfd":
+    if dialogs != "generated" and benchmark != "tfd":
         raise InvalidOptionError("the human-style dialogs are TfD instances: use benchmark='tfd'")
     if commander not in COMMANDER_LEVELS:
         raise InvalidOptionError(
             f"unknown commander level {commander!r}: expected one of {', '.join(COMMANDER_LEVELS)}"
         )
+    planner_dir = None
+    if planner != "lexicon":
+        if agent != "jarvis":
+            raise InvalidOptionError(
+                f"agent {agent!r} has no language planner: only jarvis takes --planner"
+            )
+        if ablation in ("gt_subgoals", "gt_subgoals_oracle_success"):
+            raise InvalidOptionError(f"the {ablation} ablation reads no planner")
+        from hearth.learn import planner as lp
+
+        planner_dir = lp.resolve(planner, benchmark)
     part = data.load(split, dataset)
-    if dialogs == "human":
-        instances = [data.TfdInstance.from_json(r) for r in _core.human_tfd_instances()]
+    if dialogs != "generated":
+        raws = _core.human_tfd_instances(dialogs == "human-generated")
+        if dialogs == "human-heldout":
+            raws = [r for r, h in zip(raws, _core.human_dialogs_heldout(), strict=True) if h]
+        instances = [data.TfdInstance.from_json(r) for r in raws]
     else:
         instances = part.instances(BENCHMARKS[benchmark])
     if limit is not None:
@@ -160,6 +183,11 @@ def run(
         "manifest_sha256": _manifest_digest(part.root),
         "instances": len(instances),
     }
+    if planner_dir is not None:
+        from hearth.learn import planner as lp
+
+        config["planner"] = planner
+        config["planner_sha256"] = lp.digest(planner_dir)
     run_file = folder / "run.json"
     if run_file.exists():
         old = json.loads(run_file.read_text(encoding="utf-8"))
@@ -181,7 +209,18 @@ def run(
     if bar is not None:
         bar.update(len(done))
     if rust:
-        batches = _rust_batches(agent, benchmark, todo, games, seed, workers, commander, ablation)
+        batches = _rust_batches(
+            agent,
+            benchmark,
+            todo,
+            games,
+            seed,
+            workers,
+            commander,
+            ablation,
+            planner_dir,
+            part.root,
+        )
     else:
         assert factory is not None
         jobs = [(i.raw, games[i.game] if games else None) for i in todo]
@@ -211,8 +250,12 @@ def _rust_batches(
     workers: int,
     commander: str,
     ablation: str | None,
+    planner_dir: Path | None = None,
+    root: Path | None = None,
 ) -> Iterator[list[str]]:
     chunk = max(4, 4 * (workers or os.cpu_count() or 1))
+    # A learned planner must have been trained on this dataset (checked in Rust).
+    sha = data.manifest_sha256(root) if planner_dir is not None and root is not None else None
     for k in range(0, len(todo), chunk):
         yield _core.evaluate(
             benchmark,
@@ -223,6 +266,8 @@ def _rust_batches(
             workers,
             commander=commander,
             ablation=ablation,
+            planner=None if planner_dir is None else str(planner_dir),
+            dataset_sha256=sha,
         )
 
 
@@ -510,7 +555,8 @@ def evaluate(
         seed: seed of stochastic policies (each instance's ``reset(seed=...)`` gets
             its own seed from this one and its id).
         commander: TATC commander information level.
-        dialogs: "generated" or "human" (TfD only).
+        dialogs: "generated", or (TfD only) "human", "human-heldout" or "human-generated"
+            (see :func:`run`).
         dataset: a dataset folder (default: the cache).
         progress: show a progress bar.
 
@@ -588,10 +634,16 @@ def render_summary(s: dict[str, Any]) -> str:
     """The Markdown tables of one summary (the paper's layouts)."""
     c, o = s["config"], s["overall"]
     title = f"{c['agent']}" + (f" ({c['ablation']})" if c["ablation"] else "")
+    if c.get("planner"):
+        title += f", planner: {c['planner']}"
     if c.get("commander"):
         title += f", commander: {c['commander']}"
-    if c.get("dialogs") == "human":
-        title += ", hand-written dialogs"
+    if c.get("dialogs", "generated") != "generated":
+        title += {
+            "human": ", hand-written dialogs",
+            "human-heldout": ", held-out hand-written dialogs",
+            "human-generated": ", generated dialogs of the hand-written dialogs' instances",
+        }.get(c["dialogs"], f", {c['dialogs']} dialogs")
     out = [
         f"# {title} on {c['benchmark'].upper()} {c['split']}",
         "",
@@ -631,15 +683,32 @@ def render_summary(s: dict[str, Any]) -> str:
 
 
 def planner_quality(
-    split: str, dataset: str | os.PathLike[str] | None = None
+    split: str, dataset: str | os.PathLike[str] | None = None, planner: str = "lexicon"
 ) -> dict[str, dict[str, Any]]:
-    """The lexicon planner's future-subgoal accuracy on `split`'s EDH and TfD instances
-    and on the hand-written dialogs: ``{"edh": {family: scores}, "tfd": ..., "human": ...}``."""
+    """A planner's future-subgoal accuracy on `split`'s EDH and TfD instances and on the
+    hand-written dialogs (all of them, and the held-out ones):
+    ``{"edh": {family: scores}, "tfd": ..., "human": ..., "human_heldout": ...}``.
+    `planner` is "lexicon" or a learned planner's spelling (see :func:`run`); the TfD
+    planner reads the hand-written dialogs."""
     part = data.load(split, dataset)
+    folders: dict[str, Any] = {"edh": None, "tfd": None}
+    sha = None
+    if planner != "lexicon":
+        from hearth.learn import planner as lp
+
+        folders = {b: str(lp.resolve(planner, b)) for b in folders}
+        sha = data.manifest_sha256(part.root)
+    human = _core.human_tfd_instances()
+    held = _core.human_dialogs_heldout()
+
+    def q(bench: str, raws: list[str]) -> dict[str, Any]:
+        return _core.planner_quality(bench, raws, folders[bench], sha)
+
     return {
-        "edh": _core.planner_quality("edh", [i.raw for i in part.instances("edh")]),
-        "tfd": _core.planner_quality("tfd", [i.raw for i in part.instances("tfd")]),
-        "human": _core.planner_quality("tfd", _core.human_tfd_instances()),
+        "edh": q("edh", [i.raw for i in part.instances("edh")]),
+        "tfd": q("tfd", [i.raw for i in part.instances("tfd")]),
+        "human": q("tfd", human),
+        "human_heldout": q("tfd", [h for h, x in zip(human, held, strict=True) if x]),
     }
 
 

@@ -9,9 +9,11 @@ eval``'s evaluator, and writes ``table1.md``, ``table1.json`` and ``table1.png``
 models are trained on EDH instances and play TfD too (a TfD episode is an EDH episode with
 the whole dialog and no history).
 
-JARVIS as shipped is symbolic: its language planner is a lexicon and its perception the
-oracle, so it learns nothing from the subset and its few-shot row is its full-data run
-(the table says so). A learned JARVIS module, when one exists, is trained here too.
+JARVIS's learned module is its language planner: the full-data row uses the shipped
+planners (``--jarvis-planner``, default ``learned``), the few-shot row planners trained
+here on the subset (``python -m hearth.train.planner --per-family N``, EDH and TfD, into
+``planner_fewshot/``). Its perception is the oracle and its explorer the frontier one in
+both rows (no learned perception or Goal Transformer yet), as the table notes.
 
 Everything lands under ``OUT``: ``subset.json`` (the drawn game ids), ``et_fewshot/``
 (checkpoint and curve; the checkpoint names the game ids it saw) and
@@ -81,6 +83,27 @@ def _subset(out: Path, per_family: int, seed: int, dataset: Any) -> list[str]:
 
 #: Few-shot training of E.T.: a fixed number of epochs (no time limit, so it is reproducible).
 TRAIN_ARGS = ("--epochs", "20")
+#: Few-shot training of the planners (a fixed number of epochs).
+PLANNER_ARGS = ("--epochs", "40", "--no-measure")
+
+
+def _train_planners(
+    out: Path, per_family: int, seed: int, dataset: Any, planner_args: Sequence[str]
+) -> Path:
+    folder = out / "planner_fewshot"
+    from hearth.train import planner as train_planner
+
+    for bench in BENCHMARKS:
+        if (folder / f"planner_{bench}" / "manifest.json").exists():
+            continue
+        argv = ["--benchmark", bench, "--per-family", str(per_family), "--seed", str(seed)]
+        argv += ["--out", str(folder), "--quiet", *PLANNER_ARGS, *planner_args]
+        if dataset is not None:
+            argv += ["--data", str(dataset)]
+        code = train_planner.main(argv)
+        if code != 0:
+            raise DatasetError(f"few-shot planner training failed (exit {code}); see {folder}")
+    return folder
 
 
 def _train_et(
@@ -118,6 +141,8 @@ def run(
     train_args: Sequence[str] = (),
     dataset: str | os.PathLike[str] | None = None,
     progress: bool = True,
+    jarvis_planner: str = "learned",
+    planner_args: Sequence[str] = (),
 ) -> dict[str, Any]:
     """Runs the few-shot comparison into `out`; returns the table as a dict.
 
@@ -132,6 +157,10 @@ def run(
             training, after :data:`TRAIN_ARGS` (e.g. ``["--epochs", "5"]``).
         dataset: a dataset folder (default: the cache).
         progress: progress bars.
+        jarvis_planner: the full-data JARVIS's planner ("learned": the shipped ones,
+            "learned:DIR", or "lexicon").
+        planner_args: extra arguments of ``python -m hearth.train.planner`` for the
+            few-shot planners, after :data:`PLANNER_ARGS`.
     """
     if per_family < 1:
         raise InvalidOptionError("per_family must be a positive number of games")
@@ -146,10 +175,18 @@ def run(
     t = time.monotonic()
     few = str(_train_et(folder, per_family, seed, dataset, train_args))
     timings["train et_fewshot"] = time.monotonic() - t
+    t = time.monotonic()
+    few_planner = f"learned:{_train_planners(folder, per_family, seed, dataset, planner_args)}"
+    timings["train planner_fewshot"] = time.monotonic() - t
     rows: list[dict[str, Any]] = []
-    plan = [("E.T.", "full", full_agent), ("E.T.", "few-shot", few), ("JARVIS", "full", "jarvis")]
+    plan = [
+        ("E.T.", "full", full_agent, "lexicon"),
+        ("E.T.", "few-shot", few, "lexicon"),
+        ("JARVIS", "full", "jarvis", jarvis_planner),
+        ("JARVIS", "few-shot", "jarvis", few_planner),
+    ]
     results: dict[tuple[str, str], dict[str, Any]] = {}
-    for model, regime, agent in plan:
+    for model, regime, agent, planner in plan:
         cells: dict[str, Any] = {}
         for bench in BENCHMARKS:
             for split in SPLITS:
@@ -157,12 +194,11 @@ def run(
                 target = folder / "eval" / f"{name}_{bench}_{split}"
                 t = time.monotonic()
                 s = ev.run(agent, bench, split, target, limit=limit, workers=workers,
-                           seed=seed, dataset=dataset, progress=progress)  # fmt: skip
+                           seed=seed, dataset=dataset, progress=progress,
+                           planner=planner)  # fmt: skip
                 timings[f"eval {name} {bench} {split}"] = time.monotonic() - t
                 cells[f"{bench} {split}"] = _row_cells(s) | {"folder": str(target)}
         results[(model, regime)] = cells
-    # JARVIS learns nothing from the subset: its few-shot row is the same run.
-    results[("JARVIS", "few-shot")] = results[("JARVIS", "full")]
     for (model, regime), cells in results.items():
         rows.append({"model": model, "regime": regime, "cells": cells})
     table = {
@@ -173,9 +209,10 @@ def run(
         "dataset": data.DATASET_VERSION,
         "rows": rows,
         "notes": {
-            "JARVIS few-shot": "JARVIS is symbolic (lexicon planner, oracle perception): it "
-            "learns nothing from the subset, so its few-shot row is its full-data run."
+            "JARVIS": f"learned language planner (full: {jarvis_planner}; few-shot: trained "
+            "on the subset), oracle perception, frontier exploration.",
         },
+        "jarvis_planner": jarvis_planner,
         "drop": _drops(results),
         "timings_s": {k: round(v, 1) for k, v in timings.items()},
         "total_s": round(time.monotonic() - t0, 1),
@@ -220,12 +257,9 @@ def render(table: dict[str, Any]) -> str:
             cells.append(
                 f"{_pct(v['sr'])} [{_pct(v['tlw_sr'])}] / {_pct(v['gc'])} [{_pct(v['tlw_gc'])}]"
             )
-        tag = (
-            " (same run: learns nothing)"
-            if r["model"] == "JARVIS" and r["regime"] == "few-shot"
-            else ""
-        )
-        out.append(f"| {r['model']} | {r['regime']}{tag} | " + " | ".join(cells) + " |")
+        out.append(f"| {r['model']} | {r['regime']} | " + " | ".join(cells) + " |")
+    for k, v in table.get("notes", {}).items():
+        out += ["", f"{k}: {v}"]
     out += ["", "Published (JARVIS paper, TEACh validation, SR [TLW]):", ""]
     out.append("| model | data | EDH SEEN | EDH UNSEEN | TFD SEEN | TFD UNSEEN |")
     out.append("|---|---|---|---|---|---|")
@@ -250,7 +284,7 @@ def plot(table: dict[str, Any], path: Path) -> Path:
     import matplotlib.pyplot as plt
 
     cols = [f"{b} {s}" for b in BENCHMARKS for s in SPLITS]
-    rows = [r for r in table["rows"] if not (r["model"] == "JARVIS" and r["regime"] == "few-shot")]
+    rows = table["rows"]
     fig, ax = plt.subplots(figsize=(8, 4))
     width = 0.8 / len(rows)
     for i, r in enumerate(rows):
@@ -281,6 +315,8 @@ def cmd_fewshot(args: argparse.Namespace) -> int:
         train_args=args.train_args.split() if args.train_args else (),
         dataset=args.data,
         progress=not args.quiet,
+        jarvis_planner=args.jarvis_planner,
+        planner_args=args.planner_args.split() if args.planner_args else (),
     )
     print(render(table))
     print()
@@ -302,6 +338,16 @@ def add_parser(sub: Any) -> None:
     f.add_argument(
         "--train-args",
         help='extra arguments of python -m hearth.train.et, e.g. "--epochs 5"',
+    )
+    f.add_argument(
+        "--jarvis-planner",
+        default="learned",
+        metavar="PLANNER",
+        help="the full-data JARVIS's planner: learned (default), learned:DIR or lexicon",
+    )
+    f.add_argument(
+        "--planner-args",
+        help='extra arguments of python -m hearth.train.planner, e.g. "--epochs 5"',
     )
     f.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
     f.add_argument("--quiet", action="store_true", help="no progress bars")

@@ -4,10 +4,11 @@
 //! env's depth and semantic images), exactly what a TEACh agent may see.
 
 use crate::errors::{self, Kind};
+use crate::planner::PlannerCore;
 use hearth_agents::commander::{Hint, Message};
 use hearth_agents::eval::{EvalAgent, JarvisAgent};
 use hearth_agents::executor::SuccessMode;
-use hearth_agents::jarvis::{ExplorerKind, JarvisConfig};
+use hearth_agents::jarvis::{ExplorerKind, JarvisConfig, PlannerKind};
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::render::Frame;
@@ -27,7 +28,7 @@ pub struct JarvisCore {
     agent: Option<JarvisAgent>,
 }
 
-fn object_type(name: &str, what: &str) -> PyResult<ObjectType> {
+pub(crate) fn object_type(name: &str, what: &str) -> PyResult<ObjectType> {
     ObjectType::ALL
         .iter()
         .copied()
@@ -40,7 +41,7 @@ fn object_type(name: &str, what: &str) -> PyResult<ObjectType> {
         })
 }
 
-fn speaker(s: &str) -> PyResult<Speaker> {
+pub(crate) fn speaker(s: &str) -> PyResult<Speaker> {
     Speaker::from_name(s).ok_or_else(|| {
         errors::err(
             Kind::InvalidOption,
@@ -104,11 +105,14 @@ impl JarvisCore {
     }
 
     /// Starts an episode: `dialog` = [(speaker, text)], `history` = [(action id,
-    /// success, target type or None)].
+    /// success, target type or None)], `planner` a learned planner (default: the
+    /// lexicon).
+    #[pyo3(signature = (dialog, history, planner = None))]
     fn start(
         &mut self,
         dialog: Vec<(String, String)>,
         history: Vec<(u8, bool, Option<String>)>,
+        planner: Option<PyRef<'_, PlannerCore>>,
     ) -> PyResult<()> {
         let dialog = dialog
             .into_iter()
@@ -138,7 +142,11 @@ impl JarvisCore {
                 })
             })
             .collect::<PyResult<Vec<_>>>()?;
-        let mut j = JarvisAgent::with_config(self.cfg.clone(), "jarvis".into());
+        let mut cfg = self.cfg.clone();
+        if let Some(p) = planner {
+            cfg.planner = PlannerKind::Learned(p.0.clone());
+        }
+        let mut j = JarvisAgent::with_config(cfg, "jarvis".into());
         errors::guard("Jarvis.reset", || j.begin(&dialog, &history, &[]))?;
         self.agent = Some(j);
         Ok(())

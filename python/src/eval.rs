@@ -3,22 +3,27 @@
 //! aggregates records into TEACh's split metrics.
 
 use crate::errors::{self, Kind};
+use crate::planner::load_planner;
 use hearth_agents::eval::planning::score_by_family;
+use hearth_agents::eval::PlanFn;
 use hearth_agents::eval::{
     evaluate_many_with, EvalRecord, EvalRun, ExpertAgent, IdealExecutor, InfoLevel, Instance,
     JarvisAgent, Message, RandomAgent, ABLATIONS,
 };
-use hearth_agents::eval::{human_dialogs, human_instance};
-use hearth_agents::planner::{Lexicon, Planner};
+use hearth_agents::eval::{human_dialogs, human_instance_with};
+use hearth_agents::jarvis::PlannerKind;
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::game::Game;
 use hearth_env::benchmark::tatc::TatcInstance;
+use hearth_env::dialog::Utterance;
 use hearth_env::episode::{EnvConfig, ObsKeys};
 use hearth_env::subgoal::Subgoal;
 use hearth_env::task::SplitMetrics;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::Arc;
 
 /// The agents `evaluate` can run.
 pub const AGENTS: [&str; 3] = ["jarvis", "expert", "random"];
@@ -91,7 +96,7 @@ fn id_seed(id: &str) -> u64 {
 /// Evaluates `agent` on instance records (JSON lines of `benchmark`); EDH
 /// instances need their games (`games`: id -> JSON). Returns JSON records in order.
 #[pyfunction]
-#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full", ablation = None))]
+#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full", ablation = None, planner = None, dataset_sha256 = None))]
 #[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
@@ -103,7 +108,19 @@ fn evaluate(
     workers: usize,
     commander: &str,
     ablation: Option<&str>,
+    planner: Option<PathBuf>,
+    dataset_sha256: Option<&str>,
 ) -> PyResult<Vec<String>> {
+    if planner.is_some() && agent != "jarvis" {
+        return Err(errors::err(
+            Kind::InvalidOption,
+            format!("agent {agent:?} has no language planner: only jarvis takes one"),
+        ));
+    }
+    let kind = match planner {
+        Some(dir) => PlannerKind::Learned(load_planner(dir, dataset_sha256)?),
+        None => PlannerKind::Lexicon,
+    };
     if let Some(a) = ablation {
         if agent != "jarvis" || !JARVIS_ABLATIONS.contains(&a) {
             return Err(errors::err(
@@ -129,17 +146,18 @@ fn evaluate(
                 evaluate_many_with(&inst, workers, level, |k| RandomAgent::new(seeds[k]))
             }
             (_, Some("ideal_executor")) => {
-                let plan = |d: &[hearth_env::dialog::Utterance],
-                            h: &[hearth_env::subgoal::Subgoal]| {
-                    Lexicon.plan(d, h)
-                };
+                let k = kind.clone();
+                let plan: Arc<PlanFn> =
+                    Arc::new(move |d: &[Utterance], h: &[Subgoal]| k.plan(d, h));
                 evaluate_many_with(&inst, workers, level, |_| {
-                    IdealExecutor::new("jarvis (ideal_executor)", &plan)
+                    IdealExecutor::new("jarvis (ideal_executor)", plan.clone())
                 })
             }
             (_, a) => evaluate_many_with(&inst, workers, level, |k| {
                 // The ablation name was checked above.
-                JarvisAgent::new(a, seeds[k]).unwrap_or_else(|| unreachable!())
+                JarvisAgent::new(a, seeds[k])
+                    .unwrap_or_else(|| unreachable!())
+                    .with_planner(kind.clone())
             }),
         })
     })?;
@@ -148,48 +166,77 @@ fn evaluate(
         .collect()
 }
 
-/// The TfD instances of the hand-written human-style dialogs (JSON), in fixture order.
+/// Whether each hand-written dialog is held out of tuning, in fixture order.
 #[pyfunction]
-fn human_tfd_instances(py: Python<'_>) -> PyResult<Vec<String>> {
+fn human_dialogs_heldout() -> PyResult<Vec<bool>> {
+    human_dialogs()
+        .map(|ds| ds.iter().map(|d| d.heldout).collect())
+        .map_err(|e| errors::err(Kind::Dataset, e))
+}
+
+/// The TfD instances of the hand-written human-style dialogs (JSON), in fixture
+/// order; with `generated`, the same instances with the generator's dialogs (the
+/// control). Built once per process.
+#[pyfunction]
+#[pyo3(signature = (generated = false))]
+fn human_tfd_instances(py: Python<'_>, generated: bool) -> PyResult<Vec<String>> {
+    static CACHE: [std::sync::OnceLock<Result<Vec<String>, String>>; 2] =
+        [std::sync::OnceLock::new(), std::sync::OnceLock::new()];
     let out = py.detach(|| {
-        errors::guard("human_tfd_instances", || -> Result<Vec<String>, String> {
-            let ds = human_dialogs()?;
-            ds.iter()
-                .enumerate()
-                .map(|(k, d)| {
-                    let t = human_instance(k, d)?;
-                    serde_json::to_string(&t).map_err(|e| e.to_string())
+        errors::guard("human_tfd_instances", || {
+            CACHE[usize::from(generated)]
+                .get_or_init(|| {
+                    let ds = human_dialogs()?;
+                    ds.iter()
+                        .enumerate()
+                        .map(|(k, d)| {
+                            let t = human_instance_with(k, d, generated)?;
+                            serde_json::to_string(&t).map_err(|e| e.to_string())
+                        })
+                        .collect()
                 })
-                .collect()
+                .clone()
         })
     })?;
     out.map_err(|e| errors::err(Kind::Dataset, e))
 }
 
-/// The lexicon planner's predicted future subgoals against the instances' ground
-/// truth: per family (and "all"), exact-match and edit-distance accuracy, with and
-/// without Navigate subgoals.
+/// A planner's predicted future subgoals against the instances' ground truth
+/// (the lexicon's, or a learned planner's from its directory): per family (and
+/// "all"), exact-match and edit-distance accuracy, with and without Navigate
+/// subgoals.
 #[pyfunction]
+#[pyo3(signature = (benchmark, records, planner = None, dataset_sha256 = None))]
 fn planner_quality<'py>(
     py: Python<'py>,
     benchmark: &str,
     records: Vec<String>,
+    planner: Option<PathBuf>,
+    dataset_sha256: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let items: Vec<(String, Vec<Subgoal>, Vec<Subgoal>)> = match benchmark {
+    let kind = match planner {
+        Some(dir) => PlannerKind::Learned(load_planner(dir, dataset_sha256)?),
+        None => PlannerKind::Lexicon,
+    };
+    type Item = (String, Vec<Utterance>, Vec<Subgoal>, Vec<Subgoal>);
+    let items: Vec<Item> = match benchmark {
         "edh" => records
             .iter()
             .map(|r| {
                 let i: EdhInstance = parse("EDH", r)?;
-                let pred = Lexicon.plan(&i.dialog_history, &i.history_subgoals);
-                Ok((i.task.family, pred, i.future_subgoals))
+                Ok((
+                    i.task.family,
+                    i.dialog_history,
+                    i.history_subgoals,
+                    i.future_subgoals,
+                ))
             })
             .collect::<PyResult<_>>()?,
         "tfd" => records
             .iter()
             .map(|r| {
                 let i: TfdInstance = parse("TfD", r)?;
-                let pred = Lexicon.plan(&i.dialog, &[]);
-                Ok((i.task.family, pred, i.future_subgoals))
+                Ok((i.task.family, i.dialog, vec![], i.future_subgoals))
             })
             .collect::<PyResult<_>>()?,
         other => {
@@ -199,10 +246,16 @@ fn planner_quality<'py>(
             ))
         }
     };
+    let preds: Vec<Vec<Subgoal>> = py.detach(|| {
+        errors::guard("planner_quality", || {
+            items.iter().map(|(_, d, h, _)| kind.plan(d, h)).collect()
+        })
+    })?;
     let scores = score_by_family(
         items
             .iter()
-            .map(|(f, p, t)| (f.as_str(), p.clone(), t.as_slice())),
+            .zip(preds)
+            .map(|((f, _, _, t), p)| (f.as_str(), p, t.as_slice())),
     );
     let d = PyDict::new(py);
     for (fam, s) in scores {
@@ -246,6 +299,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(split_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(human_tfd_instances, m)?)?;
+    m.add_function(wrap_pyfunction!(human_dialogs_heldout, m)?)?;
     m.add_function(wrap_pyfunction!(planner_quality, m)?)?;
     m.add_function(wrap_pyfunction!(instance_seed, m)?)?;
     m.add_class::<EvalSession>()?;

@@ -19,6 +19,7 @@ mod errors;
 mod eval;
 mod obs;
 mod oracle;
+mod planner;
 mod png;
 mod sim;
 mod vec;
@@ -112,6 +113,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     data::register(m)?;
     eval::register(m)?;
     oracle::register(m)?;
+    planner::register(m)?;
     png::register(m)?;
     m.add_class::<config::PyEnvConfig>()?;
     m.add_class::<env::EnvCore>()?;

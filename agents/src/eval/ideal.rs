@@ -16,20 +16,21 @@ use hearth_env::subgoal::{Subgoal, Verb};
 use hearth_env::world::ObjectId;
 use hearth_env::{Action, ActionKind};
 use std::collections::VecDeque;
+use std::sync::Arc;
 
 /// Subgoals from (dialog, history subgoals): the planner under test.
 pub type PlanFn = dyn Fn(&[Utterance], &[Subgoal]) -> Vec<Subgoal> + Send + Sync;
 
 /// A planner's subgoals run by the expert.
-pub struct IdealExecutor<'p> {
+pub struct IdealExecutor {
     name: String,
-    plan: &'p PlanFn,
+    plan: Arc<PlanFn>,
     actions: VecDeque<Action>,
 }
 
-impl<'p> IdealExecutor<'p> {
+impl IdealExecutor {
     /// An ideal executor for `plan`, reported as `name`.
-    pub fn new(name: impl Into<String>, plan: &'p PlanFn) -> IdealExecutor<'p> {
+    pub fn new(name: impl Into<String>, plan: Arc<PlanFn>) -> IdealExecutor {
         IdealExecutor {
             name: name.into(),
             plan,
@@ -117,7 +118,7 @@ fn suits(
     }
 }
 
-impl EvalAgent for IdealExecutor<'_> {
+impl EvalAgent for IdealExecutor {
     fn name(&self) -> String {
         self.name.clone()
     }
@@ -182,11 +183,11 @@ mod tests {
             let Instance::Tfd(t) = i else { unreachable!() };
             let truth = t.future_subgoals.clone();
             let plan = move |_: &[Utterance], _: &[Subgoal]| truth.clone();
-            let r = evaluate(i, &mut IdealExecutor::new("ideal", &plan));
+            let r = evaluate(i, &mut IdealExecutor::new("ideal", Arc::new(plan)));
             assert!(r.success, "{}: {r:?}", r.id);
             // An empty plan does nothing and fails.
             let none = |_: &[Utterance], _: &[Subgoal]| Vec::new();
-            let r = evaluate(i, &mut IdealExecutor::new("ideal", &none));
+            let r = evaluate(i, &mut IdealExecutor::new("ideal", Arc::new(none)));
             assert!(!r.success && r.path_len == 1, "the Stop counts: {r:?}");
         }
     }

@@ -75,6 +75,14 @@ impl JarvisAgent {
         }
     }
 
+    /// The same agent with another language planner (the ground-truth ablations
+    /// still read the reference's subgoals).
+    pub fn with_planner(mut self, planner: PlannerKind) -> JarvisAgent {
+        self.cfg.planner = planner;
+        self.jarvis = Jarvis::new(self.cfg.clone());
+        self
+    }
+
     /// The configuration.
     pub fn config(&self) -> &JarvisConfig {
         &self.cfg

@@ -30,7 +30,9 @@ pub(crate) mod tests;
 
 pub use crate::commander::{InfoLevel, Message};
 pub use baselines::{ExpertAgent, RandomAgent};
-pub use human::{human_dialogs, human_instance, HumanDialog, HUMAN_DIALOGS_JSON};
+pub use human::{
+    human_dialogs, human_instance, human_instance_with, HumanDialog, HUMAN_DIALOGS_JSON,
+};
 pub use ideal::{IdealExecutor, PlanFn};
 pub use jarvis_agent::{JarvisAgent, ABLATIONS};
 

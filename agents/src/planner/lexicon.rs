@@ -145,6 +145,13 @@ fn split_camel(name: &str) -> String {
     out.replace("t v", "tv")
 }
 
+/// Every object phrase the lexicon knows (type names split into words, and the
+/// synonyms), longest first, with its type.
+pub fn phrases() -> &'static [(Vec<String>, T)] {
+    static PHRASES: std::sync::OnceLock<Vec<(Vec<String>, T)>> = std::sync::OnceLock::new();
+    PHRASES.get_or_init(lexicon)
+}
+
 fn lexicon() -> Vec<(Vec<String>, T)> {
     let mut out: Vec<(Vec<String>, T)> = T::ALL
         .iter()
@@ -160,7 +167,7 @@ fn lexicon() -> Vec<(Vec<String>, T)> {
 /// Object mentions in a text, in order: (word index, type).
 pub fn mentions(text: &str) -> Vec<(usize, T)> {
     let ws = words(text);
-    let lex = lexicon();
+    let lex = phrases();
     let mut out = Vec::new();
     let mut i = 0;
     while i < ws.len() {
