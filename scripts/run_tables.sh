@@ -2,7 +2,7 @@
 # Every evaluation table of the README (EDH/TfD seen and unseen, sanity rows, TATC at three
 # commander levels, the ablations, hand-written dialogs, planner accuracy) into DIR (default
 # runs/), with timings in DIR/times.txt. Needs the default dataset (`hearth generate`) and
-# the built extension (`make build`). About 45 minutes on 2 cores (the few-shot table: 30).
+# the built extension (`make build`). About 55 minutes on 2 cores (the few-shot table: 35).
 set -u
 cd "$(dirname "$0")/.."
 D=$(.venv/bin/python -c "import hearth.data; print(hearth.data.data_dir())")
@@ -29,6 +29,7 @@ done
 t jarvis_edh_valid_unseen_300 $E --agent jarvis --benchmark edh --split valid_unseen --limit 300 --out $R/jarvis_edh_valid_unseen_300
 t jarvis_tfd_human $E --agent jarvis --benchmark tfd --split valid_unseen --dialogs human --out $R/jarvis_tfd_human
 t planner .venv/bin/python -m hearth planner --split valid_unseen --data $D
-# Table 1 (few-shot): trains the few-shot E.T. (about 10 min), evaluates on the first 300 instances.
+# Table 1 (few-shot): trains the few-shot E.T. (about 10 min) and planners (7 min), evaluates on
+# the first 300 instances. The learned planner's rows: scripts/run_planner.sh.
 t fewshot .venv/bin/python -m hearth fewshot --out $R/fewshot --limit 300 --workers 2 --data $D --quiet
 echo done >> $R/times.txt
