@@ -704,7 +704,10 @@ impl LearnedPlanner {
         dialog: &[Utterance],
         history: &[Subgoal],
     ) -> Result<Vec<Subgoal>, String> {
-        let tokens = self.decode(dialog, history)?;
+        // A TfD planner never saw a history: given one (a TATC follower replanning),
+        // it plans the whole dialog and the subgoals done are dropped from the front.
+        let whole = self.manifest.benchmark == "tfd";
+        let tokens = self.decode(dialog, if whole { &[] } else { history })?;
         if self.manifest.output == "task" {
             let refs: Vec<&str> = tokens.iter().map(String::as_str).collect();
             return Ok(match parse_task_tokens(&refs) {
@@ -712,10 +715,15 @@ impl LearnedPlanner {
                 None => super::Lexicon.plan(dialog, history),
             });
         }
-        Ok(tokens
+        let plan: Vec<Subgoal> = tokens
             .iter()
             .filter_map(|t| parse_subgoal_token(t))
-            .collect())
+            .collect();
+        Ok(if whole && !history.is_empty() {
+            super::drop_done(&plan, history)
+        } else {
+            plan
+        })
     }
 }
 
