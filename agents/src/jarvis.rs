@@ -12,7 +12,7 @@ use crate::executor::{Decision, Executor, ExecutorConfig, SuccessMode};
 use crate::explore::{Explorer, Frontier, RandomGoal};
 use crate::perception::{Oracle, Perception};
 use crate::planner::learned::LearnedPlanner;
-use crate::planner::{GroundTruth, Lexicon, Planner};
+use crate::planner::{Lexicon, Planner};
 use crate::{Observation, Policy};
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::Utterance;
@@ -47,7 +47,7 @@ impl PlannerKind {
     pub fn plan(&self, dialog: &[Utterance], done: &[Subgoal]) -> Vec<Subgoal> {
         match self {
             PlannerKind::Lexicon => Lexicon.plan(dialog, done),
-            PlannerKind::GroundTruth(g) => GroundTruth(g.clone()).plan(dialog, done),
+            PlannerKind::GroundTruth(g) => g.clone(),
             PlannerKind::Learned(p) => p.plan(dialog, done),
         }
     }

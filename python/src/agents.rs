@@ -10,7 +10,7 @@ use hearth_agents::eval::{EvalAgent, JarvisAgent};
 use hearth_agents::executor::SuccessMode;
 use hearth_agents::jarvis::{ExplorerKind, JarvisConfig, PlannerKind};
 use hearth_env::catalog::ObjectType;
-use hearth_env::dialog::{Speaker, Utterance};
+use hearth_env::dialog::Speaker;
 use hearth_env::render::Frame;
 use hearth_env::subgoal::ActionRecord;
 use hearth_env::ActionKind;
@@ -114,16 +114,7 @@ impl JarvisCore {
         history: Vec<(u8, bool, Option<String>)>,
         planner: Option<PyRef<'_, PlannerCore>>,
     ) -> PyResult<()> {
-        let dialog = dialog
-            .into_iter()
-            .map(|(s, text)| {
-                Ok(Utterance {
-                    speaker: speaker(&s)?,
-                    text,
-                    at: 0,
-                })
-            })
-            .collect::<PyResult<Vec<_>>>()?;
+        let dialog = crate::planner::utterances(dialog)?;
         let history = history
             .into_iter()
             .map(|(a, success, t)| {

@@ -132,20 +132,13 @@ fn object_phrases() -> &'static [(Vec<String>, T)] {
 /// Replaces each object mention (a lexicon phrase, typos and plurals tolerated,
 /// longest first) by its type as one token, `#Mug`.
 pub fn canonical_objects(ws: Vec<String>) -> Vec<String> {
-    let lex = object_phrases();
     let mut out = Vec::with_capacity(ws.len());
     let mut i = 0;
     while i < ws.len() {
-        let hit = lex.iter().find(|(p, _)| {
-            i + p.len() <= ws.len()
-                && p.iter()
-                    .enumerate()
-                    .all(|(k, pw)| super::lexicon::word_matches(&ws[i + k], pw))
-        });
-        match hit {
-            Some((p, t)) => {
+        match super::lexicon::phrase_at(&ws, i, object_phrases()) {
+            Some((n, t)) => {
                 out.push(format!("#{}", t.name()));
-                i += p.len();
+                i += n;
             }
             None => {
                 out.push(ws[i].clone());

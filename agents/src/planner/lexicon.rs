@@ -164,24 +164,30 @@ fn lexicon() -> Vec<(Vec<String>, T)> {
     out
 }
 
-/// Object mentions in a text, in order: (word index, type).
-pub fn mentions(text: &str) -> Vec<(usize, T)> {
-    let ws = words(text);
-    let lex = phrases();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < ws.len() {
-        let hit = lex.iter().find(|(p, _)| {
+/// The first phrase of `lex` (longest first) that words `ws` spell from word
+/// `i` on, typos and plurals tolerated: (its length in words, its type).
+pub fn phrase_at(ws: &[String], i: usize, lex: &[(Vec<String>, T)]) -> Option<(usize, T)> {
+    lex.iter()
+        .find(|(p, _)| {
             i + p.len() <= ws.len()
                 && p.iter()
                     .enumerate()
                     .all(|(k, pw)| word_matches(&ws[i + k], pw))
-        });
-        match hit {
-            Some((p, t)) => {
+        })
+        .map(|(p, t)| (p.len(), *t))
+}
+
+/// Object mentions in a text, in order: (word index, type).
+pub fn mentions(text: &str) -> Vec<(usize, T)> {
+    let ws = words(text);
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < ws.len() {
+        match phrase_at(&ws, i, phrases()) {
+            Some((n, t)) => {
                 // "coffee" alone is the drink, not a machine or table.
-                out.push((i, *t));
-                i += p.len();
+                out.push((i, t));
+                i += n;
             }
             None => i += 1,
         }

@@ -116,13 +116,6 @@ def split_examples(
     return ex
 
 
-def human_examples() -> list[tuple[Example, bool]]:
-    """The hand-written dialogs' TfD examples, each with whether it is held out."""
-    held = _core.human_dialogs_heldout()
-    ex = examples_of(_core.human_tfd_instances(), "tfd")
-    return list(zip(ex, held, strict=True))
-
-
 # --------------------------------------------------------------------------- vocabularies
 
 
@@ -500,7 +493,6 @@ def export_onnx(model, folder: Path) -> None:
         def forward(self, prev, hidden, memory):
             return self.m.step(prev, hidden, memory)
 
-    cfg = model.cfg
     src = torch.ones(1, 7, dtype=torch.long)
     with torch.no_grad():
         mem, h = model.encode(src)
@@ -537,7 +529,6 @@ def export_onnx(model, folder: Path) -> None:
         )
     for name in ("encoder.onnx", "decoder.onnx"):
         (folder / f"{name}.tmp").replace(folder / name)
-    del cfg
 
 
 def write_planner(

@@ -158,6 +158,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     import torch
 
+    from hearth import _core
     from hearth.learn import planner as lp
     from hearth.learn.checkpoint import dataset_info
     from hearth.learn.demos import fewshot_subset
@@ -188,13 +189,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     extra = [
         w
         for phrase in [*lp._PHRASE_FORMS, *lp.CHATTER, *lp.OPENINGS]
-        for w in __import__("hearth")._core.planner_words(phrase)
+        for w in _core.planner_words(phrase)
     ]
     canonical = not args.no_canonical
     src_vocab, tgt_vocab = lp.build_vocabularies(
         train, extra_words=extra, canonical=canonical, output=args.output
     )
-    vocab = __import__("hearth")._core.PlannerVocab(src_vocab)
+    vocab = _core.PlannerVocab(src_vocab)
     tindex = {t: k for k, t in enumerate(tgt_vocab)}
     say(
         f"{len(train)} train / {len(valid)} valid_seen examples; vocab {len(src_vocab)} words, "
