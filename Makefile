@@ -4,13 +4,13 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.hearth-setup-v3
+STAMP := $(VENV)/.hearth-setup-v4
 # Release build of the extension by default (benchmarks and the slow tests need it);
 # `make build PROFILE=` gives a quicker debug build while developing.
 PROFILE ?= --release
 DEMO_OUT ?= out/demo
 
-.PHONY: setup build test test-rust test-py lint fmt demo bench clean-venv
+.PHONY: setup build test test-rust test-py lint fmt demo bench docs clean-venv
 
 setup: $(STAMP)
 
@@ -21,6 +21,8 @@ $(STAMP):
 	$(BIN)/python -m pip install --quiet "gymnasium==1.4.*" "pettingzoo==1.27.*" \
 		"stable-baselines3==2.9.*" "sb3-contrib==2.9.*" "torch==2.15.*" matplotlib \
 		"onnx==1.23.*" "onnxruntime==1.31.*"
+	$(BIN)/python -m pip install --quiet "mkdocs==1.6.*" "mkdocs-material==9.8.*" \
+		"mkdocstrings==1.0.*" "mkdocstrings-python==2.0.*"
 	touch $(STAMP)
 
 build: setup
@@ -53,6 +55,10 @@ bench: build
 	$(BIN)/python -m pip install --quiet "minigrid==3.2.*"
 	cargo bench -p hearth-env
 	$(BIN)/python -m hearth bench
+
+# The documentation site, into site/ (warnings are errors; `$(BIN)/mkdocs serve` previews it).
+docs: build
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --site-dir site
 
 clean-venv:
 	rm -rf $(VENV)

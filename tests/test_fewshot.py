@@ -11,10 +11,14 @@ import pytest
 from hearth import cli, data, fewshot
 from hearth.learn import load_checkpoint
 from hearth.train import et as train_et
+from hearth.train import goal_transformer as train_goal
+from hearth.train import perception as train_perception
 
 #: A tiny E.T. so that training takes seconds.
 TINY = ["--epochs", "1", "--size", "32", "--d-model", "32", "--layers", "1", "--heads", "2"]
 TINY += ["--ff", "64", "--max-steps", "24", "--max-history", "16", "--no-unseen", "--quiet"]
+TINY_PERCEPTION = ["--epochs", "1", "--size", "16", "--widths", "8,16", "--grid", "0"]
+TINY_GOAL = ["--epochs", "1", "--d-model", "16", "--ff", "32", "--heads", "2", "--quiet"]
 TINY_PLANNER = ["--epochs", "2", "--d-model", "16", "--hidden", "16", "--ff", "32", "--heads", "2"]
 
 
@@ -37,6 +41,16 @@ def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path
         == 0
     )
     ckpt = str(full / "et.pt")
+    # A tiny full-data perception network (the shipped one refuses the test dataset).
+    seeing = tmp_path / "seeing"
+    argv = ["--out", str(seeing), "--data", str(dataset), "--cache", "none", "--quiet"]
+    assert (
+        train_perception.main([*argv, *TINY_PERCEPTION, "--games", "2", "--valid-games", "1"]) == 0
+    )
+    # And a tiny full-data Goal Transformer over its encoder.
+    goal = tmp_path / "goal"
+    argv = ["--out", str(goal), "--data", str(dataset), "--perception", str(seeing / "perception")]
+    assert train_goal.main([*argv, *TINY_GOAL, "--games", "2", "--valid-games", "1"]) == 0
     tables = []
     for k in range(2):
         out = tmp_path / f"run{k}"
@@ -44,6 +58,14 @@ def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path
         argv += ["--full", ckpt, "--workers", "1"]
         argv += ["--train-args", " ".join(TINY), "--data", str(dataset), "--quiet"]
         argv += ["--jarvis-planner", "lexicon", "--planner-args", " ".join(TINY_PLANNER)]
+        argv += ["--jarvis-perception", f"gt_seg:{seeing}"]
+        argv += ["--perception-args", " ".join(TINY_PERCEPTION)]
+        argv += [
+            "--jarvis-explorer",
+            f"goal_transformer:{goal}",
+            "--goal-args",
+            " ".join(TINY_GOAL),
+        ]
         assert cli.main(argv) == 0
         table = json.loads((out / "table1.json").read_text())
         tables.append(table)
@@ -79,6 +101,18 @@ def test_fewshot_writes_table1_and_is_reproducible(dataset: Path, tmp_path: Path
         full_dir = out / "eval" / "jarvis_full_tfd_valid_seen"
         full_run = json.loads((full_dir / "run.json").read_text())
         assert "planner" not in full_run  # --jarvis-planner lexicon
+        # Learned depth in both rows: the shipped-style one and one trained on the subset.
+        assert full_run["perception"] == f"gt_seg:{seeing}"
+        assert jrun["perception"] == f"gt_seg:{out / 'perception_fewshot' / 'perception'}"
+        pm = json.loads((out / "perception_fewshot" / "perception" / "manifest.json").read_text())
+        assert set(pm["dataset"]["fewshot_game_ids"]) <= set(subset["games"])
+        # And a Goal Transformer of the subset over that network's encoder.
+        few_goal = out / "goal_transformer_fewshot" / "goal_transformer"
+        assert jrun["explorer"] == f"goal_transformer:{few_goal}"
+        assert full_run["explorer"] == f"goal_transformer:{goal}"
+        gm = json.loads((few_goal / "manifest.json").read_text())
+        assert set(gm["dataset"]["fewshot_game_ids"]) <= set(subset["games"])
+        assert gm["perception"]["folder"] == "perception"
         # The few-shot E.T. was evaluated from its own checkpoint, not the full one.
         run = json.loads((out / "eval" / "et_fewshot_edh_valid_seen" / "run.json").read_text())
         assert run["agent"].endswith("et_fewshot/et.pt")

@@ -59,6 +59,10 @@ pub struct ExecutorConfig {
     pub subgoal_budget: u32,
     /// Seed of the random moves.
     pub seed: u64,
+    /// Planned interaction reach (metres): clicks farther than this by the
+    /// percept's depth are approached first. Below the simulator's 1.5 m by a
+    /// margin for depth errors.
+    pub reach: f32,
 }
 
 impl Default for ExecutorConfig {
@@ -69,6 +73,7 @@ impl Default for ExecutorConfig {
             stride: 3,
             subgoal_budget: 250,
             seed: 0,
+            reach: REACH,
         }
     }
 }
@@ -101,8 +106,13 @@ const PROCESSING: [T; 9] = [
 /// A placement: (placed instance, its class, receptacle class, receptacle instance, map cell).
 type Placed = (u32, Option<T>, T, u32, (i32, i32));
 
-/// Interaction reach used for planning (the simulator allows 1.5 m).
+/// Interaction reach used for planning with true depth (the simulator allows 1.5 m).
 pub const REACH: f32 = 1.45;
+/// Interaction reach used for planning with learned depth: its errors on small
+/// objects (often a third of the distance) must not put a click beyond 1.5 m. On
+/// the first 40 EDH valid_unseen instances with learned depth, 1.0 m gave 30 "too
+/// far" failures where 1.45 m gave 143.
+pub const LEARNED_DEPTH_REACH: f32 = 1.0;
 
 #[derive(Clone, Debug, Default)]
 struct SubState {
@@ -119,6 +129,8 @@ struct SubState {
     explore_goal: Option<usize>,
     looked_here: bool,
     explore_steps: u32,
+    /// Motions the explorer chose directly (the Goal Transformer) for this subgoal.
+    chosen_moves: u32,
     visits: std::collections::BTreeMap<(i32, i32), u32>,
 }
 
@@ -156,6 +168,8 @@ pub struct Executor {
     /// Where each class's last placed instance went: class -> (instance, map cell).
     placed_objects: std::collections::BTreeMap<T, (u32, (i32, i32))>,
     scan_left: u32,
+    /// The plan from the current subgoal on (what a learned explorer reads).
+    upcoming: Vec<Subgoal>,
     /// What the last decision was based on (for traces).
     pub debug: String,
     /// The last observed outcome (for traces).
@@ -196,6 +210,7 @@ impl Executor {
             last_place: None,
             placed_objects: std::collections::BTreeMap::new(),
             scan_left: 4,
+            upcoming: Vec::new(),
             debug: String::new(),
             observed: String::new(),
             stats: (0, 0, 0),
@@ -231,7 +246,23 @@ impl Executor {
     /// Processes the outcome of the previous action and projects the new frame.
     /// Returns whether the previous action succeeded (None before the first action).
     pub fn observe(&mut self, obs: &Observation<'_>, p: &Percept<'_>) -> Option<bool> {
+        let outcome = self.settle(obs);
+        self.project(obs, p);
+        outcome
+    }
+
+    /// The plan from the current subgoal on, for an explorer that reads it.
+    pub fn set_upcoming(&mut self, upcoming: &[Subgoal]) {
+        self.upcoming.clear();
+        self.upcoming.extend_from_slice(upcoming);
+    }
+
+    /// The first half of [`Executor::observe`]: the previous action's outcome (and
+    /// with it the pose of this frame). Returns whether it succeeded.
+    pub fn settle(&mut self, obs: &Observation<'_>) -> Option<bool> {
         let mut outcome = None;
+        let prev = self.pending.map(|pd| pd.kind);
+        self.explorer.observe(obs.rgb, obs.width, obs.height, prev);
         if let Some(pd) = self.pending.take() {
             let (w, h) = (obs.width, obs.height);
             let ok = match self.cfg.success {
@@ -253,6 +284,11 @@ impl Executor {
         }
         self.prev_rgb.clear();
         self.prev_rgb.extend_from_slice(obs.rgb);
+        outcome
+    }
+
+    /// The second half of [`Executor::observe`]: projects the frame into the map.
+    pub fn project(&mut self, obs: &Observation<'_>, p: &Percept<'_>) {
         let held_inst = self.held_inst;
         let inst = &p.instance;
         let depth = &p.depth;
@@ -270,7 +306,6 @@ impl Executor {
         );
         map.mark_visited(&self.pose);
         self.map = map;
-        outcome
     }
 
     fn apply_outcome(&mut self, pd: Pending, ok: bool) {
@@ -457,18 +492,19 @@ impl Executor {
             exclude: &exclude,
             prefer,
             only: strict.is_some(),
+            reach: self.cfg.reach,
         };
         let cand = target::pick(obs, p, &self.pose, &self.map, &want);
         if let (Some(cell), None) = (strict, self.sub.focus) {
             self.sub.focus = Some(cell);
         }
         if let (Some(kind), Some(c)) = (kind, cand.as_ref()) {
-            if c.distance <= REACH {
+            if c.distance <= self.cfg.reach {
                 let point = c.point;
                 return self.act(kind, point, Some(c));
             }
         }
-        if kind.is_none() && cand.as_ref().is_some_and(|c| c.distance <= REACH) {
+        if kind.is_none() && cand.as_ref().is_some_and(|c| c.distance <= self.cfg.reach) {
             return Decision::Done;
         }
         // 2. In the map: go there (to the instance in sight, if one is).

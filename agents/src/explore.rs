@@ -1,10 +1,15 @@
-//! Exploration when the target is not in the map (Algorithm 3, step 3). The
-//! paper's learned Goal Transformer is replaced by [`Frontier`] (nearest
-//! explored-floor cells next to unexplored space, HLSM's "ground edge"); the
-//! "No Goal Transformer" ablation is [`RandomGoal`]. An explorer names goal cells;
-//! the executor reaches them with Fast Marching.
+//! Exploration when the target is not in the map (Algorithm 3, step 3):
+//! [`Frontier`] (nearest explored-floor cells next to unexplored space, HLSM's
+//! "ground edge", the default), [`RandomGoal`] (the "No Goal Transformer"
+//! ablation) and the learned [`goal_transformer::GoalTransformer`]. The first two
+//! name goal cells that the executor reaches with Fast Marching; the Goal
+//! Transformer picks the motion itself from the frames, actions and subgoals.
+
+pub mod goal_transformer;
 
 use crate::semantic_map::{Pose, SemanticMap};
+use hearth_env::subgoal::Subgoal;
+use hearth_env::ActionKind;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -14,6 +19,14 @@ pub trait Explorer {
     fn goals(&mut self, map: &SemanticMap, pose: &Pose) -> Vec<usize>;
     /// Called when the agent reached the previous goal or gave up on it.
     fn reached(&mut self) {}
+    /// Sees every frame (RGB, `w` x `h`) with the action that led to it (`None`
+    /// for an episode's first frame).
+    fn observe(&mut self, _rgb: &[u8], _w: usize, _h: usize, _prev: Option<ActionKind>) {}
+    /// The motion to explore with, chosen directly, given the subgoals ahead (the
+    /// current one first); `None` to explore towards [`Explorer::goals`].
+    fn next_motion(&mut self, _upcoming: &[Subgoal]) -> Option<ActionKind> {
+        None
+    }
 }
 
 /// Frontier exploration: every frontier cell farther than `min_dist` cells from the agent.

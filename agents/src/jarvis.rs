@@ -8,8 +8,13 @@
 //! (frontier or random), task-level common sense on or off.
 
 use crate::commonsense;
-use crate::executor::{Decision, Executor, ExecutorConfig, SuccessMode};
+use crate::executor::{
+    Decision, Executor, ExecutorConfig, SuccessMode, LEARNED_DEPTH_REACH, REACH,
+};
+use crate::explore::goal_transformer::{GoalModel, GoalTransformer};
 use crate::explore::{Explorer, Frontier, RandomGoal};
+use crate::perception::learned::{Learn, Learned, PerceptionModel};
+use crate::perception::track::Tracker;
 use crate::perception::{Oracle, Perception};
 use crate::planner::learned::LearnedPlanner;
 use crate::planner::{Lexicon, Planner};
@@ -53,13 +58,60 @@ impl PlannerKind {
     }
 }
 
+/// Which perception JARVIS uses.
+#[derive(Clone, Debug, Default)]
+pub enum PerceptionKind {
+    /// Ground-truth depth and segmentation.
+    #[default]
+    Oracle,
+    /// A trained network for both or either (shared by the evaluator's workers).
+    Learned(Arc<PerceptionModel>, Learn),
+}
+
+impl PartialEq for PerceptionKind {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (PerceptionKind::Oracle, PerceptionKind::Oracle) => true,
+            (PerceptionKind::Learned(a, x), PerceptionKind::Learned(b, y)) => {
+                Arc::ptr_eq(a, b) && x == y
+            }
+            _ => false,
+        }
+    }
+}
+
+impl PerceptionKind {
+    /// A fresh perception of this kind.
+    pub fn make(&self) -> Box<dyn Perception> {
+        match self {
+            PerceptionKind::Oracle => Box::new(Oracle),
+            PerceptionKind::Learned(m, l) => Box::new(Learned::new(m.clone(), *l)),
+        }
+    }
+}
+
 /// Which explorer JARVIS uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub enum ExplorerKind {
     /// Frontier-based (default).
     Frontier,
     /// Random goals (the "no Goal Transformer" ablation).
     Random,
+    /// The learned Goal Transformer (shared by the evaluator's workers).
+    GoalTransformer(Arc<GoalModel>),
+}
+
+impl PartialEq for ExplorerKind {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (ExplorerKind::Frontier, ExplorerKind::Frontier) => true,
+            (ExplorerKind::Random, ExplorerKind::Random) => true,
+            (ExplorerKind::GoalTransformer(a), ExplorerKind::GoalTransformer(b)) => {
+                Arc::ptr_eq(a, b)
+            }
+            _ => false,
+        }
+    }
 }
 
 /// JARVIS settings.
@@ -73,6 +125,8 @@ pub struct JarvisConfig {
     pub explorer: ExplorerKind,
     /// Task-level common sense (Algorithm 2) on the plan.
     pub commonsense: bool,
+    /// Perception.
+    pub perception: PerceptionKind,
     /// Seed of the random choices.
     pub seed: u64,
 }
@@ -84,6 +138,7 @@ impl Default for JarvisConfig {
             success: SuccessMode::Pixel,
             explorer: ExplorerKind::Frontier,
             commonsense: true,
+            perception: PerceptionKind::Oracle,
             seed: 0,
         }
     }
@@ -117,6 +172,7 @@ pub fn wash_in_sink(plan: &[Subgoal], held: Option<ObjectType>) -> Vec<Subgoal> 
 pub struct Jarvis {
     cfg: JarvisConfig,
     perception: Box<dyn Perception>,
+    tracker: Tracker,
     plan: Vec<Subgoal>,
     at: usize,
     exec: Executor,
@@ -126,12 +182,13 @@ pub struct Jarvis {
 }
 
 impl Jarvis {
-    /// A JARVIS agent with oracle perception; call [`Jarvis::reset`] before acting.
+    /// A JARVIS agent with its configured perception; call [`Jarvis::reset`] before acting.
     pub fn new(cfg: JarvisConfig) -> Jarvis {
         let exec = Jarvis::executor(&cfg, 30, None);
         Jarvis {
+            perception: cfg.perception.make(),
             cfg,
-            perception: Box::new(Oracle),
+            tracker: Tracker::new(),
             plan: vec![],
             at: 0,
             exec,
@@ -148,13 +205,23 @@ impl Jarvis {
     }
 
     fn executor(cfg: &JarvisConfig, pitch: i16, held: Option<ObjectType>) -> Executor {
-        let explorer: Box<dyn Explorer> = match cfg.explorer {
+        let explorer: Box<dyn Explorer> = match &cfg.explorer {
             ExplorerKind::Frontier => Box::new(Frontier::default()),
             ExplorerKind::Random => Box::new(RandomGoal::new(cfg.seed ^ 0x5eed)),
+            ExplorerKind::GoalTransformer(m) => Box::new(GoalTransformer::new(m.clone())),
         };
+        let learned_depth = matches!(
+            cfg.perception,
+            PerceptionKind::Learned(_, Learn::Both | Learn::Depth)
+        );
         let ecfg = ExecutorConfig {
             success: cfg.success,
             seed: cfg.seed,
+            reach: if learned_depth {
+                LEARNED_DEPTH_REACH
+            } else {
+                REACH
+            },
             ..ExecutorConfig::default()
         };
         Executor::new(ecfg, explorer, pitch, held)
@@ -175,6 +242,7 @@ impl Jarvis {
                 _ => {}
             }
         }
+        self.tracker = Tracker::new();
         let hist = extract(history);
         let raw = self.cfg.planner.plan(dialog, &hist);
         self.plan = if self.cfg.commonsense {
@@ -254,8 +322,22 @@ impl Jarvis {
 
     /// One step: the action and its image point.
     pub fn act(&mut self, obs: &Observation<'_>) -> (ActionKind, f32, f32) {
-        let p = self.perception.perceive(obs);
-        self.exec.observe(obs, &p);
+        let mut p = self.perception.perceive(obs);
+        if self.perception.instances_persist() {
+            self.exec.observe(obs, &p);
+        } else {
+            // Regions become objects once the pose of this frame is known.
+            self.exec.settle(obs);
+            let ids = self.tracker.relabel(
+                &p.instance,
+                &p.semantic,
+                &p.depth,
+                (obs.width, obs.height),
+                &self.exec.pose(),
+            );
+            p.instance = std::borrow::Cow::Owned(ids);
+            self.exec.project(obs, &p);
+        }
         if !self.started {
             self.started = true;
             self.exec.begin();
@@ -265,6 +347,7 @@ impl Jarvis {
             let Some(g) = self.plan.get(self.at).copied() else {
                 return (ActionKind::Stop, 0.5, 0.5);
             };
+            self.exec.set_upcoming(&self.plan[self.at..]);
             match self.exec.step(&g, obs, &p) {
                 Decision::Act(k, [x, y]) => return (k, x, y),
                 Decision::Done => {
@@ -336,6 +419,7 @@ impl Policy for Jarvis {
         self.plan.clear();
         self.at = 0;
         self.exec = Jarvis::executor(&self.cfg, 30, None);
+        self.tracker = Tracker::new();
         self.started = false;
     }
 }

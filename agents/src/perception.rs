@@ -1,9 +1,12 @@
 //! Perception: a frame in, per-pixel semantic class, depth and instance out.
 //!
 //! [`Oracle`] passes the environment's ground-truth depth and segmentation through
-//! (JARVIS's "ground-truth perception" setting); learned models implement the same
-//! trait (through the Python bindings). Classes are `ObjectType::id() + 1`, 0 where
-//! nothing; instances are opaque ids, 0 where nothing or unknown.
+//! (JARVIS's "ground-truth perception" setting); [`learned::Learned`] runs a trained
+//! network, for both or either of the two. Classes are `ObjectType::id() + 1`, 0
+//! where nothing; instances are opaque ids, 0 where nothing or unknown.
+
+pub mod learned;
+pub mod track;
 
 use crate::Observation;
 use std::borrow::Cow;
@@ -23,6 +26,12 @@ pub struct Percept<'a> {
 pub trait Perception {
     /// Segments and measures one observation.
     fn perceive<'a>(&mut self, obs: &Observation<'a>) -> Percept<'a>;
+
+    /// Whether an instance id names the same object in every frame (ground-truth
+    /// instances); when not, the agent tracks regions itself ([`track::Tracker`]).
+    fn instances_persist(&self) -> bool {
+        true
+    }
 }
 
 /// Ground-truth perception: the observation's own depth and segmentation images.

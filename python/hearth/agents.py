@@ -31,14 +31,17 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from hearth._core import InvalidOptionError, JarvisCore
+from hearth._core import GoalTransformerCore, InvalidOptionError, JarvisCore, PerceptionCore
 
 
 class Jarvis:
     """JARVIS as a policy for any hearth env: ``act(obs, info) -> action``.
 
     Args:
-        explorer: "frontier" (default) or "random" (the "no exploration policy" ablation).
+        explorer: "frontier" (default), "random" (the "no exploration policy" ablation),
+            "goal_transformer" (the shipped Goal Transformer) or "goal_transformer:DIR" (a
+            folder written by ``python -m hearth.train.goal_transformer``; needs
+            ``onnxruntime``).
         commonsense: task-level common sense on the plan (Algorithm 2).
         success: "pixel" (success from pixel change, as TEACh agents must) or
             "sim_flag" (the env's ``info["action_success"]``, an oracle ablation).
@@ -48,7 +51,13 @@ class Jarvis:
             as ``hearth eval`` picks them by benchmark) or "learned:DIR" (a folder written
             by ``python -m hearth.train.planner``, or one holding ``planner_edh`` and
             ``planner_tfd``). Learned planners need ``onnxruntime``.
-        data: the dataset a learned planner must have been trained on (default: the
+        perception: "oracle" (default: the env's true depth and segmentation),
+            "learned" (the shipped network for both), "learned:DIR" (a folder written by
+            ``python -m hearth.train.perception``), "gt_depth" (learned segmentation with
+            true depth) or "gt_seg" (true segmentation with learned depth), the last two
+            also as "gt_depth:DIR" / "gt_seg:DIR". Learned perception reads only the
+            RGB image (and the true image the mode keeps); it needs ``onnxruntime``.
+        data: the dataset learned modules must have been trained on (default: the
             default dataset).
     """
 
@@ -62,10 +71,28 @@ class Jarvis:
         success: str = "pixel",
         seed: int = 0,
         planner: str = "lexicon",
+        perception: str = "oracle",
         data: Any = None,
     ) -> None:
+        from hearth.learn.demos import manifest_sha256
+
+        self._explorer = explorer
+        self._goal: GoalTransformerCore | None = None
+        if explorer not in ("frontier", "random"):
+            from hearth.learn import goal_transformer as lg
+
+            goal = lg.resolve(explorer)  # raises on a bad spelling
+            self._goal = GoalTransformerCore(str(goal), manifest_sha256(data))
+            explorer = "frontier"  # the learned one replaces it at each start
         self._core = JarvisCore(explorer, commonsense, success, seed)
         self._planner = planner
+        self._perception = perception
+        self._seeing: tuple[PerceptionCore, str] | None = None
+        if perception != "oracle":
+            from hearth.learn import perception as lperc
+
+            folder, mode = lperc.resolve(perception) or (None, "both")
+            self._seeing = (PerceptionCore(str(folder), manifest_sha256(data)), mode)
         self._data = data
         self._planners: dict[str, Any] = {}
         if planner != "lexicon":
@@ -78,7 +105,8 @@ class Jarvis:
         c = self._core.config()
         return (
             f"Jarvis(explorer={c['explorer']!r}, commonsense={c['commonsense']}, "
-            f"success={c['success']!r}, planner={self._planner!r})"
+            f"success={c['success']!r}, planner={self._planner!r}, "
+            f"perception={self._perception!r}, explorer={self._explorer!r})"
         )
 
     #: Its name in evaluation records.
@@ -105,7 +133,8 @@ class Jarvis:
             for a in info.get("history", {}).get("actions", [])
         ]
         planner = self._planners.get("edh" if history else "tfd")
-        self._core.start(dialog, history, planner)
+        seeing = self._seeing or (None, "both")
+        self._core.start(dialog, history, planner, *seeing, self._goal)
 
     def act(self, obs: Mapping[str, np.ndarray], info: Mapping[str, Any]) -> dict[str, Any]:
         """The next action ``{"action": id, "point": float32 (x, y)}`` for the env."""

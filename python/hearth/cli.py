@@ -245,6 +245,51 @@ def _rate(play: Callable[[int], int], seconds: float) -> float:
         batch = max(1, min(8192, int(done / elapsed * (seconds - elapsed)) + 1))
 
 
+def _bench_modules(runs: int, seed: int) -> dict[str, Any]:
+    """Per-call times (ms, one thread) of JARVIS's shipped learned modules: perception on a
+    300 px frame (shrink, network, decoding) and a TfD plan."""
+    import numpy as np
+
+    from hearth import _core
+    from hearth.learn import perception as lperc
+    from hearth.learn import planner as lp
+
+    lp.ensure_runtime()
+    frames = []
+    for k, fp in enumerate((1, 201, 301, 401)):
+        sim = _core.Sim(fp, seed + k)
+        rng = np.random.default_rng(seed + k)
+        for _ in range(25):
+            frames.append(sim.render(300, 300)["rgb"])
+            sim.step(int(rng.integers(1, 9)), 0.5, 0.5)
+    core = _core.PerceptionCore(str(lperc.WEIGHTS / "perception"))
+    times = []
+    for _ in range(runs):
+        for f in frames:
+            t = time.perf_counter()
+            core.predict(f)
+            times.append(1000 * (time.perf_counter() - t))
+    planner = _core.PlannerCore(str(lp.WEIGHTS / "planner_tfd"))
+    said = [("Commander", "Make a sandwich: toast two slices of bread and add a tomato slice")]
+    plan_ms = []
+    for _ in range(runs * 4):
+        t = time.perf_counter()
+        planner.plan(said)
+        plan_ms.append(1000 * (time.perf_counter() - t))
+    out = {
+        "perception_ms_median": statistics.median(times),
+        "perception_ms_p90": float(np.percentile(times, 90)),
+        "perception_size": core.size,
+        "planner_tfd_ms_median": statistics.median(plan_ms),
+    }
+    print(
+        f"  {'perception per frame (300 px in, ' + str(core.size) + ' px net)':<44} "
+        f"{out['perception_ms_median']:>9.2f} ms (p90 {out['perception_ms_p90']:.2f})"
+    )
+    print(f"  {'TfD planner per plan':<44} {out['planner_tfd_ms_median']:>9.2f} ms")
+    return out
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     """Measures steps per second through the Python API (median of several runs)."""
     floorplans = [1, 201, 301, 401]
@@ -275,6 +320,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
                 f"  long run: {lr['env_steps']:,} vector env steps in {lr['seconds']:.1f} s, "
                 f"RSS {lr['rss_mib_before']:.1f} -> {lr['rss_mib_after']:.1f} MiB"
             )
+    if args.modules:
+        results["learned modules"] = _bench_modules(args.runs, args.seed)
     report = {
         "version": hearth.__version__,
         "python": platform.python_version(),
@@ -332,6 +379,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--no-envs", action="store_true", help="skip the Gymnasium env cases")
     bench.add_argument(
         "--num-envs", type=int, default=0, help="N of the vector env case (default 2 x cores)"
+    )
+    bench.add_argument(
+        "--modules",
+        action="store_true",
+        help="also time JARVIS's shipped learned modules per call (needs onnxruntime)",
     )
     bench.add_argument(
         "--long-run",

@@ -35,6 +35,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
         dataset=args.data,
         progress=not args.quiet,
         planner=args.planner,
+        perception=args.perception,
+        explorer=args.explorer,
     )
     print(evaluate.render_summary(summary))
     print()
@@ -57,6 +59,10 @@ def _label(s: dict[str, Any]) -> str:
     tail = f" ({c['ablation']})" if c["ablation"] else ""
     if c.get("planner"):
         tail += f" [planner: {c['planner']}]"
+    if c.get("perception"):
+        tail += f" [perception: {c['perception']}]"
+    if c.get("explorer"):
+        tail += f" [explorer: {c['explorer']}]"
     if c.get("dialogs", "generated") != "generated":
         tail += f" [{c['dialogs']} dialogs]"
     if c.get("commander"):
@@ -189,6 +195,21 @@ def add_parsers(sub: Any) -> None:
         metavar="PLANNER",
         help="JARVIS's language planner: lexicon (default), learned (the shipped one) or "
         "learned:DIR",
+    )
+    e.add_argument(
+        "--perception",
+        default="oracle",
+        metavar="PERCEPTION",
+        help="JARVIS's perception: oracle (default: true depth and segmentation), learned "
+        "(the shipped network), learned:DIR, gt_depth (learned segmentation, true depth) "
+        "or gt_seg (true segmentation, learned depth); gt_depth:DIR and gt_seg:DIR too",
+    )
+    e.add_argument(
+        "--explorer",
+        default="frontier",
+        metavar="EXPLORER",
+        help="JARVIS's explorer: frontier (default), random (= --ablation no_exploration), "
+        "goal_transformer (the shipped Goal Transformer) or goal_transformer:DIR",
     )
     e.add_argument("--seed", type=int, default=0, help="seed of stochastic agents")
     e.add_argument(

@@ -101,12 +101,21 @@ def run(
     dataset: str | os.PathLike[str] | None = None,
     progress: bool = True,
     planner: str = "lexicon",
+    perception: str = "oracle",
+    explorer: str = "frontier",
 ) -> Summary:
     """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
 
     JARVIS's language planner is `planner`: "lexicon" (default), "learned" (the shipped
     planner of the benchmark) or "learned:DIR" (see :func:`hearth.learn.planner.resolve`);
-    it also drives the ``ideal_executor`` ablation.
+    it also drives the ``ideal_executor`` ablation. Its perception is `perception`:
+    "oracle" (default: ground-truth depth and segmentation), "learned" (the shipped
+    network for both), "learned:DIR", or the half-learned "gt_depth" (learned
+    segmentation, true depth) and "gt_seg" (true segmentation, learned depth), also as
+    "gt_depth:DIR" / "gt_seg:DIR" (see :func:`hearth.learn.perception.resolve`). Its
+    explorer is `explorer`: "frontier" (default), "random" (the same as the
+    ``no_exploration`` ablation), "goal_transformer" (the shipped Goal Transformer) or
+    "goal_transformer:DIR" (see :func:`hearth.learn.goal_transformer.resolve`).
 
     `agent` is a Rust agent (:data:`AGENTS`), a Python policy's name, checkpoint
     file or ``module:factory`` (see :func:`policy_factory`), a policy object, or a
@@ -157,6 +166,32 @@ def run(
         from hearth.learn import planner as lp
 
         planner_dir = lp.resolve(planner, benchmark)
+    seeing = None
+    if perception != "oracle":
+        if agent != "jarvis" or ablation == "ideal_executor":
+            raise InvalidOptionError(
+                f"agent {agent!r}{f' ({ablation})' if ablation else ''} does not perceive: "
+                "only jarvis takes --perception"
+            )
+        from hearth.learn import perception as lperc
+
+        seeing = lperc.resolve(perception)
+    exploring = None
+    if explorer != "frontier":
+        if agent != "jarvis" or ablation in ("ideal_executor", "no_exploration"):
+            raise InvalidOptionError(
+                f"agent {agent!r}{f' ({ablation})' if ablation else ''} has no explorer to "
+                "replace: only jarvis takes --explorer"
+            )
+        from hearth.learn import goal_transformer as lg
+
+        exploring = lg.resolve(explorer)
+        if explorer == "random":
+            if ablation is not None:
+                raise InvalidOptionError(
+                    f"--explorer random is the no_exploration ablation; not with {ablation}"
+                )
+            ablation = "no_exploration"
     part = data.load(split, dataset)
     if dialogs != "generated":
         raws = _core.human_tfd_instances(dialogs == "human-generated")
@@ -188,6 +223,16 @@ def run(
 
         config["planner"] = planner
         config["planner_sha256"] = lp.digest(planner_dir)
+    if seeing is not None:
+        from hearth.learn import perception as lperc
+
+        config["perception"] = perception
+        config["perception_sha256"] = lperc.digest(seeing[0])
+    if exploring is not None:
+        from hearth.learn import goal_transformer as lg
+
+        config["explorer"] = explorer
+        config["explorer_sha256"] = lg.digest(exploring)
     run_file = folder / "run.json"
     if run_file.exists():
         old = json.loads(run_file.read_text(encoding="utf-8"))
@@ -220,6 +265,8 @@ def run(
             ablation,
             planner_dir,
             part.root,
+            seeing,
+            exploring,
         )
     else:
         assert factory is not None
@@ -252,10 +299,13 @@ def _rust_batches(
     ablation: str | None,
     planner_dir: Path | None = None,
     root: Path | None = None,
+    perception: tuple[Path, str] | None = None,
+    explorer: Path | None = None,
 ) -> Iterator[list[str]]:
     chunk = max(4, 4 * (workers or os.cpu_count() or 1))
-    # A learned planner must have been trained on this dataset (checked in Rust).
-    sha = data.manifest_sha256(root) if planner_dir is not None and root is not None else None
+    # Learned modules must have been trained on this dataset (checked in Rust).
+    learned = planner_dir is not None or perception is not None or explorer is not None
+    sha = data.manifest_sha256(root) if learned and root is not None else None
     for k in range(0, len(todo), chunk):
         yield _core.evaluate(
             benchmark,
@@ -268,6 +318,9 @@ def _rust_batches(
             ablation=ablation,
             planner=None if planner_dir is None else str(planner_dir),
             dataset_sha256=sha,
+            perception=None if perception is None else str(perception[0]),
+            perception_mode="both" if perception is None else perception[1],
+            explorer=None if explorer is None else str(explorer),
         )
 
 
@@ -636,6 +689,10 @@ def render_summary(s: dict[str, Any]) -> str:
     title = f"{c['agent']}" + (f" ({c['ablation']})" if c["ablation"] else "")
     if c.get("planner"):
         title += f", planner: {c['planner']}"
+    if c.get("perception"):
+        title += f", perception: {c['perception']}"
+    if c.get("explorer"):
+        title += f", explorer: {c['explorer']}"
     if c.get("commander"):
         title += f", commander: {c['commander']}"
     if c.get("dialogs", "generated") != "generated":

@@ -12,8 +12,15 @@ the whole dialog and no history).
 JARVIS's learned module is its language planner: the full-data row uses the shipped
 planners (``--jarvis-planner``, default ``learned``), the few-shot row planners trained
 here on the subset (``python -m hearth.train.planner --per-family N``, EDH and TfD, into
-``planner_fewshot/``). Its perception is the oracle and its explorer the frontier one in
-both rows (no learned perception or Goal Transformer yet), as the table notes.
+``planner_fewshot/``). Its perception is ``--jarvis-perception`` (default the oracle):
+with a learned one (``learned``, ``gt_depth``, ``gt_seg``) the full-data row uses the
+shipped network and the few-shot row one trained here on the subset's frames
+(``python -m hearth.train.perception --per-family N``, into ``perception_fewshot/``), in
+the same mode. Its explorer is ``--jarvis-explorer`` (default the frontier one): with
+``goal_transformer`` the full-data row uses the shipped Goal Transformer and the few-shot
+row one trained here on the subset (``python -m hearth.train.goal_transformer
+--per-family N`` over the encoder of a few-shot perception network, trained here too), as
+the table notes.
 
 Everything lands under ``OUT``: ``subset.json`` (the drawn game ids), ``et_fewshot/``
 (checkpoint and curve; the checkpoint names the game ids it saw) and
@@ -106,6 +113,50 @@ def _train_planners(
     return folder
 
 
+#: Few-shot training of the perception network (a fixed number of epochs).
+PERCEPTION_ARGS = ("--epochs", "6", "--grid", "0", "--cache", "none")
+
+
+def _train_perception(
+    out: Path, per_family: int, seed: int, dataset: Any, perception_args: Sequence[str]
+) -> Path:
+    folder = out / "perception_fewshot"
+    if (folder / "perception" / "manifest.json").exists():
+        return folder / "perception"
+    from hearth.train import perception as train_perception
+
+    argv = ["--per-family", str(per_family), "--seed", str(seed), "--out", str(folder)]
+    argv += ["--quiet", *PERCEPTION_ARGS, *perception_args]
+    if dataset is not None:
+        argv += ["--data", str(dataset)]
+    code = train_perception.main(argv)
+    if code != 0:
+        raise DatasetError(f"few-shot perception training failed (exit {code}); see {folder}")
+    return folder / "perception"
+
+
+#: Few-shot training of the Goal Transformer (a fixed number of epochs).
+GOAL_ARGS = ("--epochs", "6")
+
+
+def _train_goal(
+    out: Path, per_family: int, seed: int, dataset: Any, perception: Path, args: Sequence[str]
+) -> Path:
+    folder = out / "goal_transformer_fewshot"
+    if (folder / "goal_transformer" / "manifest.json").exists():
+        return folder / "goal_transformer"
+    from hearth.train import goal_transformer as train_goal
+
+    argv = ["--per-family", str(per_family), "--seed", str(seed), "--out", str(folder)]
+    argv += ["--perception", str(perception), "--quiet", *GOAL_ARGS, *args]
+    if dataset is not None:
+        argv += ["--data", str(dataset)]
+    code = train_goal.main(argv)
+    if code != 0:
+        raise DatasetError(f"few-shot Goal Transformer training failed (exit {code}); see {folder}")
+    return folder / "goal_transformer"
+
+
 def _train_et(
     out: Path, per_family: int, seed: int, dataset: Any, train_args: Sequence[str]
 ) -> Path:
@@ -143,6 +194,10 @@ def run(
     progress: bool = True,
     jarvis_planner: str = "learned",
     planner_args: Sequence[str] = (),
+    jarvis_perception: str = "oracle",
+    perception_args: Sequence[str] = (),
+    jarvis_explorer: str = "frontier",
+    goal_args: Sequence[str] = (),
 ) -> dict[str, Any]:
     """Runs the few-shot comparison into `out`; returns the table as a dict.
 
@@ -161,11 +216,31 @@ def run(
             "learned:DIR", or "lexicon").
         planner_args: extra arguments of ``python -m hearth.train.planner`` for the
             few-shot planners, after :data:`PLANNER_ARGS`.
+        jarvis_perception: JARVIS's perception ("oracle", or a learned mode: "learned",
+            "gt_depth", "gt_seg"; the few-shot row trains its own network).
+        perception_args: extra arguments of ``python -m hearth.train.perception`` for the
+            few-shot network, after :data:`PERCEPTION_ARGS`.
+        jarvis_explorer: JARVIS's explorer ("frontier", "goal_transformer" or
+            "goal_transformer:DIR"; the few-shot row trains its own).
+        goal_args: extra arguments of ``python -m hearth.train.goal_transformer`` for the
+            few-shot Goal Transformer, after :data:`GOAL_ARGS`.
     """
     if per_family < 1:
         raise InvalidOptionError("per_family must be a positive number of games")
     if limit is not None and limit < 1:
         raise InvalidOptionError("limit must be a positive number of instances")
+    mode = jarvis_perception.partition(":")[0]
+    if mode not in ("oracle", "learned", "gt_depth", "gt_seg"):
+        raise InvalidOptionError(
+            f"unknown perception {jarvis_perception!r}: expected oracle, learned, learned:DIR, "
+            "gt_depth or gt_seg"
+        )
+    learned_explorer = jarvis_explorer.partition(":")[0] == "goal_transformer"
+    if jarvis_explorer != "frontier" and not learned_explorer:
+        raise InvalidOptionError(
+            f"unknown explorer {jarvis_explorer!r}: expected frontier, goal_transformer or "
+            "goal_transformer:DIR"
+        )
     full_agent = "et" if full is None else str(full)
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
@@ -178,15 +253,27 @@ def run(
     t = time.monotonic()
     few_planner = f"learned:{_train_planners(folder, per_family, seed, dataset, planner_args)}"
     timings["train planner_fewshot"] = time.monotonic() - t
+    few_perception, few_explorer = "oracle", "frontier"
+    if mode != "oracle" or learned_explorer:
+        t = time.monotonic()
+        seeing = _train_perception(folder, per_family, seed, dataset, perception_args)
+        timings["train perception_fewshot"] = time.monotonic() - t
+        if mode != "oracle":
+            few_perception = f"{mode}:{seeing}"
+        if learned_explorer:
+            t = time.monotonic()
+            goal = _train_goal(folder, per_family, seed, dataset, seeing, goal_args)
+            few_explorer = f"goal_transformer:{goal}"
+            timings["train goal_transformer_fewshot"] = time.monotonic() - t
     rows: list[dict[str, Any]] = []
     plan = [
-        ("E.T.", "full", full_agent, "lexicon"),
-        ("E.T.", "few-shot", few, "lexicon"),
-        ("JARVIS", "full", "jarvis", jarvis_planner),
-        ("JARVIS", "few-shot", "jarvis", few_planner),
+        ("E.T.", "full", full_agent, "lexicon", "oracle", "frontier"),
+        ("E.T.", "few-shot", few, "lexicon", "oracle", "frontier"),
+        ("JARVIS", "full", "jarvis", jarvis_planner, jarvis_perception, jarvis_explorer),
+        ("JARVIS", "few-shot", "jarvis", few_planner, few_perception, few_explorer),
     ]
     results: dict[tuple[str, str], dict[str, Any]] = {}
-    for model, regime, agent, planner in plan:
+    for model, regime, agent, planner, perception, explorer in plan:
         cells: dict[str, Any] = {}
         for bench in BENCHMARKS:
             for split in SPLITS:
@@ -195,7 +282,8 @@ def run(
                 t = time.monotonic()
                 s = ev.run(agent, bench, split, target, limit=limit, workers=workers,
                            seed=seed, dataset=dataset, progress=progress,
-                           planner=planner)  # fmt: skip
+                           planner=planner, perception=perception,
+                           explorer=explorer)  # fmt: skip
                 timings[f"eval {name} {bench} {split}"] = time.monotonic() - t
                 cells[f"{bench} {split}"] = _row_cells(s) | {"folder": str(target)}
         results[(model, regime)] = cells
@@ -210,9 +298,23 @@ def run(
         "rows": rows,
         "notes": {
             "JARVIS": f"learned language planner (full: {jarvis_planner}; few-shot: trained "
-            "on the subset), oracle perception, frontier exploration.",
+            "on the subset), "
+            + (
+                "oracle perception"
+                if mode == "oracle"
+                else f"{mode} perception (full: {jarvis_perception}; few-shot: trained on the "
+                "subset's frames)"
+            )
+            + (
+                ", frontier exploration."
+                if not learned_explorer
+                else f", Goal Transformer exploration (full: {jarvis_explorer}; few-shot: "
+                "trained on the subset)."
+            ),
         },
         "jarvis_planner": jarvis_planner,
+        "jarvis_perception": jarvis_perception,
+        "jarvis_explorer": jarvis_explorer,
         "drop": _drops(results),
         "timings_s": {k: round(v, 1) for k, v in timings.items()},
         "total_s": round(time.monotonic() - t0, 1),
@@ -317,6 +419,10 @@ def cmd_fewshot(args: argparse.Namespace) -> int:
         progress=not args.quiet,
         jarvis_planner=args.jarvis_planner,
         planner_args=args.planner_args.split() if args.planner_args else (),
+        jarvis_perception=args.jarvis_perception,
+        perception_args=args.perception_args.split() if args.perception_args else (),
+        jarvis_explorer=args.jarvis_explorer,
+        goal_args=args.goal_args.split() if args.goal_args else (),
     )
     print(render(table))
     print()
@@ -344,6 +450,28 @@ def add_parser(sub: Any) -> None:
         default="learned",
         metavar="PLANNER",
         help="the full-data JARVIS's planner: learned (default), learned:DIR or lexicon",
+    )
+    f.add_argument(
+        "--jarvis-perception",
+        default="oracle",
+        metavar="PERCEPTION",
+        help="JARVIS's perception: oracle (default), learned, gt_depth or gt_seg (the few-shot "
+        "row trains its own network on the subset)",
+    )
+    f.add_argument(
+        "--jarvis-explorer",
+        default="frontier",
+        metavar="EXPLORER",
+        help="JARVIS's explorer: frontier (default) or goal_transformer[:DIR] (the few-shot "
+        "row trains its own on the subset)",
+    )
+    f.add_argument(
+        "--goal-args",
+        help='extra arguments of python -m hearth.train.goal_transformer, e.g. "--epochs 2"',
+    )
+    f.add_argument(
+        "--perception-args",
+        help='extra arguments of python -m hearth.train.perception, e.g. "--epochs 2"',
     )
     f.add_argument(
         "--planner-args",

@@ -4,11 +4,13 @@
 //! env's depth and semantic images), exactly what a TEACh agent may see.
 
 use crate::errors::{self, Kind};
+use crate::explorer::GoalTransformerCore;
+use crate::perception::PerceptionCore;
 use crate::planner::PlannerCore;
 use hearth_agents::commander::{Hint, Message};
 use hearth_agents::eval::{EvalAgent, JarvisAgent};
 use hearth_agents::executor::SuccessMode;
-use hearth_agents::jarvis::{ExplorerKind, JarvisConfig, PlannerKind};
+use hearth_agents::jarvis::{ExplorerKind, JarvisConfig, PerceptionKind, PlannerKind};
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::Speaker;
 use hearth_env::render::Frame;
@@ -106,13 +108,19 @@ impl JarvisCore {
 
     /// Starts an episode: `dialog` = [(speaker, text)], `history` = [(action id,
     /// success, target type or None)], `planner` a learned planner (default: the
-    /// lexicon).
-    #[pyo3(signature = (dialog, history, planner = None))]
+    /// lexicon), `perception` a learned perception model (default: the oracle)
+    /// with `perception_mode` "both", "segmentation" or "depth" (what it gives).
+    /// `goal_transformer` a learned explorer (default: the configured one).
+    #[pyo3(signature = (dialog, history, planner = None, perception = None, perception_mode = "both", goal_transformer = None))]
+    #[allow(clippy::too_many_arguments)]
     fn start(
         &mut self,
         dialog: Vec<(String, String)>,
         history: Vec<(u8, bool, Option<String>)>,
         planner: Option<PyRef<'_, PlannerCore>>,
+        perception: Option<PyRef<'_, PerceptionCore>>,
+        perception_mode: &str,
+        goal_transformer: Option<PyRef<'_, GoalTransformerCore>>,
     ) -> PyResult<()> {
         let dialog = crate::planner::utterances(dialog)?;
         let history = history
@@ -136,6 +144,15 @@ impl JarvisCore {
         let mut cfg = self.cfg.clone();
         if let Some(p) = planner {
             cfg.planner = PlannerKind::Learned(p.0.clone());
+        }
+        if let Some(p) = perception {
+            cfg.perception = PerceptionKind::Learned(
+                p.0.clone(),
+                crate::perception::perception_learn(perception_mode)?,
+            );
+        }
+        if let Some(g) = goal_transformer {
+            cfg.explorer = ExplorerKind::GoalTransformer(g.0.clone());
         }
         let mut j = JarvisAgent::with_config(cfg, "jarvis".into());
         errors::guard("Jarvis.reset", || j.begin(&dialog, &history, &[]))?;

@@ -3,6 +3,8 @@
 //! aggregates records into TEACh's split metrics.
 
 use crate::errors::{self, Kind};
+use crate::explorer::load_goal_transformer;
+use crate::perception::{load_perception, perception_learn};
 use crate::planner::load_planner;
 use hearth_agents::eval::planning::score_by_family;
 use hearth_agents::eval::PlanFn;
@@ -11,7 +13,7 @@ use hearth_agents::eval::{
     JarvisAgent, Message, RandomAgent, ABLATIONS,
 };
 use hearth_agents::eval::{human_dialogs, human_instance_with};
-use hearth_agents::jarvis::PlannerKind;
+use hearth_agents::jarvis::{ExplorerKind, PerceptionKind, PlannerKind};
 use hearth_env::benchmark::edh::{EdhInstance, TfdInstance};
 use hearth_env::benchmark::game::Game;
 use hearth_env::benchmark::tatc::TatcInstance;
@@ -96,7 +98,7 @@ fn id_seed(id: &str) -> u64 {
 /// Evaluates `agent` on instance records (JSON lines of `benchmark`); EDH
 /// instances need their games (`games`: id -> JSON). Returns JSON records in order.
 #[pyfunction]
-#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full", ablation = None, planner = None, dataset_sha256 = None))]
+#[pyo3(signature = (benchmark, records, agent, games = None, seed = 0, workers = 0, commander = "full", ablation = None, planner = None, dataset_sha256 = None, perception = None, perception_mode = "both", explorer = None))]
 #[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
@@ -110,7 +112,46 @@ fn evaluate(
     ablation: Option<&str>,
     planner: Option<PathBuf>,
     dataset_sha256: Option<&str>,
+    perception: Option<PathBuf>,
+    perception_mode: &str,
+    explorer: Option<PathBuf>,
 ) -> PyResult<Vec<String>> {
+    if explorer.is_some()
+        && (agent != "jarvis"
+            || matches!(ablation, Some("ideal_executor") | Some("no_exploration")))
+    {
+        return Err(errors::err(
+            Kind::InvalidOption,
+            format!(
+                "agent {agent:?}{} has no explorer to replace: only jarvis takes a Goal \
+                 Transformer (and not in the ideal_executor or no_exploration ablations)",
+                ablation.map(|a| format!(" ({a})")).unwrap_or_default()
+            ),
+        ));
+    }
+    let exploring = match explorer {
+        Some(dir) => Some(ExplorerKind::GoalTransformer(load_goal_transformer(
+            dir,
+            dataset_sha256,
+        )?)),
+        None => None,
+    };
+    if perception.is_some() && (agent != "jarvis" || ablation == Some("ideal_executor")) {
+        return Err(errors::err(
+            Kind::InvalidOption,
+            format!(
+                "agent {agent:?}{} does not perceive: only jarvis takes a perception model",
+                ablation.map(|a| format!(" ({a})")).unwrap_or_default()
+            ),
+        ));
+    }
+    let seeing = match perception {
+        Some(dir) => PerceptionKind::Learned(
+            load_perception(dir, dataset_sha256)?,
+            perception_learn(perception_mode)?,
+        ),
+        None => PerceptionKind::Oracle,
+    };
     if planner.is_some() && agent != "jarvis" {
         return Err(errors::err(
             Kind::InvalidOption,
@@ -158,6 +199,8 @@ fn evaluate(
                 JarvisAgent::new(a, seeds[k])
                     .unwrap_or_else(|| unreachable!())
                     .with_planner(kind.clone())
+                    .with_perception(seeing.clone())
+                    .with_explorer(exploring.clone())
             }),
         })
     })?;

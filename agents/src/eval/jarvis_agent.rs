@@ -1,11 +1,11 @@
 //! JARVIS as an [`EvalAgent`]: oracle perception (the environment's depth and
-//! ground-truth semantic image), the ablation switches of the paper's Table 4,
+//! ground-truth semantic image) or a learned one, the ablation switches of the paper's Table 4,
 //! and TATC listening (each commander message is added to the dialog and the
 //! plan is rebuilt, keeping the map; subgoals already achieved are dropped).
 
 use super::{EpisodeStart, EvalAgent, Message, View};
 use crate::executor::SuccessMode;
-use crate::jarvis::{ExplorerKind, Jarvis, JarvisConfig, PlannerKind};
+use crate::jarvis::{ExplorerKind, Jarvis, JarvisConfig, PerceptionKind, PlannerKind};
 use crate::Observation;
 use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::{Speaker, Utterance};
@@ -80,6 +80,22 @@ impl JarvisAgent {
     pub fn with_planner(mut self, planner: PlannerKind) -> JarvisAgent {
         self.cfg.planner = planner;
         self.jarvis = Jarvis::new(self.cfg.clone());
+        self
+    }
+
+    /// The same agent with another perception.
+    pub fn with_perception(mut self, perception: PerceptionKind) -> JarvisAgent {
+        self.cfg.perception = perception;
+        self.jarvis = Jarvis::new(self.cfg.clone());
+        self
+    }
+
+    /// The same agent with another explorer (`None` keeps the configured one).
+    pub fn with_explorer(mut self, explorer: Option<ExplorerKind>) -> JarvisAgent {
+        if let Some(e) = explorer {
+            self.cfg.explorer = e;
+            self.jarvis = Jarvis::new(self.cfg.clone());
+        }
         self
     }
 

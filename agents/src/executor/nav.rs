@@ -10,6 +10,10 @@ use hearth_env::catalog::ObjectType as T;
 use hearth_env::subgoal::Verb;
 use hearth_env::ActionKind;
 
+/// Motions a learned explorer may choose for one subgoal before JARVIS turns to
+/// searching containers (and then gives the subgoal up).
+const CHOSEN_MOVES: u32 = 150;
+
 impl Executor {
     pub(super) fn goal_field(&mut self, cells: &[usize], radius: i32, mode: u8) -> &DistanceField {
         let (ax, az) = self.map.pose_cell(&self.pose);
@@ -185,6 +189,16 @@ impl Executor {
     pub(super) fn explore(&mut self, verb: Verb) -> Decision {
         if verb == Verb::Navigate && self.sub.explore_legs > 40 {
             return Decision::GiveUp;
+        }
+        // A learned explorer picks the motion itself (the repeat of a failed move
+        // becomes a random free one in `motion`) for a bounded number of steps; then,
+        // as when frontiers run out, JARVIS searches the containers it has seen.
+        if self.sub.chosen_moves < CHOSEN_MOVES {
+            if let Some(k) = self.explorer.next_motion(&self.upcoming) {
+                self.sub.chosen_moves += 1;
+                self.field = None;
+                return self.motion(k);
+            }
         }
         let (x, z) = self.map.pose_cell(&self.pose);
         let s = self.map.size();

@@ -5,7 +5,6 @@
 //! from the pixel's planar depth and the camera pitch (what the simulator's reach
 //! check measures).
 
-use super::REACH;
 use crate::perception::Percept;
 use crate::semantic_map::{Pose, SemanticMap, CELL, EYE_HEIGHT, FOV_DEG, STEP_CELLS};
 use crate::Observation;
@@ -79,6 +78,8 @@ pub struct Want<'a> {
     pub prefer: Option<u32>,
     /// Only the preferred instance will do.
     pub only: bool,
+    /// Clicks within this distance (metres) are in reach.
+    pub reach: f32,
 }
 
 /// The best visible candidate among `want.classes`, skipping excluded instances; the
@@ -91,6 +92,7 @@ pub fn pick(
     want: &Want<'_>,
 ) -> Option<Candidate> {
     let (classes, exclude, prefer, only) = (want.classes, want.exclude, want.prefer, want.only);
+    let reach_m = want.reach;
     let (w, h) = (obs.width, obs.height);
     if w == 0 || h == 0 || p.semantic.len() != w * h {
         return None;
@@ -171,7 +173,11 @@ pub fn pick(
                 let off = ((u as f32 - cu).powi(2) + (v as f32 - cv).powi(2)).sqrt() / w as f32;
                 let score = off
                     + if interior { 0.0 } else { 0.3 }
-                    + if d > REACH { 1.0 + (d - REACH) } else { 0.0 };
+                    + if d > reach_m {
+                        1.0 + (d - reach_m)
+                    } else {
+                        0.0
+                    };
                 if click.is_none_or(|c| score < c.0) {
                     click = Some((score, u, v, d));
                 }
@@ -187,7 +193,7 @@ pub fn pick(
             cell,
             pixels: a.n,
         };
-        let reach = d <= REACH;
+        let reach = d <= reach_m;
         let score = if !reach { 100.0 + d } else { 0.0 }
             + if prefer == Some(a.inst) && reach {
                 -50.0
@@ -228,6 +234,7 @@ fn hit_cell(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::executor::REACH;
     use crate::perception::{Oracle, Perception};
 
     #[test]
@@ -275,6 +282,7 @@ mod tests {
                 exclude: &none,
                 prefer: None,
                 only: false,
+                reach: REACH,
             },
         )
         .unwrap();
@@ -297,6 +305,7 @@ mod tests {
                 exclude: &ex,
                 prefer: None,
                 only: false,
+                reach: REACH,
             },
         )
         .unwrap();
@@ -312,6 +321,7 @@ mod tests {
                 exclude: &none,
                 prefer: Some(7),
                 only: true,
+                reach: REACH,
             },
         )
         .unwrap();
@@ -325,7 +335,8 @@ mod tests {
                 classes: &[T::Apple],
                 exclude: &none,
                 prefer: None,
-                only: false
+                only: false,
+                reach: REACH,
             }
         )
         .is_none());

@@ -30,9 +30,7 @@
 //! the two cannot drift apart.
 //!
 //! **Runtime.** ONNX Runtime is loaded at run time from its shared library
-//! ([`set_runtime_library`], or the `ORT_DYLIB_PATH` environment variable); the
-//! `onnxruntime` Python wheel ships one. Sessions use one thread each: the
-//! evaluator's parallelism is its worker threads.
+//! (see [`crate::onnx`]).
 
 use super::lexicon::edit_distance;
 use super::Planner;
@@ -43,6 +41,9 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
+
+pub use crate::onnx::set_runtime_library;
+use crate::onnx::{output, session, tensor_f32, tensor_i64};
 
 /// Source specials, the first ids of every source vocabulary, in this order.
 pub const SOURCE_SPECIALS: [&str; 5] = ["<pad>", "<unk>", "<c>", "<f>", "<h>"];
@@ -397,74 +398,10 @@ pub fn beam_search(
     })
 }
 
-/// The runtime environment, created once per process.
-static RUNTIME: OnceLock<Result<ort::environment::Environment, String>> = OnceLock::new();
-
-/// Loads ONNX Runtime from its shared library (`libonnxruntime.so`). The first
-/// call wins; later calls report whether the runtime is up.
-pub fn set_runtime_library(path: &Path) -> Result<(), String> {
-    runtime_from(Some(path.to_path_buf())).map(|_| ())
-}
-
-fn runtime_from(path: Option<PathBuf>) -> Result<&'static ort::environment::Environment, String> {
-    RUNTIME
-        .get_or_init(|| {
-            let path = path
-                .or_else(|| std::env::var_os("ORT_DYLIB_PATH").map(PathBuf::from))
-                .ok_or_else(|| {
-                    "learned modules need ONNX Runtime: install the onnxruntime wheel \
-                     (pip install 'hearth[learn]') or set ORT_DYLIB_PATH to libonnxruntime.so"
-                        .to_string()
-                })?;
-            ort::init_from(&path)
-                .map_err(|e| format!("cannot load ONNX Runtime from {}: {e}", path.display()))?
-                .with_name("hearth")
-                .build()
-                .map_err(|e| format!("cannot start ONNX Runtime: {e}"))
-        })
-        .as_ref()
-        .map_err(Clone::clone)
-}
-
-/// An ONNX session with one thread.
-pub fn session(file: &Path) -> Result<ort::session::Session, String> {
-    let env = runtime_from(None)?;
-    let what = |e: ort::Error| format!("{}: {e}", file.display());
-    ort::session::Session::builder(env)
-        .map_err(what)?
-        .with_intra_threads(1)
-        .map_err(|e| what(e.into()))?
-        .with_inter_threads(1)
-        .map_err(|e| what(e.into()))?
-        .commit_from_file(file)
-        .map_err(what)
-}
-
 /// The encoder and decoder sessions of a planner.
 pub struct OnnxSeq2Seq {
     encoder: ort::session::Session,
     decoder: ort::session::Session,
-}
-
-fn tensor_f32(shape: Vec<usize>, data: Vec<f32>) -> Result<ort::value::Tensor<f32>, String> {
-    ort::value::Tensor::from_array((shape, data)).map_err(|e| e.to_string())
-}
-
-fn tensor_i64(shape: Vec<usize>, data: Vec<i64>) -> Result<ort::value::Tensor<i64>, String> {
-    ort::value::Tensor::from_array((shape, data)).map_err(|e| e.to_string())
-}
-
-fn output(
-    out: &ort::session::SessionOutputs,
-    name: &str,
-) -> Result<(Vec<usize>, Vec<f32>), String> {
-    let v = out
-        .get(name)
-        .ok_or_else(|| format!("the model has no output {name:?}"))?;
-    let (shape, data) = v
-        .try_extract_tensor::<f32>()
-        .map_err(|e| format!("output {name:?}: {e}"))?;
-    Ok((shape.iter().map(|&d| d as usize).collect(), data.to_vec()))
 }
 
 impl OnnxSeq2Seq {

@@ -141,32 +141,8 @@ class BenchmarkEnv(HearthEnv):
         return self._core.metrics()
 
 
-_COMMON_DOC = """
-    ## Action Space
-
-    As ``hearth/Household-v0``: ``Dict({"action": Discrete(17), "point": Box(0, 1, (2,))})``.
-
-    ## Observation Space
-
-    As ``hearth/Household-v0`` (the ``observations`` kwarg picks rgb, depth, instance,
-    semantic, pose).
-
-    ## Arguments
-
-    ``split`` (default "valid_unseen"; the dataset of :func:`hearth.data.load`, generated on
-    first use), ``data_path`` (a dataset folder), ``history_frames`` (EDH: also return the
-    frames seen before each history action in ``info["history"]["frames"]``), and the
-    rendering arguments of ``hearth/Household-v0``.
-
-    ## Version History
-
-    * v0: initial version.
-"""
-
-
 class TfDEnv(BenchmarkEnv):
-    (
-        """TfD (Trajectory from Dialog): do a whole TEACh task from its dialog.
+    """TfD (Trajectory from Dialog): do a whole TEACh task from its dialog.
 
     ## Description
 
@@ -189,16 +165,33 @@ class TfDEnv(BenchmarkEnv):
     Terminated: the task is done, Stop, or 30 failed actions; truncated: 1000 actions.
     The last ``info["metrics"]`` holds success, goal conditions, gc, path_len (L), ref_len
     (L*, the recorded game's length) and the path-length weight L* / max(L, L*).
-"""
-        + _COMMON_DOC
-    )
+
+    ## Action Space
+
+    As ``hearth/Household-v0``: ``Dict({"action": Discrete(17), "point": Box(0, 1, (2,))})``.
+
+    ## Observation Space
+
+    As ``hearth/Household-v0`` (the ``observations`` kwarg picks rgb, depth, instance,
+    semantic, pose).
+
+    ## Arguments
+
+    ``split`` (default "valid_unseen"; the dataset of :func:`hearth.data.load`, generated on
+    first use), ``data_path`` (a dataset folder), ``history_frames`` (EDH: also return the
+    frames seen before each history action in ``info["history"]["frames"]``), and the
+    rendering arguments of ``hearth/Household-v0``.
+
+    ## Version History
+
+    * v0: initial version.
+    """
 
     _benchmark: ClassVar[str] = "tfd"
 
 
 class EDHEnv(BenchmarkEnv):
-    (
-        """EDH (Execution from Dialog History): finish a segment of a recorded game.
+    """EDH (Execution from Dialog History): finish a segment of a recorded game.
 
     ## Description
 
@@ -223,8 +216,26 @@ class EDHEnv(BenchmarkEnv):
     Terminated: every expected state change holds, Stop, or 30 failed actions; truncated:
     1000 actions. The last ``info["metrics"]`` scores the instance as TfD-v0 does, with L*
     the reference segment's length.
-"""
-        + _COMMON_DOC
-    )
+
+    ## Action Space
+
+    As ``hearth/Household-v0``: ``Dict({"action": Discrete(17), "point": Box(0, 1, (2,))})``.
+
+    ## Observation Space
+
+    As ``hearth/Household-v0`` (the ``observations`` kwarg picks rgb, depth, instance,
+    semantic, pose).
+
+    ## Arguments
+
+    ``split`` (default "valid_unseen"; the dataset of :func:`hearth.data.load`, generated on
+    first use), ``data_path`` (a dataset folder), ``history_frames`` (EDH: also return the
+    frames seen before each history action in ``info["history"]["frames"]``), and the
+    rendering arguments of ``hearth/Household-v0``.
+
+    ## Version History
+
+    * v0: initial version.
+    """
 
     _benchmark: ClassVar[str] = "edh"

@@ -120,6 +120,7 @@ def split_examples(
 
 
 def target_token(verb: str, cls: str) -> str:
+    """The planner's output token of a (verb, object class) subgoal, ``"verb:class"``."""
     return f"{verb}:{cls}"
 
 
@@ -292,6 +293,9 @@ class Augment:
 
 
 def augment_text(text: str, rng: random.Random, a: Augment) -> str:
+    """One utterance rewritten with the probabilities of `a`: phrases swapped for their
+    synonyms, typos in words, punctuation dropped."""
+
     def swap(m: re.Match[str]) -> str:
         forms = _PHRASE_FORMS.get(m.group(0).lower())
         if forms and rng.random() < a.synonym:

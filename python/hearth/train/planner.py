@@ -155,6 +155,7 @@ def measure(folder: Path, benchmark: str, data: Any, unseen_limit: int | None) -
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Trains (or, with ``--measure-only``, re-measures) a planner; returns the exit code."""
     args = _parser().parse_args(argv)
     import torch
 
