@@ -74,3 +74,43 @@ pub fn output(
         .map_err(|e| format!("output {name:?}: {e}"))?;
     Ok((shape.iter().map(|&d| d as usize).collect(), data.to_vec()))
 }
+
+/// The `kind` and `dataset_sha256` every learned module's manifest carries.
+#[derive(serde::Deserialize)]
+struct Common {
+    kind: String,
+    dataset_sha256: String,
+}
+
+/// A learned module's `manifest.json` in `dir`, parsed as `T`, once checked: its
+/// `kind` must be `kind` (named `what` in errors) and, with `dataset_sha256`,
+/// it must have been trained on that dataset.
+pub fn read_manifest<T: serde::de::DeserializeOwned>(
+    dir: &Path,
+    kind: &str,
+    what: &str,
+    dataset_sha256: Option<&str>,
+) -> Result<T, String> {
+    let text = std::fs::read_to_string(dir.join("manifest.json"))
+        .map_err(|e| format!("{}: no {what} manifest ({e})", dir.display()))?;
+    let bad = |e: serde_json::Error| format!("{}/manifest.json: {e}", dir.display());
+    let common: Common = serde_json::from_str(&text).map_err(bad)?;
+    if common.kind != kind {
+        return Err(format!(
+            "{} holds a {:?} model, not a {what}",
+            dir.display(),
+            common.kind
+        ));
+    }
+    if let Some(want) = dataset_sha256 {
+        if common.dataset_sha256 != want {
+            return Err(format!(
+                "{} was trained on dataset {}…, not on this one ({}…)",
+                dir.display(),
+                common.dataset_sha256.get(..12).unwrap_or(""),
+                want.get(..12).unwrap_or("")
+            ));
+        }
+    }
+    serde_json::from_str(&text).map_err(bad)
+}

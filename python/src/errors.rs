@@ -295,3 +295,14 @@ pub fn guard<T>(what: &str, f: impl FnOnce() -> T) -> PyResult<T> {
         )
     })
 }
+
+/// A learned module that will not load: a `DatasetError` when it was trained on
+/// another dataset, an `InvalidOptionError` otherwise.
+pub fn model_err(e: String) -> PyErr {
+    let kind = if e.contains("trained on dataset") {
+        Kind::Dataset
+    } else {
+        Kind::InvalidOption
+    };
+    err(kind, e)
+}

@@ -28,14 +28,7 @@ pub fn load_goal_transformer(
     dir: PathBuf,
     dataset_sha256: Option<&str>,
 ) -> PyResult<Arc<GoalModel>> {
-    GoalModel::load(&dir, dataset_sha256).map_err(|e| {
-        let kind = if e.contains("trained on dataset") {
-            Kind::Dataset
-        } else {
-            Kind::InvalidOption
-        };
-        errors::err(kind, e)
-    })
+    GoalModel::load(&dir, dataset_sha256).map_err(errors::model_err)
 }
 
 #[pymethods]

@@ -90,14 +90,7 @@ pub fn load_perception(
     dir: PathBuf,
     dataset_sha256: Option<&str>,
 ) -> PyResult<Arc<PerceptionModel>> {
-    PerceptionModel::load(&dir, dataset_sha256).map_err(|e| {
-        let kind = if e.contains("trained on dataset") {
-            Kind::Dataset
-        } else {
-            Kind::InvalidOption
-        };
-        errors::err(kind, e)
-    })
+    PerceptionModel::load(&dir, dataset_sha256).map_err(errors::model_err)
 }
 
 #[pymethods]

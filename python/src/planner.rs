@@ -141,14 +141,7 @@ pub struct PlannerCore(pub Arc<LearnedPlanner>);
 
 /// Loads a planner directory, as a HearthError naming what is wrong.
 pub fn load_planner(dir: PathBuf, dataset_sha256: Option<&str>) -> PyResult<Arc<LearnedPlanner>> {
-    LearnedPlanner::load(&dir, dataset_sha256).map_err(|e| {
-        let kind = if e.contains("trained on dataset") {
-            Kind::Dataset
-        } else {
-            Kind::InvalidOption
-        };
-        errors::err(kind, e)
-    })
+    LearnedPlanner::load(&dir, dataset_sha256).map_err(errors::model_err)
 }
 
 #[pymethods]

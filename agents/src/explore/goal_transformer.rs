@@ -20,7 +20,7 @@
 //! Algorithm 3 says).
 
 use super::Explorer;
-use crate::onnx::{output, session, tensor_f32, tensor_i64};
+use crate::onnx::{output, read_manifest, session, tensor_f32, tensor_i64};
 use crate::perception::learned::shrink_rgb;
 use crate::semantic_map::{Pose, SemanticMap};
 use hearth_env::catalog::ObjectType;
@@ -112,27 +112,8 @@ impl GoalModel {
     /// Loads a Goal Transformer directory; with `dataset_sha256`, refuses a model
     /// trained on another dataset.
     pub fn load(dir: &Path, dataset_sha256: Option<&str>) -> Result<Arc<GoalModel>, String> {
-        let text = std::fs::read_to_string(dir.join("manifest.json"))
-            .map_err(|e| format!("{}: no Goal Transformer manifest ({e})", dir.display()))?;
-        let manifest: Manifest = serde_json::from_str(&text)
-            .map_err(|e| format!("{}/manifest.json: {e}", dir.display()))?;
-        if manifest.kind != "goal_transformer" {
-            return Err(format!(
-                "{} holds a {:?} model, not a Goal Transformer",
-                dir.display(),
-                manifest.kind
-            ));
-        }
-        if let Some(want) = dataset_sha256 {
-            if manifest.dataset_sha256 != want {
-                return Err(format!(
-                    "{} was trained on dataset {}…, not on this one ({}…)",
-                    dir.display(),
-                    manifest.dataset_sha256.get(..12).unwrap_or(""),
-                    want.get(..12).unwrap_or("")
-                ));
-            }
-        }
+        let manifest: Manifest =
+            read_manifest(dir, "goal_transformer", "Goal Transformer", dataset_sha256)?;
         if manifest.size == 0 || manifest.history == 0 || manifest.feature_dim == 0 {
             return Err(format!(
                 "{}: size, history and feature_dim must be positive",

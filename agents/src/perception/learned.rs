@@ -24,7 +24,7 @@
 //! and the training record) and `model.onnx`.
 
 use super::{Percept, Perception};
-use crate::onnx::{session, tensor_f32};
+use crate::onnx::{read_manifest, session, tensor_f32};
 use crate::Observation;
 use serde::Deserialize;
 use std::borrow::Cow;
@@ -264,27 +264,7 @@ impl PerceptionModel {
     /// Loads a perception directory; with `dataset_sha256`, refuses a model
     /// trained on another dataset.
     pub fn load(dir: &Path, dataset_sha256: Option<&str>) -> Result<Arc<PerceptionModel>, String> {
-        let text = std::fs::read_to_string(dir.join("manifest.json"))
-            .map_err(|e| format!("{}: no perception manifest ({e})", dir.display()))?;
-        let manifest: Manifest = serde_json::from_str(&text)
-            .map_err(|e| format!("{}/manifest.json: {e}", dir.display()))?;
-        if manifest.kind != "perception" {
-            return Err(format!(
-                "{} holds a {:?} model, not a perception model",
-                dir.display(),
-                manifest.kind
-            ));
-        }
-        if let Some(want) = dataset_sha256 {
-            if manifest.dataset_sha256 != want {
-                return Err(format!(
-                    "{} was trained on dataset {}…, not on this one ({}…)",
-                    dir.display(),
-                    manifest.dataset_sha256.get(..12).unwrap_or(""),
-                    want.get(..12).unwrap_or("")
-                ));
-            }
-        }
+        let manifest: Manifest = read_manifest(dir, "perception", "perception", dataset_sha256)?;
         let want_classes = hearth_env::catalog::ObjectType::ALL.len() + 1;
         if manifest.classes != want_classes
             || manifest.depth_bins != DEPTH_BINS

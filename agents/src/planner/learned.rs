@@ -43,7 +43,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
 pub use crate::onnx::set_runtime_library;
-use crate::onnx::{output, session, tensor_f32, tensor_i64};
+use crate::onnx::{output, read_manifest, session, tensor_f32, tensor_i64};
 
 /// Source specials, the first ids of every source vocabulary, in this order.
 pub const SOURCE_SPECIALS: [&str; 5] = ["<pad>", "<unk>", "<c>", "<f>", "<h>"];
@@ -531,27 +531,7 @@ impl LearnedPlanner {
     /// Loads a planner directory; with `dataset_sha256`, refuses a planner
     /// trained on another dataset.
     pub fn load(dir: &Path, dataset_sha256: Option<&str>) -> Result<Arc<LearnedPlanner>, String> {
-        let text = std::fs::read_to_string(dir.join("manifest.json"))
-            .map_err(|e| format!("{}: no planner manifest ({e})", dir.display()))?;
-        let manifest: Manifest = serde_json::from_str(&text)
-            .map_err(|e| format!("{}/manifest.json: {e}", dir.display()))?;
-        if manifest.kind != "planner" {
-            return Err(format!(
-                "{} holds a {:?} model, not a planner",
-                dir.display(),
-                manifest.kind
-            ));
-        }
-        if let Some(want) = dataset_sha256 {
-            if manifest.dataset_sha256 != want {
-                return Err(format!(
-                    "{} was trained on dataset {}…, not on this one ({}…)",
-                    dir.display(),
-                    &manifest.dataset_sha256.get(..12).unwrap_or(""),
-                    want.get(..12).unwrap_or("")
-                ));
-            }
-        }
+        let manifest: Manifest = read_manifest(dir, "planner", "planner", dataset_sha256)?;
         let vocab = Vocab::new(manifest.source_vocab.clone())
             .map_err(|e| format!("{}: {e}", dir.display()))?;
         if manifest.target_vocab.len() < TARGET_SPECIALS.len()

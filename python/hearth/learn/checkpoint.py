@@ -264,3 +264,45 @@ __all__ = [
     "load_checkpoint",
     "save_checkpoint",
 ]
+
+
+def write_module_manifest(
+    folder: Path,
+    fields: Mapping[str, Any],
+    *,
+    dataset: Mapping[str, Any],
+    seed: int,
+    metrics: Mapping[str, Any],
+    training: Mapping[str, Any],
+) -> Path:
+    """Writes a learned JARVIS module's ``manifest.json`` (atomically, after its weights):
+    `fields` (``kind`` first), then the dataset it was trained on, seed, metrics, training
+    record and library versions."""
+    import torch
+
+    manifest = {
+        **fields,
+        "dataset_sha256": dataset["manifest_sha256"],
+        "dataset": dict(dataset),
+        "seed": seed,
+        "metrics": dict(metrics),
+        "training": dict(training),
+        "torch_version": str(torch.__version__),
+        "hearth_version": _core.__version__,
+    }
+    path = Path(folder) / "manifest.json"
+    hdata.atomic_write(path, json.dumps(manifest, indent=1).encode())
+    return path
+
+
+def read_module_manifest(folder: str | Path, kind: str, what: str) -> dict[str, Any]:
+    """A learned JARVIS module's manifest; an ``InvalidOptionError`` naming `what` when the
+    folder has none or holds another kind of model."""
+    path = Path(folder) / "manifest.json"
+    try:
+        m = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise InvalidOptionError(f"{folder}: not a {what} folder (no manifest.json)") from None
+    if m.get("kind") != kind:
+        raise InvalidOptionError(f"{folder} holds a {m.get('kind')!r} model, not a {what}")
+    return m

@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import hashlib
 import io
-import json
 import multiprocessing as mp
 import random
 from collections.abc import Sequence
@@ -47,6 +46,7 @@ import numpy as np
 from hearth import _core
 from hearth import data as hdata
 from hearth._core import InvalidOptionError
+from hearth.learn.checkpoint import read_module_manifest, write_module_manifest
 
 #: Where the shipped model lives.
 WEIGHTS = Path(__file__).parent / "weights"
@@ -291,41 +291,29 @@ def write_goal_transformer(
     torch.save({k: v.detach().cpu() for k, v in model.state_dict().items()}, buf)
     hdata.atomic_write(folder / "model.pt", buf.getvalue())
     cfg = model.cfg
-    manifest = {
-        "kind": "goal_transformer",
-        "config": asdict(cfg),
-        "size": cfg.size,
-        "history": cfg.history,
-        "subgoals": cfg.subgoals,
-        "feature_dim": cfg.feature_dim,
-        "motions": list(MOTIONS),
-        "dataset_sha256": dataset["manifest_sha256"],
-        "dataset": dataset,
-        "perception": perception,
-        "seed": seed,
-        "metrics": metrics,
-        "training": training,
-        "torch_version": str(torch.__version__),
-        "hearth_version": _core.__version__,
-    }
-    hdata.atomic_write(folder / "manifest.json", json.dumps(manifest, indent=1).encode())
+    write_module_manifest(
+        folder,
+        {
+            "kind": "goal_transformer",
+            "config": asdict(cfg),
+            "size": cfg.size,
+            "history": cfg.history,
+            "subgoals": cfg.subgoals,
+            "feature_dim": cfg.feature_dim,
+            "motions": list(MOTIONS),
+            "perception": perception,
+        },
+        dataset=dataset,
+        seed=seed,
+        metrics=metrics,
+        training=training,
+    )
     return folder
 
 
 def read_manifest(folder: str | Path) -> dict[str, Any]:
     """A Goal Transformer folder's manifest."""
-    path = Path(folder) / "manifest.json"
-    try:
-        m = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise InvalidOptionError(
-            f"{folder}: not a Goal Transformer folder (no manifest.json)"
-        ) from None
-    if m.get("kind") != "goal_transformer":
-        raise InvalidOptionError(
-            f"{folder} holds a {m.get('kind')!r} model, not a Goal Transformer"
-        )
-    return m
+    return read_module_manifest(folder, "goal_transformer", "Goal Transformer")
 
 
 def load_model(folder: str | Path):

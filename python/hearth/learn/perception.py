@@ -48,6 +48,7 @@ import numpy as np
 from hearth import _core
 from hearth import data as hdata
 from hearth._core import InvalidOptionError
+from hearth.learn.checkpoint import read_module_manifest, write_module_manifest
 
 #: Where the shipped model lives.
 WEIGHTS = Path(__file__).parent / "weights"
@@ -399,36 +400,28 @@ def write_perception(
     buf = io.BytesIO()
     torch.save({k: v.detach().cpu() for k, v in model.state_dict().items()}, buf)
     hdata.atomic_write(folder / "model.pt", buf.getvalue())
-    manifest = {
-        "kind": "perception",
-        "config": asdict(model.cfg),
-        "size": model.cfg.size,
-        "classes": NUM_CLASSES,
-        "class_names": class_names(),
-        "depth_bins": DEPTH_BINS,
-        "max_depth": MAX_DEPTH,
-        "dataset_sha256": dataset["manifest_sha256"],
-        "dataset": dataset,
-        "seed": seed,
-        "metrics": metrics,
-        "training": training,
-        "torch_version": str(torch.__version__),
-        "hearth_version": _core.__version__,
-    }
-    hdata.atomic_write(folder / "manifest.json", json.dumps(manifest, indent=1).encode())
+    write_module_manifest(
+        folder,
+        {
+            "kind": "perception",
+            "config": asdict(model.cfg),
+            "size": model.cfg.size,
+            "classes": NUM_CLASSES,
+            "class_names": class_names(),
+            "depth_bins": DEPTH_BINS,
+            "max_depth": MAX_DEPTH,
+        },
+        dataset=dataset,
+        seed=seed,
+        metrics=metrics,
+        training=training,
+    )
     return folder
 
 
 def read_manifest(folder: str | Path) -> dict[str, Any]:
     """A perception folder's manifest."""
-    path = Path(folder) / "manifest.json"
-    try:
-        m = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise InvalidOptionError(f"{folder}: not a perception folder (no manifest.json)") from None
-    if m.get("kind") != "perception":
-        raise InvalidOptionError(f"{folder} holds a {m.get('kind')!r} model, not perception")
-    return m
+    return read_module_manifest(folder, "perception", "perception model")
 
 
 def load_model(folder: str | Path):

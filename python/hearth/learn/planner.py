@@ -45,6 +45,7 @@ from typing import Any
 from hearth import _core
 from hearth import data as hdata
 from hearth._core import InvalidOptionError
+from hearth.learn.checkpoint import read_module_manifest, write_module_manifest
 
 #: Where the shipped planners live.
 WEIGHTS = Path(__file__).parent / "weights"
@@ -559,36 +560,31 @@ def write_planner(
     torch.save({k: v.detach().cpu() for k, v in model.state_dict().items()}, buf)
     hdata.atomic_write(folder / "model.pt", buf.getvalue())
     cfg = model.cfg
-    manifest = {
-        "kind": "planner",
-        "benchmark": benchmark,
-        "config": asdict(cfg),
-        "source_vocab": source_vocab,
-        "target_vocab": target_vocab,
-        "max_source": cfg.max_source,
-        "max_output": cfg.max_output,
-        "beam": cfg.beam,
-        "canonical_objects": cfg.canonical_objects,
-        "output": cfg.output,
-        "dataset_sha256": dataset["manifest_sha256"],
-        "dataset": dataset,
-        "seed": seed,
-        "metrics": metrics,
-        "training": training,
-        "torch_version": str(torch.__version__),
-        "hearth_version": _core.__version__,
-    }
-    hdata.atomic_write(folder / "manifest.json", json.dumps(manifest, indent=1).encode())
+    write_module_manifest(
+        folder,
+        {
+            "kind": "planner",
+            "benchmark": benchmark,
+            "config": asdict(cfg),
+            "source_vocab": source_vocab,
+            "target_vocab": target_vocab,
+            "max_source": cfg.max_source,
+            "max_output": cfg.max_output,
+            "beam": cfg.beam,
+            "canonical_objects": cfg.canonical_objects,
+            "output": cfg.output,
+        },
+        dataset=dataset,
+        seed=seed,
+        metrics=metrics,
+        training=training,
+    )
     return folder
 
 
 def read_manifest(folder: str | Path) -> dict[str, Any]:
     """A planner folder's manifest."""
-    path = Path(folder) / "manifest.json"
-    try:
-        return json.loads(path.read_text())
-    except FileNotFoundError:
-        raise InvalidOptionError(f"{folder}: not a planner folder (no manifest.json)") from None
+    return read_module_manifest(folder, "planner", "planner")
 
 
 def load_model(folder: str | Path):
