@@ -57,12 +57,9 @@ def _load_summary(folder: str) -> dict[str, Any]:
 def _label(s: dict[str, Any]) -> str:
     c = s["config"]
     tail = f" ({c['ablation']})" if c["ablation"] else ""
-    if c.get("planner"):
-        tail += f" [planner: {c['planner']}]"
-    if c.get("perception"):
-        tail += f" [perception: {c['perception']}]"
-    if c.get("explorer"):
-        tail += f" [explorer: {c['explorer']}]"
+    for k in evaluate.LEARNED_MODULES:
+        if c.get(k):
+            tail += f" [{k}: {c[k]}]"
     if c.get("dialogs", "generated") != "generated":
         tail += f" [{c['dialogs']} dialogs]"
     if c.get("commander"):

@@ -63,6 +63,8 @@ DIALOGS = ("generated", "human", "human-heldout", "human-generated")
 #: The TATC commander's information levels (Table 2).
 COMMANDER_LEVELS: tuple[str, ...] = tuple(_core.COMMANDER_LEVELS)
 #: Failure-count buckets of Table 5.
+#: The run.json keys of JARVIS's learned modules (present only when one is used).
+LEARNED_MODULES = ("planner", "perception", "explorer")
 OUTCOMES = ("no failures", "fewer than 30", "reached 30")
 
 
@@ -687,12 +689,9 @@ def render_summary(s: dict[str, Any]) -> str:
     """The Markdown tables of one summary (the paper's layouts)."""
     c, o = s["config"], s["overall"]
     title = f"{c['agent']}" + (f" ({c['ablation']})" if c["ablation"] else "")
-    if c.get("planner"):
-        title += f", planner: {c['planner']}"
-    if c.get("perception"):
-        title += f", perception: {c['perception']}"
-    if c.get("explorer"):
-        title += f", explorer: {c['explorer']}"
+    for k in LEARNED_MODULES:
+        if c.get(k):
+            title += f", {k}: {c[k]}"
     if c.get("commander"):
         title += f", commander: {c['commander']}"
     if c.get("dialogs", "generated") != "generated":

@@ -221,10 +221,11 @@ impl GoalModel {
     }
 }
 
-/// One remembered frame: shrunk, its feature once computed, and the action that
-/// led to it.
+/// One remembered frame (shrunk and encoded only when the explorer is asked for
+/// a motion, once), and the action that led to it.
 struct Seen {
-    small: Vec<u8>,
+    rgb: Vec<u8>,
+    size: (usize, usize),
     feature: Option<Vec<f32>>,
     prev: i64,
 }
@@ -250,7 +251,9 @@ impl GoalTransformer {
     fn choose(&mut self, upcoming: &[Subgoal]) -> Result<ActionKind, String> {
         for s in self.frames.iter_mut() {
             if s.feature.is_none() {
-                s.feature = Some(self.model.encode(&s.small)?);
+                let small = shrink_rgb(&s.rgb, s.size.0, s.size.1, self.model.manifest.size);
+                s.feature = Some(self.model.encode(&small)?);
+                s.rgb = Vec::new();
             }
         }
         let history: Vec<(Vec<f32>, i64)> = self
@@ -281,7 +284,8 @@ impl Explorer for GoalTransformer {
             return;
         }
         self.frames.push_back(Seen {
-            small: shrink_rgb(rgb, w, h, self.model.manifest.size),
+            rgb: rgb.to_vec(),
+            size: (w, h),
             feature: None,
             prev: prev.map_or(NO_ACTION, |k| k.id() as i64),
         });

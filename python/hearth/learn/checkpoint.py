@@ -22,7 +22,7 @@ import hashlib
 import io
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -306,3 +306,28 @@ def read_module_manifest(folder: str | Path, kind: str, what: str) -> dict[str, 
     if m.get("kind") != kind:
         raise InvalidOptionError(f"{folder} holds a {m.get('kind')!r} model, not a {what}")
     return m
+
+
+def locate_module(folder: Path, sub: str, spec: str, what: str) -> Path:
+    """The module folder a spelling names: `folder` itself, or its subfolder `sub` when
+    `folder` holds modules rather than being one (the output folder of a training run);
+    an ``InvalidOptionError`` when neither has a manifest. Loads ONNX Runtime, which
+    every learned module needs."""
+    folder = Path(folder).expanduser()
+    if not (folder / "manifest.json").exists() and (folder / sub).is_dir():
+        folder = folder / sub
+    if not (folder / "manifest.json").exists():
+        raise InvalidOptionError(f"{spec!r}: {folder} is not a {what} folder")
+    from hearth.learn.planner import ensure_runtime
+
+    ensure_runtime()
+    return folder
+
+
+def module_digest(folder: Path, files: Sequence[str]) -> str:
+    """The sha256 of a module folder's manifest and its ONNX `files` (what a run records,
+    so that its numbers name the exact weights)."""
+    h = hashlib.sha256((folder / "manifest.json").read_bytes())
+    for name in files:
+        h.update((folder / name).read_bytes())
+    return h.hexdigest()

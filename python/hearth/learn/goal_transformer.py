@@ -32,7 +32,6 @@ folder (``None`` for the two symbolic explorers).
 
 from __future__ import annotations
 
-import hashlib
 import io
 import multiprocessing as mp
 import random
@@ -46,7 +45,12 @@ import numpy as np
 from hearth import _core
 from hearth import data as hdata
 from hearth._core import InvalidOptionError
-from hearth.learn.checkpoint import read_module_manifest, write_module_manifest
+from hearth.learn.checkpoint import (
+    locate_module,
+    module_digest,
+    read_module_manifest,
+    write_module_manifest,
+)
 
 #: Where the shipped model lives.
 WEIGHTS = Path(__file__).parent / "weights"
@@ -334,23 +338,13 @@ def resolve(spec: str | None) -> Path | None:
         raise InvalidOptionError(
             f"unknown explorer {spec!r}: expected one of {', '.join(EXPLORERS)}"
         )
-    folder = Path(path).expanduser() if path else WEIGHTS / "goal_transformer"
-    if not (folder / "manifest.json").exists() and (folder / "goal_transformer").is_dir():
-        folder = folder / "goal_transformer"
-    if not (folder / "manifest.json").exists():
-        raise InvalidOptionError(f"explorer {spec!r}: {folder} is not a Goal Transformer folder")
-    from hearth.learn.planner import ensure_runtime
-
-    ensure_runtime()
-    return folder
+    folder = Path(path) if path else WEIGHTS / "goal_transformer"
+    return locate_module(folder, "goal_transformer", spec, "Goal Transformer")
 
 
 def digest(folder: Path) -> str:
     """The sha256 of a Goal Transformer folder's manifest and ONNX files."""
-    h = hashlib.sha256((folder / "manifest.json").read_bytes())
-    for name in ("encoder.onnx", "model.onnx"):
-        h.update((folder / name).read_bytes())
-    return h.hexdigest()
+    return module_digest(folder, ["encoder.onnx", "model.onnx"])
 
 
 def windows(

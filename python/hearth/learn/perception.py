@@ -48,7 +48,12 @@ import numpy as np
 from hearth import _core
 from hearth import data as hdata
 from hearth._core import InvalidOptionError
-from hearth.learn.checkpoint import read_module_manifest, write_module_manifest
+from hearth.learn.checkpoint import (
+    locate_module,
+    module_digest,
+    read_module_manifest,
+    write_module_manifest,
+)
 
 #: Where the shipped model lives.
 WEIGHTS = Path(__file__).parent / "weights"
@@ -444,22 +449,15 @@ def resolve(spec: str | None) -> tuple[Path, str] | None:
             f"unknown perception {spec!r}: expected one of {', '.join(PERCEPTIONS)} "
             "(gt_depth and gt_seg also as gt_depth:DIR, gt_seg:DIR)"
         )
-    folder = Path(path).expanduser() if path else WEIGHTS / "perception"
-    if not (folder / "manifest.json").exists() and (folder / "perception").is_dir():
-        folder = folder / "perception"
-    if not (folder / "manifest.json").exists():
-        raise InvalidOptionError(f"perception {spec!r}: {folder} is not a perception folder")
-    from hearth.learn.planner import ensure_runtime
-
-    ensure_runtime()
+    folder = locate_module(
+        Path(path) if path else WEIGHTS / "perception", "perception", spec, "perception"
+    )
     return folder, MODES[name]
 
 
 def digest(folder: Path) -> str:
     """The sha256 of a perception folder's manifest and ONNX file."""
-    h = hashlib.sha256((folder / "manifest.json").read_bytes())
-    h.update((folder / "model.onnx").read_bytes())
-    return h.hexdigest()
+    return module_digest(folder, ["model.onnx"])
 
 
 def load(spec: str = "learned", data: Any = None):

@@ -45,7 +45,12 @@ from typing import Any
 from hearth import _core
 from hearth import data as hdata
 from hearth._core import InvalidOptionError
-from hearth.learn.checkpoint import read_module_manifest, write_module_manifest
+from hearth.learn.checkpoint import (
+    locate_module,
+    module_digest,
+    read_module_manifest,
+    write_module_manifest,
+)
 
 #: Where the shipped planners live.
 WEIGHTS = Path(__file__).parent / "weights"
@@ -627,31 +632,19 @@ def resolve(spec: str | None, benchmark: str) -> Path | None:
     `benchmark` (TATC uses the TfD planner: its dialog has no history)."""
     if spec is None or spec == "lexicon":
         return None
+    bench = "tfd" if benchmark == "tatc" else benchmark
     if spec == "learned":
-        bench = "tfd" if benchmark == "tatc" else benchmark
         folder = WEIGHTS / f"planner_{bench}"
     elif spec.startswith("learned:"):
-        folder = Path(spec[len("learned:") :]).expanduser()
-        bench = "tfd" if benchmark == "tatc" else benchmark
-        if not (folder / "manifest.json").exists() and (folder / f"planner_{bench}").is_dir():
-            folder = folder / f"planner_{bench}"
+        folder = Path(spec[len("learned:") :])
     else:
         raise InvalidOptionError(f"unknown planner {spec!r}: expected one of {', '.join(PLANNERS)}")
-    if not (folder / "manifest.json").exists():
-        raise InvalidOptionError(f"planner {spec!r}: {folder} is not a planner folder")
-    ensure_runtime()
-    return folder
+    return locate_module(folder, f"planner_{bench}", spec, "planner")
 
 
 def digest(folder: Path) -> str:
-    """The sha256 of a planner folder's manifest (it names the weights too: the manifest
-    is written after the ONNX files, with the training record)."""
-    import hashlib
-
-    h = hashlib.sha256((folder / "manifest.json").read_bytes())
-    for name in ("encoder.onnx", "decoder.onnx"):
-        h.update((folder / name).read_bytes())
-    return h.hexdigest()
+    """The sha256 of a planner folder's manifest and ONNX files."""
+    return module_digest(folder, ["encoder.onnx", "decoder.onnx"])
 
 
 def load(spec: str, benchmark: str = "edh", data: Any = None):
