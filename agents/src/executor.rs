@@ -131,6 +131,8 @@ struct SubState {
     explore_steps: u32,
     /// Motions the explorer chose directly (the Goal Transformer) for this subgoal.
     chosen_moves: u32,
+    /// Steps decided by exploring (nothing of the class in the map).
+    lost_steps: u32,
     visits: std::collections::BTreeMap<(i32, i32), u32>,
 }
 
@@ -170,6 +172,14 @@ pub struct Executor {
     scan_left: u32,
     /// The plan from the current subgoal on (what a learned explorer reads).
     upcoming: Vec<Subgoal>,
+    /// Instances the agent was told are wrong (never chosen again).
+    rejected: BTreeSet<u32>,
+    /// Where the held object was picked up (its map cell).
+    held_cell: Option<(i32, i32)>,
+    /// Told: this instance (seen at the told pixels) is the object of its class.
+    told_instance: Option<(T, u32)>,
+    /// Told: the object of each class is at this map cell.
+    told_cells: std::collections::BTreeMap<T, (i32, i32)>,
     /// What the last decision was based on (for traces).
     pub debug: String,
     /// The last observed outcome (for traces).
@@ -211,6 +221,10 @@ impl Executor {
             placed_objects: std::collections::BTreeMap::new(),
             scan_left: 4,
             upcoming: Vec::new(),
+            rejected: BTreeSet::new(),
+            held_cell: None,
+            told_instance: None,
+            told_cells: Default::default(),
             debug: String::new(),
             observed: String::new(),
             stats: (0, 0, 0),
@@ -232,6 +246,49 @@ impl Executor {
     /// The class believed held.
     pub fn held(&self) -> Option<T> {
         self.held
+    }
+
+    /// The held instance (0: none, or not known).
+    pub fn held_instance(&self) -> u32 {
+        self.held_inst
+    }
+
+    /// Told that the held object is wrong: never choose it again; with `not_a`,
+    /// it is not of that class at all (its detections there become false).
+    pub fn reject_held(&mut self, not_a: Option<T>) {
+        if self.held_inst != 0 {
+            self.rejected.insert(self.held_inst);
+        }
+        if let (Some(c), Some((x, z))) = (not_a, self.held_cell) {
+            self.map.mark_false(&[c], x, z, 1);
+        }
+    }
+
+    /// Told that instance `inst` is the object of class `class` wanted now.
+    pub fn tell_instance(&mut self, class: T, inst: u32) {
+        if inst != 0 && !self.rejected.contains(&inst) {
+            self.told_instance = Some((class.task_class(), inst));
+        }
+    }
+
+    /// Told that the object of class `class` wanted now is at map cell `cell`.
+    pub fn tell_cell(&mut self, class: T, cell: (i32, i32)) {
+        self.told_cells.insert(class.task_class(), cell);
+    }
+
+    /// Forgets what it was told about `class` (its subgoal is done).
+    pub fn forget_told(&mut self, class: T) {
+        let c = class.task_class();
+        if self.told_instance.is_some_and(|(t, _)| t == c) {
+            self.told_instance = None;
+        }
+        self.told_cells.remove(&c);
+    }
+
+    /// Steps spent exploring for the current subgoal's object (nothing of its
+    /// class in the map), 0 while it knows where to go.
+    pub fn exploring_steps(&self) -> u32 {
+        self.sub.lost_steps
     }
 
     /// Starts a new subgoal (forgets the per-subgoal state).
@@ -360,6 +417,7 @@ impl Executor {
             ActionKind::Pickup => {
                 self.held = pd.class;
                 self.held_inst = pd.instance;
+                self.held_cell = pd.hit_cell;
                 if let (Some((x, z)), Some(c)) = (pd.hit_cell, pd.class) {
                     self.map.clear_class(&[c], x, z, 4);
                 }
@@ -377,9 +435,13 @@ impl Executor {
                 }
                 self.held = None;
                 self.held_inst = 0;
+                self.held_cell = None;
             }
             ActionKind::Open => {
                 self.opened.insert(pd.instance);
+            }
+            ActionKind::Close => {
+                self.opened.remove(&pd.instance);
             }
             _ => {}
         }
@@ -487,12 +549,29 @@ impl Executor {
         // 1. Visible and within reach: interact.
         let (exclude, prefer, strict) = self.instance_rules(verb, &classes);
         let strict = strict.filter(|_| self.sub.steps < 80);
+        let told = |c: T| classes.iter().any(|k| k.task_class() == c);
+        let favour = self
+            .told_instance
+            .filter(|&(c, _)| told(c) && self.sub.searching.is_none())
+            .map(|(_, i)| i);
+        // Told where it is (for a while: the telling may be off).
+        let near = classes
+            .iter()
+            .find_map(|c| self.told_cells.get(&c.task_class()).copied())
+            .filter(|_| self.sub.searching.is_none() && self.sub.steps < 80);
+        // Told where it is: head there first.
+        if let (Some(cell), None, None) = (near, self.sub.focus, strict) {
+            self.sub.focus = Some(cell);
+        }
+        let told_any = favour.is_some() || near.is_some();
         let want = target::Want {
             classes: &classes,
             exclude: &exclude,
             prefer,
-            only: strict.is_some(),
+            only: strict.is_some() && !told_any,
             reach: self.cfg.reach,
+            favour,
+            near,
         };
         let cand = target::pick(obs, p, &self.pose, &self.map, &want);
         if let (Some(cell), None) = (strict, self.sub.focus) {
@@ -583,15 +662,26 @@ impl Executor {
         classes: &[T],
     ) -> (BTreeSet<u32>, Option<u32>, Option<(i32, i32)>) {
         let mut ex = self.sub.failed.clone();
+        ex.extend(self.rejected.iter().copied());
         if self.held_inst != 0 {
             ex.insert(self.held_inst);
         }
         let mut prefer = None;
         let mut strict = None;
+        let told = self
+            .told_instance
+            .filter(|(t, _)| classes.iter().any(|c| c.task_class() == *t))
+            .map(|(_, i)| i);
         match verb {
+            // A knife is a tool: used again and again.
+            Verb::Pickup if classes.iter().any(|c| c.is_knife()) => {}
             Verb::Pickup => {
+                // Objects already delivered are not picked up again, unless the
+                // agent was told this is the one.
                 for i in &self.done_instances {
-                    ex.insert(*i);
+                    if Some(*i) != told {
+                        ex.insert(*i);
+                    }
                 }
                 let again = self.last_place.filter(|(i, c, rc, _, _)| {
                     PROCESSING.contains(rc) && *i != 0 && c.is_some_and(|c| classes.contains(&c))
@@ -622,7 +712,8 @@ impl Executor {
                     }
                 }
             }
-            Verb::Open if self.sub.searching.is_some() => {
+            // What it opened is open (a searched container, or one told about).
+            Verb::Open => {
                 ex.extend(self.opened.iter().copied());
             }
             _ => {}

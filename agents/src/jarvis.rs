@@ -294,6 +294,163 @@ impl Jarvis {
         map.hint_class(t.task_class(), x, z, 3);
     }
 
+    /// The map cell `ahead` metres in front and `left` metres to the left of the
+    /// current pose.
+    fn cell_at(&self, ahead: f32, left: f32) -> (i32, i32) {
+        let pose = self.exec.pose();
+        let (fx, fz) = crate::semantic_map::heading_dir(pose.heading);
+        let (fx, fz) = (fx as f32, fz as f32);
+        let (dx, dz) = (ahead * fx - left * fz, ahead * fz + left * fx);
+        let (px, pz) = self.exec.map().pose_cell(&pose);
+        let cell = crate::semantic_map::CELL;
+        (
+            px + (dx / cell).round() as i32,
+            pz + (dz / cell).round() as i32,
+        )
+    }
+
+    /// Told where the object of class `t` is (TATC): `ahead`/`left` metres from
+    /// here. It is marked in the map and its instance nearest that point is the one
+    /// chosen for the next subgoal on that class.
+    pub fn tell_location(&mut self, t: ObjectType, ahead: f32, left: f32) {
+        let (x, z) = self.cell_at(ahead, left);
+        self.exec.map_mut().hint_class(t.task_class(), x, z, 2);
+        self.exec.tell_cell(t, (x, z));
+    }
+
+    /// Told that the object of class `t` is inside a container `ahead`/`left`
+    /// metres from here: the container is marked in the map, and the object of
+    /// class `t` chosen next is the one nearest that point.
+    pub fn tell_location_inside(&mut self, t: ObjectType, c: ObjectType, ahead: f32, left: f32) {
+        let (x, z) = self.cell_at(ahead, left);
+        self.exec.map_mut().hint_class(c.task_class(), x, z, 2);
+        self.exec.tell_cell(c, (x, z));
+        self.exec.tell_cell(t, (x, z));
+    }
+
+    /// Told which instance (seen now) is the object of class `t`.
+    pub fn tell_instance(&mut self, t: ObjectType, inst: u32) {
+        self.exec.tell_instance(t, inst);
+    }
+
+    /// Told that the object of class `t` is near landmark `near`: it is marked in
+    /// the map at the landmark's known cells (nothing when the landmark is unknown).
+    pub fn tell_near(&mut self, t: ObjectType, near: ObjectType) {
+        let cells = self.exec.map().class_cells(&[near.task_class()]);
+        let s = self.exec.map().size() as i32;
+        let map = self.exec.map_mut();
+        for i in cells.iter().step_by(4) {
+            let (x, z) = (*i as i32 % s, *i as i32 / s);
+            map.hint_class(t.task_class(), x, z, 1);
+        }
+    }
+
+    /// Told the object is inside closed container `c` (TATC): the next subgoal on
+    /// class `t` opens it first.
+    pub fn tell_inside(&mut self, t: ObjectType, c: ObjectType) {
+        let open = Subgoal {
+            verb: Verb::Open,
+            class: c,
+        };
+        let t = t.task_class();
+        let next = (self.at..self.plan.len())
+            .find(|&k| self.plan[k].verb != Verb::Navigate && self.plan[k].class.task_class() == t);
+        if let Some(k) = next {
+            // Unless it is about to open it already.
+            if k == self.at || self.plan[k - 1] != open {
+                self.plan.insert(k, open);
+                if k == self.at && self.started {
+                    self.exec.begin();
+                }
+            }
+        }
+    }
+
+    /// An instruction (TATC): the step's subgoals replace the plan from the current
+    /// subgoal on; when the old plan had them, what followed them is kept. Returns
+    /// whether the plan changed (an instruction for what it is doing already
+    /// changes nothing).
+    pub fn instruct(&mut self, steps: &[Subgoal]) -> bool {
+        let held = self.exec.held();
+        let mut steps = steps.to_vec();
+        // Already holding the step's object: no pickup.
+        if let (Some(first), Some(h)) = (steps.first(), held) {
+            if first.verb == Verb::Pickup && first.class.task_class() == h.task_class() {
+                steps.remove(0);
+            }
+        }
+        let steps = if self.cfg.commonsense {
+            wash_in_sink(&commonsense::repair(&steps, held), held)
+        } else {
+            steps
+        };
+        if steps.is_empty() {
+            return false;
+        }
+        let at = self.at.min(self.plan.len());
+        let rest: Vec<Subgoal> = self.plan[at..]
+            .iter()
+            .filter(|g| g.verb != Verb::Navigate)
+            .copied()
+            .collect();
+        // Already doing it (about to start, or in the middle of it).
+        if (0..steps.len()).any(|k| !rest.is_empty() && rest.starts_with(&steps[k..])) {
+            return false;
+        }
+        let last = steps[steps.len() - 1];
+        let tail = rest
+            .iter()
+            .position(|g| *g == last)
+            .map(|k| rest[k + 1..].to_vec())
+            .unwrap_or_default();
+        let same_current = rest.first() == steps.first();
+        self.plan.truncate(at);
+        self.plan.extend(steps);
+        self.plan.extend(tail);
+        self.at = at;
+        if !same_current && self.started {
+            self.exec.begin();
+        }
+        true
+    }
+
+    /// A correction of the last pickup (TATC): the held object is never chosen
+    /// again (with `not_a`, it is a false detection of that class); it is put
+    /// down and an object of class `t` picked up instead.
+    pub fn correct(&mut self, t: ObjectType, not_a: bool) {
+        self.exec.reject_held(not_a.then_some(t.task_class()));
+        let mut fix = Vec::new();
+        if self.exec.held().is_some() {
+            fix.push(Subgoal {
+                verb: Verb::Place,
+                class: ObjectType::CounterTop,
+            });
+        }
+        fix.push(Subgoal {
+            verb: Verb::Pickup,
+            class: t,
+        });
+        let at = self.at.min(self.plan.len());
+        // The pickup being corrected already counted as done.
+        let next_is_same = self
+            .plan
+            .get(at)
+            .is_some_and(|g| g.verb == Verb::Pickup && g.class == t);
+        if next_is_same {
+            fix.pop();
+        }
+        self.plan.splice(at..at, fix);
+        if self.started {
+            self.exec.begin();
+        }
+    }
+
+    /// Steps spent exploring for the current subgoal's object, with its class.
+    pub fn lost(&self) -> Option<(ObjectType, u32)> {
+        let g = self.plan.get(self.at)?;
+        Some((g.class, self.exec.exploring_steps()))
+    }
+
     /// The current plan.
     pub fn plan(&self) -> &[Subgoal] {
         &self.plan
@@ -351,6 +508,7 @@ impl Jarvis {
             match self.exec.step(&g, obs, &p) {
                 Decision::Act(k, [x, y]) => return (k, x, y),
                 Decision::Done => {
+                    self.exec.forget_told(g.class);
                     self.at += 1;
                     self.exec.begin();
                 }

@@ -26,6 +26,7 @@ pub mod executor;
 pub mod explore;
 pub mod fmm;
 pub mod jarvis;
+pub mod listen;
 pub mod onnx;
 pub mod perception;
 pub mod planner;

@@ -127,14 +127,17 @@ class Jarvis:
             raise InvalidOptionError(
                 f"Jarvis needs info['dialog'] (the hearth envs provide it); got keys {sorted(info)}"
             )
-        dialog = [(str(s), str(t)) for s, t in info["dialog"]]
+        # TATC: it hears every message as it arrives, the task statement too, so it
+        # starts from no dialog.
+        listen = info.get("benchmark") == "tatc"
+        dialog = [] if listen else [(str(s), str(t)) for s, t in info["dialog"]]
         history = [
             (int(a[0]), bool(a[3]), a[5] if len(a) > 5 else None)
             for a in info.get("history", {}).get("actions", [])
         ]
         planner = self._planners.get("edh" if history else "tfd")
         seeing = self._seeing or (None, "both")
-        self._core.start(dialog, history, planner, *seeing, self._goal)
+        self._core.start(dialog, history, planner, *seeing, self._goal, listen)
 
     def act(self, obs: Mapping[str, np.ndarray], info: Mapping[str, Any]) -> dict[str, Any]:
         """The next action ``{"action": id, "point": float32 (x, y)}`` for the env."""
@@ -151,7 +154,8 @@ class Jarvis:
         for k, text in enumerate(info.get("heard") or []):
             h = hints[k] if k < len(hints) else None
             hint = None if h is None else (h["requested"], h["object_type"], h["ahead"], h["left"])
-            self._core.hear(str(text), hint)
+            spots = None if h is None else [(float(p[0]), float(p[1])) for p in h["hotspots"]]
+            self._core.hear(str(text), hint, spots)
         # Whether the previous action went through: TEACh followers learn it (JARVIS
         # records it); only the "sim_flag" ablation uses it to judge success.
         last = bool(info["action_success"]) if info.get("action", -1) != -1 else None
@@ -162,7 +166,19 @@ class Jarvis:
             np.ascontiguousarray(obs["instance"], dtype=np.int32),
             last,
         )
-        return {"action": int(a), "point": np.array([x, y], dtype=np.float32)}
+        out: dict[str, Any] = {"action": int(a), "point": np.array([x, y], dtype=np.float32)}
+        if a == TEXT:
+            # TATC: a question for the commander ("what should I do next?").
+            out["text"] = self._core.utterance() or ""
+        return out
+
+    @property
+    def plan_changes(self) -> int:
+        """TATC: how often a commander message changed its plan this episode."""
+        return int(self._core.plan_changes)
 
 
-__all__ = ["Jarvis"]
+#: The Text action id (a TATC follower's utterance).
+TEXT = 17
+
+__all__ = ["TEXT", "Jarvis"]

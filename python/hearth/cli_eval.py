@@ -15,12 +15,22 @@ from typing import Any
 
 from hearth import data
 from hearth import evaluation as evaluate
-from hearth._core import DatasetError
+from hearth._core import DatasetError, InvalidOptionError
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
     """Runs ``hearth eval``."""
     t0 = time.monotonic()
+    if args.follower is not None:
+        if args.agent is not None and args.agent != args.follower:
+            raise InvalidOptionError("--follower stands for --agent: give one of them")
+        if args.benchmark != "tatc":
+            raise InvalidOptionError("--follower is for --benchmark tatc (elsewhere use --agent)")
+        args.agent = args.follower
+    if args.agent is None:
+        raise InvalidOptionError("give the agent: --agent AGENT (or --follower for TATC)")
+    if args.commander != "oracle" and args.benchmark != "tatc":
+        raise InvalidOptionError("--commander is for --benchmark tatc")
     summary = evaluate.run(
         args.agent,
         args.benchmark,
@@ -37,6 +47,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         planner=args.planner,
         perception=args.perception,
         explorer=args.explorer,
+        commander_policy=args.commander,
     )
     print(evaluate.render_summary(summary))
     print()
@@ -163,9 +174,21 @@ def add_parsers(sub: Any) -> None:
     e = sub.add_parser("eval", help="evaluate an agent on EDH, TfD or TATC")
     e.add_argument(
         "--agent",
-        required=True,
         metavar="AGENT",
         help=f"the agent: {evaluate.AGENT_FORMS}",
+    )
+    e.add_argument(
+        "--follower",
+        metavar="AGENT",
+        help="TATC: the follower (the same forms as --agent, which it stands for)",
+    )
+    e.add_argument(
+        "--commander",
+        default="oracle",
+        metavar="COMMANDER",
+        help="TATC: the commander: oracle (default: the built-in commander at "
+        "--commander-info) or module:factory (a callable taking the TATC env and "
+        "returning a commander policy, see hearth.tatc.OracleCommander)",
     )
     e.add_argument("--benchmark", required=True, choices=list(evaluate.BENCHMARKS))
     e.add_argument("--split", required=True, choices=list(data.SPLITS))

@@ -33,6 +33,7 @@ import os
 import pickle
 import sys
 import tempfile
+import time
 import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
@@ -105,8 +106,16 @@ def run(
     planner: str = "lexicon",
     perception: str = "oracle",
     explorer: str = "frontier",
+    commander_policy: str = "oracle",
 ) -> Summary:
     """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
+
+    TATC's commander is `commander_policy`: "oracle" (the built-in commander at
+    information level `commander`) or ``module:factory``, a callable that takes the TATC
+    env (:func:`hearth.tatc.env`) and returns a commander policy (``act(obs, info)`` ->
+    a commander action; see :class:`hearth.tatc.OracleCommander`). With such a commander
+    the episodes are played in Python with :func:`hearth.tatc.play`, one process, and
+    the follower must be a Python policy ("jarvis" is :class:`hearth.agents.Jarvis`).
 
     JARVIS's language planner is `planner`: "lexicon" (default), "learned" (the shipped
     planner of the benchmark) or "learned:DIR" (see :func:`hearth.learn.planner.resolve`);
@@ -130,9 +139,33 @@ def run(
     ``"human-heldout"`` on their held-out part; ``"human-generated"`` on the same
     instances with the generator's dialogs (the control for the dialogs' effect).
     """
-    rust = isinstance(agent, str) and agent in AGENTS
+    if commander_policy != "oracle":
+        if benchmark != "tatc":
+            raise InvalidOptionError("a commander policy is for the tatc benchmark")
+        if not _looks_like_module(str(commander_policy)):
+            raise InvalidOptionError(
+                f"unknown commander {commander_policy!r}: expected 'oracle' or module:factory"
+            )
+        if ablation is not None or (planner, perception, explorer) != (
+            "lexicon",
+            "oracle",
+            "frontier",
+        ):
+            raise InvalidOptionError(
+                "with a commander policy the follower runs as a Python policy: no "
+                "--ablation, --planner, --perception or --explorer"
+            )
+        if isinstance(agent, str) and agent in AGENTS and agent != "jarvis":
+            raise InvalidOptionError(
+                f"agent {agent!r} runs only with the built-in commander; with a commander "
+                "policy use jarvis or a Python policy"
+            )
+        make_commander = _import(str(commander_policy))
+    rust = isinstance(agent, str) and agent in AGENTS and commander_policy == "oracle"
     if isinstance(agent, str):
-        factory: Any = None if rust else policy_factory(agent, dataset)
+        # With a commander policy JARVIS plays as the Python follower (the same agent).
+        spec = "hearth.agents:Jarvis" if agent == "jarvis" and not rust else agent
+        factory: Any = None if rust else policy_factory(spec, dataset)
         label = agent
     else:  # a Policy object, or a callable that makes one
         if hasattr(agent, "act") or not callable(agent):
@@ -214,6 +247,7 @@ def run(
         "ablation": ablation,
         "commander": commander if benchmark == "tatc" else None,
         "dialogs": dialogs,
+        **({"commander_policy": commander_policy} if commander_policy != "oracle" else {}),
         "limit": limit,
         "seed": seed,
         "dataset": data.DATASET_VERSION,
@@ -255,7 +289,20 @@ def run(
     )
     if bar is not None:
         bar.update(len(done))
-    if rust:
+    if commander_policy != "oracle":
+        assert factory is not None
+        batches = _commander_batches(
+            make_commander,
+            str(commander_policy),
+            factory,
+            label,
+            split,
+            todo,
+            dataset,
+            seed,
+            commander,
+        )
+    elif rust:
         batches = _rust_batches(
             agent,
             benchmark,
@@ -288,6 +335,76 @@ def run(
     _atomic_write(folder / "summary.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
     _atomic_write(folder / "summary.md", render_summary(summary) + "\n")
     return summary
+
+
+def _tatc_record(
+    inst: Any, m: dict[str, Any], agent: str, level: str, error: str | None, wall: float
+) -> str:
+    """The evaluation record of a TATC episode played with :func:`hearth.tatc.play`."""
+    crashed = error is not None
+    rec = {
+        "id": inst.id,
+        "benchmark": "tatc",
+        "family": inst.task.family,
+        "agent": agent,
+        "success": bool(m.get("success", False)) and not crashed,
+        "init_sat": int(m.get("init_satisfied", 0)),
+        "init_total": int(m.get("init_total", 0)),
+        "final_sat": int(m.get("goal_satisfied", 0)),
+        "final_total": int(m.get("goal_total", 0)),
+        "gc": 0.0 if crashed else float(m.get("gc", 0.0)),
+        "path_len": int(m.get("path_len", 0)),
+        "ref_len": int(m.get("ref_len", inst.ref_len)),
+        "weight": 0.0 if crashed else float(m.get("weight", 0.0)),
+        "steps": int(m.get("steps", 0)),
+        "failures": int(m.get("failures", 0)),
+        "failures_by_reason": dict(m.get("failures_by_reason", {})),
+        "end": "crashed" if crashed else str(m.get("end", "stop")),
+        "error": error,
+        "commander": level,
+        "utterances": sum(1 for t in m.get("dialog", []) if t["speaker"] == "Commander"),
+        "dialog": list(m.get("dialog", [])),
+        "wall_ms": int(wall * 1000),
+    }
+    return json.dumps(rec, sort_keys=True)
+
+
+def _commander_batches(
+    make_commander: Callable[..., Any],
+    commander_label: str,
+    factory: Any,
+    label: str,
+    split: str,
+    todo: Sequence[Any],
+    dataset: str | os.PathLike[str] | None,
+    seed: int,
+    level: str,
+) -> Iterator[list[str]]:
+    """TATC with a commander policy: each instance played with :func:`hearth.tatc.play`
+    (one record per batch, so an interrupted run resumes at the next instance)."""
+    from hearth import tatc
+
+    follower = factory()
+    keys = check_policy(follower)
+    size = observation_size(follower)
+    env = tatc.env(
+        split=split,
+        commander_info=level,
+        data_path=dataset,
+        width=size,
+        height=size,
+        observations=list(keys),
+    )
+    commander = make_commander(env)
+    for inst in todo:
+        t0 = time.monotonic()
+        try:
+            m = tatc.play(env, commander, follower, inst.id, seed=seed)
+            error = None
+        except Exception:  # a policy's failure is this instance's crash
+            m, error = {}, traceback.format_exc(limit=8)
+        who = f"{level} ({commander_label})"
+        yield [_tatc_record(inst, m, label, who, error, time.monotonic() - t0)]
 
 
 def _rust_batches(
@@ -422,13 +539,15 @@ def _reset(policy: Any, seed: int) -> None:
         policy.reset()
 
 
-def _action(a: Any) -> tuple[int, float, float]:
+def _action(a: Any) -> tuple[int, float, float, str | None]:
     if isinstance(a, Mapping) and "action" in a:
         point = a.get("point")
         x, y = (0.5, 0.5) if point is None else (float(point[0]), float(point[1]))
-        return int(a["action"]), x, y
+        text = a.get("text")
+        return int(a["action"]), x, y, None if text is None else str(text)
     raise InvalidOptionError(
-        f"act() returned {a!r}: expected the env's action dict {{'action': id, 'point': (x, y)}}"
+        f"act() returned {a!r}: expected the env's action dict {{'action': id, 'point': (x, y)}} "
+        "(TATC followers may say something with {'action': 17, 'text': ...})"
     )
 
 
@@ -457,12 +576,12 @@ def play(
         obs, info = session.start()
         info["split"] = split
         while not session.done:
-            a, x, y = _action(policy.act(obs, info))
-            obs, info, _ = session.step(a, x, y)
+            a, x, y, text = _action(policy.act(obs, info))
+            obs, info, _ = session.step(a, x, y, text)
             info["split"] = split
     except Exception:  # any policy failure is this instance's crash
         return session.record(traceback.format_exc(limit=8))
-    return session.record()
+    return session.record(plan_changes=int(getattr(policy, "plan_changes", 0) or 0))
 
 
 _WORKER: dict[str, Any] = {}

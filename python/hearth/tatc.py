@@ -2,7 +2,12 @@
 
 ``hearth.tatc.parallel_env(split=..., commander_info=...)`` is a ``ParallelEnv`` with the
 agents ``"commander"`` and ``"follower"``; ``hearth.tatc.env(...)`` is its AEC form
-(commander first, then follower, every cycle).
+(commander first, then follower, every cycle; each acts on the latest state, so the
+follower hears what the commander said this cycle before it acts, as in ``hearth eval``).
+
+``hearth.tatc.OracleCommander(env)`` is the built-in commander of ``hearth eval --benchmark
+tatc`` as a PettingZoo policy, and ``hearth.agents.Jarvis`` is a follower that listens;
+``hearth.tatc.play(env, commander, follower)`` plays one episode with any two policies.
 
 Each reset starts a TATC instance of a generated split (``options={"instance": id}`` or
 one drawn from the seed): the recorded game's home and task, no dialog. The commander
@@ -11,12 +16,17 @@ oracle calls; the follower acts in the home and knows only what it is told.
 
 Actions:
 
-- commander: ``Dict({"kind": Discrete(5), "object_id": Discrete(1024), "text": Text(200)})``
+- commander: ``Dict({"kind": Discrete(5), "object_id": Discrete(1024), "text": Text(500)})``
   with kind 0 = nothing, 1 = say ``text``, 2 = ProgressCheck, 3 = SelectOid(``object_id``),
   4 = SearchObject(``text``). A call that fails (unknown object, no match) counts as a
   commander failure.
-- follower: ``Dict({"action": Discrete(18), "point": Box(0, 1, (2,)), "text": Text(200)})``:
-  the 17 actions of ``hearth/Household-v0`` at ``point``, or 17 = say ``text``.
+- follower: ``Dict({"action": Discrete(18), "point": Box(0, 1, (2,)), "text": Text(500)})``:
+  the 17 actions of ``hearth/Household-v0`` at ``point``, or 17 = say ``text`` (TEACh's
+  Text action: it counts towards the follower's 1000 steps, not its path length).
+
+A commander's say action may carry a ``"hint"`` (what a commander with segmentation can
+point at: ``{"requested", "object_type", "ahead", "left", "hotspots"}``); the follower gets it
+in ``info["heard_hints"]``, aligned with ``info["heard"]``.
 
 Observations: both agents see the follower's egocentric view (the ``observations`` kwarg:
 rgb, depth, instance, semantic, pose), as the TEACh commander does. Text travels in
@@ -35,12 +45,13 @@ of either agent; it is truncated after ``max_cycles`` cycles (default 1000) or t
 follower's 1000 actions. The last infos carry ``metrics``: the core's TEACh metrics of the
 follower's episode (success, goal conditions, gc = 1 - (F_tot - F_sat) / (I_tot - I_sat),
 path length L = the follower's actions, Stop included and utterances not, the recorded
-game's length L* and the weight L* / max(L, L*)), the commander's failures and the
-number of utterances.
+game's length L* and the weight L* / max(L, L*)), the commander's failures, the
+number of utterances and ``dialog``: every utterance as ``{"step", "speaker", "text"}``.
 """
 
 from __future__ import annotations
 
+import inspect
 import os
 import warnings
 from collections.abc import Mapping, Sequence
@@ -48,8 +59,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
-from pettingzoo import ParallelEnv
-from pettingzoo.utils.conversions import parallel_to_aec
+from pettingzoo import AECEnv, ParallelEnv
 
 from hearth import _core, data
 from hearth._core import InvalidOptionError, OracleError
@@ -63,10 +73,12 @@ COMMANDER_INFO = ("full", "no_segmentation", "no_location")
 COMMANDER_KINDS = ("nothing", "say", "progress_check", "select_oid", "search_object")
 #: The follower's "say" action id (TEACh's Text action).
 SAY = 17
+#: The follower's Stop action id.
+STOP = 0
 #: Object ids the commander's SelectOid can name.
 MAX_OBJECT_ID = 1024
 #: Longest utterance or search name.
-MAX_TEXT = 200
+MAX_TEXT = 500
 _CHARSET = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789 .,;:!?'-()/")
 
 
@@ -150,6 +162,11 @@ class TatcParallelEnv(ParallelEnv):
         return self._spaces[agent]
 
     @property
+    def instance(self) -> str | None:
+        """The running instance's id (None before the first reset)."""
+        return None if self._instance is None else str(self._instance.id)
+
+    @property
     def instance_ids(self) -> list[str]:
         """The split's TATC instance ids, in order."""
         return [i.id for i in self._instances]
@@ -182,7 +199,11 @@ class TatcParallelEnv(ParallelEnv):
         self._cycles = 0
         self._commander_failures = 0
         self._dialog: list[tuple[str, str]] = []
+        self._turns: list[dict[str, Any]] = []
+        self._by_reason: dict[str, int] = {}
+        self._stopped = False
         self._heard = {"commander": [], "follower": []}
+        self._hints: list[Any] = []
         self._oracle: dict[str, Any] | None = None
         self._follower_info = info
         observations = {a: obs for a in self.agents}
@@ -193,8 +214,11 @@ class TatcParallelEnv(ParallelEnv):
         dialog = [list(u) for u in self._dialog]
         inst = self._instance
         follower = {
+            "benchmark": "tatc",
             "heard": list(self._heard["follower"]),
+            "heard_hints": list(self._hints),
             "dialog": dialog,
+            "action": f.get("action", -1),
             "steps": f["steps"],
             "failures": f["failures"],
             "action_success": f["action_success"],
@@ -215,7 +239,7 @@ class TatcParallelEnv(ParallelEnv):
         }
         return {"commander": commander, "follower": follower}
 
-    def _say(self, speaker: str, text: Any) -> None:
+    def _say(self, speaker: str, text: Any, hint: Any = None) -> None:
         if not isinstance(text, str):
             raise InvalidOptionError(
                 f"{speaker}'s text must be a string, got {type(text).__name__}"
@@ -224,8 +248,12 @@ class TatcParallelEnv(ParallelEnv):
         if not text:
             return
         self._dialog.append((speaker.capitalize(), text[:MAX_TEXT]))
+        step = int(self._env.core.info()["steps"])
+        self._turns.append({"step": step, "speaker": speaker.capitalize(), "text": text[:MAX_TEXT]})
         other = "follower" if speaker == "commander" else "commander"
         self._heard[other].append(text[:MAX_TEXT])
+        if other == "follower":
+            self._hints.append(hint if isinstance(hint, Mapping) else None)
 
     def _commander(self, action: Mapping[str, Any]) -> None:
         if not isinstance(action, Mapping) or "kind" not in action:
@@ -242,7 +270,7 @@ class TatcParallelEnv(ParallelEnv):
         inst = self._instance
         try:
             if name == "say":
-                self._say("commander", action.get("text", ""))
+                self._say("commander", action.get("text", ""), action.get("hint"))
             elif name == "progress_check":
                 self._oracle = {
                     "call": name,
@@ -265,21 +293,42 @@ class TatcParallelEnv(ParallelEnv):
         if not self.agents:
             raise _core.EpisodeFinishedError("the TATC episode is over; call reset()")
         self._heard = {"commander": [], "follower": []}
+        self._hints = []
         self._commander(actions.get("commander", {"kind": 0}))
-        fa = actions.get("follower", {"action": SAY, "point": [0.5, 0.5], "text": ""})
+        obs, reward, f_term, f_trunc = self._follower(actions.get("follower"))
+        return self._end_cycle(obs, reward, f_term, f_trunc)
+
+    def _follower(self, fa: Any) -> tuple[Any, float, bool, bool]:
+        """The follower's action: (obs, reward, terminated, truncated) of its episode."""
+        if fa is None:
+            fa = {"action": SAY, "point": [0.5, 0.5], "text": ""}
         if not isinstance(fa, Mapping) or "action" not in fa:
             raise InvalidOptionError(
                 "the follower's action must be a dict with 'action' (0..=17), 'point', 'text'"
             )
-        reward, f_term, f_trunc = 0.0, False, False
         if int(fa["action"]) == SAY:
-            self._say("follower", fa.get("text", ""))
-            obs = self._env.core.observe()
-        else:
-            obs, reward, f_term, f_trunc, info = self._env.step(
-                {"action": fa["action"], "point": fa.get("point", (0.5, 0.5))}
-            )
-            self._follower_info = info
+            text = fa.get("text", "")
+            if isinstance(text, str) and text.strip():
+                # TEACh's Text action: a step of the follower's episode.
+                obs, reward, f_term, f_trunc, info = self._env.core.say()
+                self._follower_info = info
+                self._say("follower", text)
+                return obs, float(reward), bool(f_term), bool(f_trunc)
+            self._say("follower", text)
+            return self._env.core.observe(), 0.0, False, False
+        obs, reward, f_term, f_trunc, info = self._env.step(
+            {"action": fa["action"], "point": fa.get("point", (0.5, 0.5))}
+        )
+        self._follower_info = info
+        if info.get("failure"):
+            code = str(info["failure"])
+            self._by_reason[code] = self._by_reason.get(code, 0) + 1
+        self._stopped |= int(fa["action"]) == STOP
+        return obs, float(reward), bool(f_term), bool(f_trunc)
+
+    def _end_cycle(
+        self, obs: Any, reward: float, f_term: bool, f_trunc: bool
+    ) -> tuple[dict[str, Any], dict[str, float], dict[str, bool], dict[str, bool], dict[str, Any]]:
         self._cycles += 1
         term = f_term or self._commander_failures >= _core.MAX_FAILURES
         trunc = not term and (f_trunc or self._cycles >= self.max_cycles)
@@ -304,6 +353,19 @@ class TatcParallelEnv(ParallelEnv):
         m = self._env.core.metrics()
         m["commander_failures"] = self._commander_failures
         m["utterances"] = len(self._dialog)
+        m["dialog"] = [dict(t) for t in self._turns]
+        f = self._follower_info
+        m["steps"] = int(f["steps"])
+        m["failures"] = int(f["failures"])
+        m["failures_by_reason"] = dict(self._by_reason)
+        # How it ended, as evaluation records say it (the env also ends at success,
+        # which counts as the follower's stop).
+        if self._stopped or m["success"]:
+            m["end"] = "stop"
+        elif int(f["failures"]) >= _core.MAX_FAILURES:
+            m["end"] = "max_failures"
+        else:
+            m["end"] = "max_steps"
         return m
 
     def render(self) -> np.ndarray | str | None:
@@ -321,14 +383,179 @@ class TatcParallelEnv(ParallelEnv):
         self._env.close()
 
 
+class TatcAECEnv(AECEnv):
+    """The TATC AEC env: each cycle the commander acts, then the follower, each on the
+    latest state (the follower hears this cycle's message before it acts). Same keyword
+    arguments, spaces, observations, rewards and ends as :class:`TatcParallelEnv`."""
+
+    metadata: ClassVar[dict[str, Any]] = {**TatcParallelEnv.metadata, "is_parallelizable": False}
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__()
+        self._par = TatcParallelEnv(**kwargs)
+        self.possible_agents = list(AGENTS)
+        self.agents = []
+        self.render_mode = self._par.render_mode
+
+    @property
+    def parallel(self) -> TatcParallelEnv:
+        """The parallel env underneath (its episode, dialog and metrics)."""
+        return self._par
+
+    def observation_space(self, agent: str) -> spaces.Space:
+        """Both agents see the follower's view."""
+        return self._par.observation_space(agent)
+
+    def action_space(self, agent: str) -> spaces.Space:
+        """The agent's action space (see the module docstring)."""
+        return self._par.action_space(agent)
+
+    def reset(self, seed: int | None = None, options: dict[str, Any] | None = None) -> None:
+        """Starts an instance (``options={"instance": id}`` or drawn from the seed)."""
+        obs, infos = self._par.reset(seed=seed, options=options)
+        self.agents = list(AGENTS)
+        self._obs = obs["follower"]
+        self.infos = infos
+        self.rewards = {a: 0.0 for a in self.agents}
+        self._cumulative_rewards = {a: 0.0 for a in self.agents}
+        self.terminations = {a: False for a in self.agents}
+        self.truncations = {a: False for a in self.agents}
+        self.agent_selection = "commander"
+
+    def observe(self, agent: str) -> Any:
+        """The follower's view (both agents see it)."""
+        return self._obs
+
+    def step(self, action: Any) -> None:
+        """The selected agent's action, applied at once."""
+        agent = self.agent_selection
+        if self.terminations.get(agent) or self.truncations.get(agent):
+            self._was_dead_step(action)
+            return
+        par = self._par
+        self._cumulative_rewards[agent] = 0.0
+        self.rewards = {a: 0.0 for a in self.agents}
+        if agent == "commander":
+            par._hints = []
+            par._heard["follower"] = []
+            par._commander(action if action is not None else {"kind": 0})
+            par._heard["commander"] = []
+            self.infos = par._infos()
+            self.agent_selection = "follower"
+            return
+        par._heard["commander"] = []
+        obs, reward, f_term, f_trunc = par._follower(action)
+        par._heard["follower"] = []
+        par._hints = []
+        self._obs = obs
+        _, rewards, terms, truncs, infos = par._end_cycle(obs, reward, f_term, f_trunc)
+        self.rewards = {a: rewards[a] for a in self.agents}
+        self.terminations = {a: terms[a] for a in self.agents}
+        self.truncations = {a: truncs[a] for a in self.agents}
+        self.infos = infos
+        self._accumulate_rewards()
+        self.agent_selection = "commander"
+
+    def render(self) -> np.ndarray | str | None:
+        """The follower's view (or a text description, with the dialog)."""
+        return self._par.render()
+
+    def close(self) -> None:
+        """Releases the follower's env."""
+        self._par.close()
+
+
+class OracleCommander:
+    """The built-in commander of ``hearth eval --benchmark tatc`` as a policy for the TATC
+    envs: ``act(obs, info) -> commander action``. It states the task, answers "what
+    next?" and "where is the X?", tells the next step when the follower makes no
+    progress, corrects a wrong pickup, and says when the task is done, with locations as
+    the env's ``commander_info`` allows (see ``docs/benchmark.md``).
+
+    It is privileged like the expert: it reads the running episode of ``env`` (through
+    the same oracle calls the commander's actions make), so give it the env it plays in.
+    """
+
+    #: Its name in records.
+    name: ClassVar[str] = "oracle"
+
+    def __init__(self, env: TatcParallelEnv | TatcAECEnv, level: str | None = None) -> None:
+        par = env.parallel if isinstance(env, TatcAECEnv) else env
+        if not isinstance(par, TatcParallelEnv):
+            raise InvalidOptionError(
+                f"OracleCommander needs a hearth TATC env, got {type(env).__name__}"
+            )
+        self._par = par
+        self.level = level or par.commander_info
+        if self.level not in COMMANDER_INFO:
+            raise InvalidOptionError(
+                f"unknown commander level {self.level!r}: allowed are {list(COMMANDER_INFO)}"
+            )
+        self._core: Any = None
+        self._instance: str | None = None
+
+    def reset(self) -> None:
+        """Forgets the episode (the next ``act`` starts a new one)."""
+        self._core = None
+        self._instance = None
+
+    def act(self, obs: Any, info: Mapping[str, Any]) -> dict[str, Any]:
+        """The commander's action for this cycle (say something, or nothing)."""
+        if self._core is None or info.get("instance") != self._instance:
+            self._core = _core.CommanderCore(
+                str(info["task_family"]), [str(p) for p in info["task_params"]], self.level
+            )
+            self._instance = info.get("instance")
+        for text in info.get("heard") or []:
+            self._core.hear(str(text))
+        m = self._core.act(self._par._env.core)
+        if m is None:
+            return {"kind": 0, "object_id": 0, "text": ""}
+        return {"kind": 1, "object_id": 0, "text": m["text"], "hint": m["hint"]}
+
+
+def play(
+    env: TatcAECEnv,
+    commander: Any,
+    follower: Any,
+    instance: str | None = None,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Plays one TATC episode in the AEC ``env`` with two policies (``act(obs, info)``
+    each, and ``reset()`` if they have one); returns the env's final ``metrics`` (with
+    the dialog). ``instance`` picks the instance (default: drawn from the env's seed);
+    policies whose ``reset`` takes a seed get the one ``hearth eval --seed seed`` gives
+    that instance."""
+    if not isinstance(env, TatcAECEnv):
+        raise InvalidOptionError(f"play needs hearth.tatc.env(...), got {type(env).__name__}")
+    env.reset(options={"instance": instance} if instance else None)
+    iid = env.parallel.instance
+    for p in (commander, follower):
+        if hasattr(p, "reset"):
+            try:
+                takes_seed = "seed" in inspect.signature(p.reset).parameters
+            except (TypeError, ValueError):
+                takes_seed = False
+            if takes_seed:
+                p.reset(seed=_core.instance_seed(iid, seed))
+            else:
+                p.reset()
+    policies = {"commander": commander, "follower": follower}
+    for agent in env.agent_iter():
+        obs, _, term, trunc, info = env.last()
+        env.step(None if term or trunc else policies[agent].act(obs, info))
+    return env.parallel.metrics()
+
+
 def parallel_env(**kwargs: Any) -> TatcParallelEnv:
     """The TATC ParallelEnv (keyword arguments of :class:`TatcParallelEnv`)."""
     return TatcParallelEnv(**kwargs)
 
 
-def env(**kwargs: Any) -> Any:
-    """The TATC AEC env: each cycle the commander acts, then the follower."""
-    return parallel_to_aec(parallel_env(**kwargs))
+def env(**kwargs: Any) -> TatcAECEnv:
+    """The TATC AEC env: each cycle the commander acts, then the follower, each on the
+    latest state (keyword arguments of :class:`TatcParallelEnv`)."""
+    return TatcAECEnv(**kwargs)
 
 
 __all__ = [
@@ -336,7 +563,10 @@ __all__ = [
     "COMMANDER_INFO",
     "COMMANDER_KINDS",
     "SAY",
+    "OracleCommander",
+    "TatcAECEnv",
     "TatcParallelEnv",
     "env",
     "parallel_env",
+    "play",
 ]

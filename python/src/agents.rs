@@ -7,7 +7,7 @@ use crate::errors::{self, Kind};
 use crate::explorer::GoalTransformerCore;
 use crate::perception::PerceptionCore;
 use crate::planner::PlannerCore;
-use hearth_agents::commander::{Hint, Message};
+use hearth_agents::commander::{Hint, Message, MessageKind};
 use hearth_agents::eval::{EvalAgent, JarvisAgent};
 use hearth_agents::executor::SuccessMode;
 use hearth_agents::jarvis::{ExplorerKind, JarvisConfig, PerceptionKind, PlannerKind};
@@ -111,7 +111,9 @@ impl JarvisCore {
     /// lexicon), `perception` a learned perception model (default: the oracle)
     /// with `perception_mode` "both", "segmentation" or "depth" (what it gives).
     /// `goal_transformer` a learned explorer (default: the configured one).
-    #[pyo3(signature = (dialog, history, planner = None, perception = None, perception_mode = "both", goal_transformer = None))]
+    /// With `listen` it is a TATC follower: it reads each commander message as it
+    /// arrives and asks (Text actions) instead of stopping.
+    #[pyo3(signature = (dialog, history, planner = None, perception = None, perception_mode = "both", goal_transformer = None, listen = false))]
     #[allow(clippy::too_many_arguments)]
     fn start(
         &mut self,
@@ -121,6 +123,7 @@ impl JarvisCore {
         perception: Option<PyRef<'_, PerceptionCore>>,
         perception_mode: &str,
         goal_transformer: Option<PyRef<'_, GoalTransformerCore>>,
+        listen: bool,
     ) -> PyResult<()> {
         let dialog = crate::planner::utterances(dialog)?;
         let history = history
@@ -156,14 +159,23 @@ impl JarvisCore {
         }
         let mut j = JarvisAgent::with_config(cfg, "jarvis".into());
         errors::guard("Jarvis.reset", || j.begin(&dialog, &history, &[]))?;
+        if listen {
+            j.listen();
+        }
         self.agent = Some(j);
         Ok(())
     }
 
     /// TATC: the commander said `text`, with an optional location hint
-    /// `(requested type, object type, metres ahead, metres left)`.
-    #[pyo3(signature = (text, hint = None))]
-    fn hear(&mut self, text: String, hint: Option<(String, String, f32, f32)>) -> PyResult<()> {
+    /// `(requested type, object type, metres ahead, metres left)` and the
+    /// object's pixels `[(x, y)]` in [0, 1] in the current view (full information).
+    #[pyo3(signature = (text, hint = None, hotspots = None))]
+    fn hear(
+        &mut self,
+        text: String,
+        hint: Option<(String, String, f32, f32)>,
+        hotspots: Option<Vec<(f32, f32)>>,
+    ) -> PyResult<()> {
         let agent = self
             .agent
             .as_mut()
@@ -174,11 +186,32 @@ impl JarvisCore {
                 object_type: object_type(&obj, "the hint")?,
                 ahead,
                 left,
-                hotspots: Vec::new(),
+                hotspots: hotspots
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|(x, y)| [x, y])
+                    .collect(),
             }),
             None => None,
         };
-        errors::guard("Jarvis.hear", || agent.hear(&Message { text, hint }))
+        errors::guard("Jarvis.hear", || {
+            agent.hear(&Message {
+                text,
+                hint,
+                kind: MessageKind::Step,
+            })
+        })
+    }
+
+    /// TATC: what it said with its last Text action (id 17), taken once; None otherwise.
+    fn utterance(&mut self) -> Option<String> {
+        self.agent.as_mut().and_then(|a| a.take_utterance())
+    }
+
+    /// TATC: how often a commander message changed its plan this episode.
+    #[getter]
+    fn plan_changes(&self) -> u32 {
+        self.agent.as_ref().map_or(0, |a| a.plan_change_count())
     }
 
     /// One step from the env's arrays: returns (action id, x, y).

@@ -183,6 +183,10 @@ impl EnvCore {
     pub(crate) fn sim(&self) -> PyResult<&Sim> {
         Ok(self.ep()?.sim())
     }
+    /// The running episode's last step result (for the commander).
+    pub(crate) fn last_result(&self) -> PyResult<Option<&hearth_env::sim::StepResult>> {
+        Ok(self.ep()?.last())
+    }
     fn ep(&self) -> PyResult<&Episode> {
         self.ep
             .as_ref()
@@ -314,6 +318,13 @@ impl EnvCore {
             info(py, ep)?,
             history(py, ep, h)?,
         ))
+    }
+
+    /// TATC: the follower says something (TEACh's Text action): a step that
+    /// counts towards the step limit but not the path length; returns
+    /// `(obs, reward, terminated, truncated, info)` like `step`.
+    fn say<'py>(&mut self, py: Python<'py>) -> PyResult<StepTuple<'py>> {
+        self.do_step(py, Action::motion(hearth_env::ActionKind::Text))
     }
 
     /// Takes action id `action` (0..=16) at image point (x, y); returns

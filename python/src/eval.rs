@@ -504,14 +504,17 @@ impl EvalSession {
         Ok((obs, info))
     }
 
-    /// Takes action id `action` (0..=16) at image point (x, y); returns
-    /// `(obs, info, done)` (TATC: `info["heard"]` is what the commander then said).
+    /// Takes action id `action` (0..=16) at image point (x, y), or 17 (Text) saying
+    /// `text`; returns `(obs, info, done)` (TATC: `info["heard"]` is what the
+    /// commander then said; it hears the follower's text first).
+    #[pyo3(signature = (action, x, y, text = None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         action: &Bound<'py, PyAny>,
         x: &Bound<'py, PyAny>,
         y: &Bound<'py, PyAny>,
+        text: Option<String>,
     ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>, bool)> {
         if !self.started {
             return Err(errors::err(
@@ -519,12 +522,15 @@ impl EvalSession {
                 "call start() before step()",
             ));
         }
-        let allowed = "an action id in 0..=16; see hearth.action_names()";
+        let allowed = "an action id in 0..=17; see hearth.action_names()";
         let id = crate::sim::int_arg(action, Kind::InvalidAction, "action", allowed)?;
-        if !(0..=16).contains(&id) {
+        if !(0..=17).contains(&id) {
             return Err(errors::err(
                 Kind::InvalidAction,
-                format!("unknown action id {id}: valid ids are 0-16 (the 17 follower actions)"),
+                format!(
+                    "unknown action id {id}: valid ids are 0-16 (the 17 follower actions) \
+                     and 17 (Text, with text=...)"
+                ),
             ));
         }
         let a = hearth_env::sim::Sim::decode_action(
@@ -539,6 +545,11 @@ impl EvalSession {
             .map_err(|r| errors::err(Kind::Dataset, r.error.clone().unwrap_or_default()))?;
         py.detach(|| errors::guard("step", || run.step(a)))?
             .map_err(errors::episode_error)?;
+        if id == 17 {
+            if let Some(t) = &text {
+                run.follower_says(t);
+            }
+        }
         self.commander_turn();
         let (obs, info) = self.view(py)?;
         let done = self.done();
@@ -547,12 +558,17 @@ impl EvalSession {
 
     /// The instance's record (JSON, as `evaluate` returns); `error` makes it a
     /// crashed record with that reason (the policy failed).
-    #[pyo3(signature = (error = None))]
-    fn record(&self, error: Option<String>) -> PyResult<String> {
+    /// `plan_changes` is what the policy reports (TATC followers that replan).
+    #[pyo3(signature = (error = None, plan_changes = 0))]
+    fn record(&self, error: Option<String>, plan_changes: u32) -> PyResult<String> {
         let r = match (&self.run, error) {
             (Err(r), _) => (**r).clone(),
             (Ok(run), Some(e)) => run.crash(e),
-            (Ok(run), None) => run.record(),
+            (Ok(run), None) => {
+                let mut r = run.record();
+                r.plan_changes = plan_changes;
+                r
+            }
         };
         serde_json::to_string(&r).map_err(|e| errors::err(Kind::Internal, e.to_string()))
     }

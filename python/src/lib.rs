@@ -11,6 +11,7 @@
 //! environments.
 
 mod agents;
+mod commander;
 mod config;
 mod convert;
 mod data;
@@ -122,6 +123,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<config::PyEnvConfig>()?;
     m.add_class::<env::EnvCore>()?;
     m.add_class::<agents::JarvisCore>()?;
+    m.add_class::<commander::CommanderCore>()?;
     m.add_class::<vec::VecCore>()?;
     m.add_function(wrap_pyfunction!(dialog_vocabulary, m)?)?;
     sim::register(m)

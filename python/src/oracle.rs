@@ -81,6 +81,7 @@ fn progress_check<'py>(
             x.set_item("done", st.done)?;
             x.set_item("object_id", st.object_id.map(|o| o.index()))?;
             x.set_item("object_type", st.object_type.map(|t| t.name()))?;
+            x.set_item("into_id", st.into_id.map(|o| o.index()))?;
             x.set_item("failure", &st.failure)?;
             steps.append(x)?;
         }

@@ -1,13 +1,28 @@
 //! JARVIS as an [`EvalAgent`]: oracle perception (the environment's depth and
 //! ground-truth semantic image) or a learned one, the ablation switches of the paper's Table 4,
-//! and TATC listening (each commander message is added to the dialog and the
-//! plan is rebuilt, keeping the map; subgoals already achieved are dropped).
+//! and a TATC follower that listens and asks:
+//!
+//! - the first commander message (the task) is planned with the language
+//!   planner; every later one is read with [`crate::listen`] as it arrives: a
+//!   step replaces the plan from the current subgoal on (keeping what followed it
+//!   in the old plan), a correction rejects the held object and picks another, a
+//!   location marks the object in the map (an offset, a landmark, or a container
+//!   to open first), and the pixels a full-information commander points at name
+//!   the instance;
+//! - when its plan is used up it asks "what should I do next?" instead of
+//!   stopping (it stops when the commander says the task is done, or after
+//!   [`MAX_NEXT`] questions in a row that brought nothing new, or
+//!   [`MAX_NEXT_TOTAL`] in the episode); when it has
+//!   explored for [`ASK_WHERE_AFTER`] steps without finding a subgoal's object it
+//!   asks where it is (once per subgoal).
 
-use super::{EpisodeStart, EvalAgent, Message, View};
+use super::{Benchmark, EpisodeStart, EvalAgent, Message, View};
 use crate::executor::SuccessMode;
 use crate::jarvis::{ExplorerKind, Jarvis, JarvisConfig, PerceptionKind, PlannerKind};
+use crate::listen::{self, Correction};
 use crate::Observation;
 use hearth_env::catalog::ObjectType;
+use hearth_env::dialog::names;
 use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::render::Frame;
 use hearth_env::subgoal::{extract, ActionRecord, Subgoal};
@@ -22,6 +37,29 @@ pub const ABLATIONS: [&str; 4] = [
     "no_commonsense",
 ];
 
+/// "What next?" questions in a row without a new step before the follower stops.
+pub const MAX_NEXT: u32 = 3;
+/// "What next?" questions in one episode before the follower stops.
+pub const MAX_NEXT_TOTAL: u32 = 12;
+/// Exploring steps for one subgoal's object before the follower asks where it is.
+pub const ASK_WHERE_AFTER: u32 = 12;
+
+/// The TATC side of the follower: what it was told and what it asked.
+#[derive(Clone, Debug, Default)]
+struct Listening {
+    on: bool,
+    done: bool,
+    planned: bool,
+    last_step: Option<String>,
+    nexts: u32,
+    nexts_total: u32,
+    asked_where: Option<usize>,
+    said: Option<String>,
+    pixels: Option<(ObjectType, Vec<[f32; 2]>)>,
+    mentioned: Vec<ObjectType>,
+    plan_changes: u32,
+}
+
 /// JARVIS under evaluation.
 pub struct JarvisAgent {
     cfg: JarvisConfig,
@@ -31,6 +69,7 @@ pub struct JarvisAgent {
     dialog: Vec<Utterance>,
     records: Vec<ActionRecord>,
     last_click: Option<(ActionKind, Option<ObjectType>)>,
+    listening: Listening,
 }
 
 impl JarvisAgent {
@@ -72,6 +111,7 @@ impl JarvisAgent {
             dialog: Vec::new(),
             records: Vec::new(),
             last_click: None,
+            listening: Listening::default(),
         }
     }
 
@@ -120,7 +160,118 @@ impl JarvisAgent {
         self.dialog = dialog.to_vec();
         self.records = history.to_vec();
         self.last_click = None;
+        self.listening = Listening::default();
         self.jarvis.reset(&self.dialog, &self.records);
+    }
+
+    /// Listens as a TATC follower from now on (asks instead of stopping, reads
+    /// every message as it arrives).
+    pub fn listen(&mut self) {
+        self.listening.on = true;
+    }
+
+    /// What the follower said with its last Text action, if anything (taken once).
+    pub fn take_utterance(&mut self) -> Option<String> {
+        self.listening.said.take()
+    }
+
+    /// How often a commander message changed the plan.
+    pub fn plan_change_count(&self) -> u32 {
+        self.listening.plan_changes
+    }
+
+    /// Hears a commander message: the dialog grows and the plan follows it (see
+    /// the module docs).
+    pub fn hear_message(&mut self, message: &Message) {
+        self.dialog.push(Utterance {
+            speaker: Speaker::Commander,
+            text: message.text.clone(),
+            at: self.records.len() as u32,
+        });
+        let l = &mut self.listening;
+        let heard = listen::hear(&message.text, &l.mentioned);
+        for (_, t) in listen::objects(&message.text) {
+            if !l.mentioned.contains(&t) {
+                l.mentioned.push(t);
+            }
+        }
+        if heard.done {
+            l.done = true;
+            return;
+        }
+        if !l.planned {
+            // The task statement: plan the whole task.
+            l.planned = true;
+            let done = extract(&self.records);
+            self.jarvis.replan(&self.dialog, &done);
+            if !self.jarvis.plan().is_empty() {
+                self.listening.plan_changes += 1;
+                return;
+            }
+        }
+        let l = &mut self.listening;
+        if let Some(c) = heard.correction {
+            let (t, not_a) = match c {
+                Correction::Other(t) => (t, false),
+                Correction::NotA(t) => (t, true),
+            };
+            self.jarvis.correct(t, not_a);
+            l.plan_changes += 1;
+            l.nexts = 0;
+        } else if !heard.steps.is_empty() {
+            let used_up = self.jarvis.progress() >= self.jarvis.plan().len();
+            let new = l.last_step.as_deref() != Some(heard.step_text.as_str());
+            if new || used_up {
+                if new {
+                    l.nexts = 0;
+                }
+                l.last_step = Some(heard.step_text.clone());
+                if self.jarvis.instruct(&heard.steps) {
+                    self.listening.plan_changes += 1;
+                }
+            }
+        }
+        for loc in &heard.locations {
+            let Some(t) = loc.object else { continue };
+            if let Some(c) = loc.inside {
+                if let Some((ahead, left)) = loc.offset {
+                    self.jarvis.tell_location_inside(t, c, ahead, left);
+                }
+                self.jarvis.tell_inside(t, c);
+            } else if let Some((ahead, left)) = loc.offset {
+                self.jarvis.tell_location(t, ahead, left);
+            } else if let Some(n) = loc.near {
+                self.jarvis.tell_near(t, n);
+            }
+        }
+        if let Some(h) = &message.hint {
+            if !h.hotspots.is_empty() {
+                self.listening.pixels = Some((h.object_type, h.hotspots.clone()));
+            }
+        }
+    }
+
+    /// TATC: what to say instead of acting now, if anything.
+    fn question(&mut self, stopping: bool) -> Option<String> {
+        let l = &mut self.listening;
+        if !l.on || l.done {
+            return None;
+        }
+        if stopping {
+            if l.nexts >= MAX_NEXT || l.nexts_total >= MAX_NEXT_TOTAL {
+                return None;
+            }
+            l.nexts += 1;
+            l.nexts_total += 1;
+            return Some("I'm done with that. What should I do next?".into());
+        }
+        let (class, lost) = self.jarvis.lost()?;
+        let at = self.jarvis.progress();
+        if lost >= ASK_WHERE_AFTER && l.asked_where != Some(at) {
+            l.asked_where = Some(at);
+            return Some(format!("Where is the {}?", names::plain(class)));
+        }
+        None
     }
 
     /// Records the previous action with whether it went through (TEACh followers
@@ -144,6 +295,31 @@ impl JarvisAgent {
         last_success: Option<bool>,
     ) -> Action {
         self.record_last(last_success);
+        if self.listening.on {
+            if self.listening.done {
+                return Action::motion(ActionKind::Stop);
+            }
+            if let Some(q) = self.question(false) {
+                return self.say(q);
+            }
+            if let Some((class, pixels)) = self.listening.pixels.take() {
+                // The instance under the pixels the commander pointed at.
+                let mut votes: std::collections::BTreeMap<u32, u32> = Default::default();
+                for [x, y] in pixels {
+                    let u = ((x * frame.width as f32) as usize).min(frame.width.saturating_sub(1));
+                    let v =
+                        ((y * frame.height as f32) as usize).min(frame.height.saturating_sub(1));
+                    if let Some(&i) = frame.instance.get(v * frame.width + u) {
+                        if i != 0 {
+                            *votes.entry(i).or_default() += 1;
+                        }
+                    }
+                }
+                if let Some((&inst, _)) = votes.iter().max_by_key(|(_, n)| **n) {
+                    self.jarvis.tell_instance(class, inst);
+                }
+            }
+        }
         let obs = Observation {
             rgb: &frame.rgb,
             depth: &frame.depth,
@@ -157,6 +333,11 @@ impl JarvisAgent {
             },
         };
         let (kind, x, y) = self.jarvis.act(&obs);
+        if kind == ActionKind::Stop {
+            if let Some(q) = self.question(true) {
+                return self.say(q);
+            }
+        }
         // The class under the click, from the frame it was chosen on.
         let px = ((y * frame.height as f32) as usize).min(frame.height.saturating_sub(1))
             * frame.width
@@ -169,6 +350,17 @@ impl JarvisAgent {
             .and_then(ObjectType::from_id);
         self.last_click = Some((kind, target));
         Action::at(kind, x, y)
+    }
+
+    fn say(&mut self, text: String) -> Action {
+        self.dialog.push(Utterance {
+            speaker: Speaker::Follower,
+            text: text.clone(),
+            at: self.records.len() as u32,
+        });
+        self.listening.said = Some(text);
+        self.last_click = Some((ActionKind::Text, None));
+        Action::motion(ActionKind::Text)
     }
 }
 
@@ -184,6 +376,9 @@ impl EvalAgent for JarvisAgent {
     }
     fn start(&mut self, start: &EpisodeStart<'_>) {
         self.begin(start.dialog, start.history_records, start.future_subgoals);
+        if start.benchmark == Benchmark::Tatc {
+            self.listen();
+        }
     }
     fn act(&mut self, view: &View<'_>) -> Action {
         let Some(frame) = view.frame else {
@@ -193,23 +388,12 @@ impl EvalAgent for JarvisAgent {
         self.act_on(frame, view.semantic, view.last.map(|r| r.success))
     }
     fn hear(&mut self, message: &Message) {
-        if let Some(h) = &message.hint {
-            // Where the step's object is, when it is in plain sight (an object
-            // hidden in a container is not at its container's map cells).
-            if h.object_type == h.requested {
-                self.jarvis.hint(h.requested, h.ahead, h.left);
-            }
-        }
-        self.dialog.push(Utterance {
-            speaker: Speaker::Commander,
-            text: message.text.clone(),
-            at: self.records.len() as u32,
-        });
-        // Replan only when the current plan is used up (or empty): a commander
-        // repeating the next step must not make JARVIS start over.
-        if self.jarvis.progress() >= self.jarvis.plan().len() {
-            let done = extract(&self.records);
-            self.jarvis.replan(&self.dialog, &done);
-        }
+        self.hear_message(message);
+    }
+    fn utterance(&mut self) -> Option<String> {
+        self.take_utterance()
+    }
+    fn plan_changes(&self) -> u32 {
+        self.plan_change_count()
     }
 }

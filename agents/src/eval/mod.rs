@@ -28,7 +28,7 @@ pub mod planning;
 #[cfg(test)]
 pub(crate) mod tests;
 
-pub use crate::commander::{InfoLevel, Message};
+pub use crate::commander::{InfoLevel, Message, MessageKind};
 pub use baselines::{ExpertAgent, RandomAgent};
 pub use human::{
     human_dialogs, human_instance, human_instance_with, HumanDialog, HUMAN_DIALOGS_JSON,
@@ -100,6 +100,14 @@ pub trait EvalAgent {
     fn act(&mut self, view: &View<'_>) -> Action;
     /// TATC: the commander said something (before the follower's next action).
     fn hear(&mut self, _message: &Message) {}
+    /// TATC: what the agent said with its last action, when that was Text.
+    fn utterance(&mut self) -> Option<String> {
+        None
+    }
+    /// TATC: how often it changed its plan after a message (0 if it does not say).
+    fn plan_changes(&self) -> u32 {
+        0
+    }
 }
 
 /// How an episode ended.
@@ -161,8 +169,38 @@ pub struct EvalRecord {
     /// TATC: commander utterances.
     #[serde(default)]
     pub utterances: u32,
+    /// TATC: the follower's questions the commander understood.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub questions: u32,
+    /// TATC: the commander's answers to them.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub answers: u32,
+    /// TATC: the commander's corrections of the follower's pickups.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub corrections: u32,
+    /// TATC: times the follower changed its plan after a message (agents that report it).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub plan_changes: u32,
+    /// TATC: every utterance of both agents, with the follower's step count when it was said.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dialog: Vec<Turn>,
     /// Wall time in milliseconds (the only field that varies between runs).
     pub wall_ms: u64,
+}
+
+fn is_zero(v: &u32) -> bool {
+    *v == 0
+}
+
+/// One utterance of a TATC episode.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Turn {
+    /// Follower steps taken when it was said.
+    pub step: u32,
+    /// "Commander" or "Follower".
+    pub speaker: String,
+    /// What was said.
+    pub text: String,
 }
 
 impl EvalRecord {
@@ -204,6 +242,11 @@ fn crashed(inst: &Instance, agent: String, why: String, t0: Instant) -> EvalReco
         error: Some(why),
         commander: None,
         utterances: 0,
+        questions: 0,
+        answers: 0,
+        corrections: 0,
+        plan_changes: 0,
+        dialog: Vec::new(),
         wall_ms: t0.elapsed().as_millis() as u64,
     }
 }
@@ -247,9 +290,15 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
                 last: run.last.as_ref(),
             });
             run.step(action)?;
+            if action.kind == ActionKind::Text {
+                if let Some(text) = agent.utterance() {
+                    run.follower_says(&text);
+                }
+            }
         }
         Ok(())
     }));
+    run.plan_changes = agent.plan_changes();
     match played {
         Ok(Ok(())) => run.record(),
         Ok(Err(e)) => {
@@ -285,6 +334,12 @@ pub struct EvalRun {
     stopped: bool,
     commander: Option<Commander>,
     said: u32,
+    questions: u32,
+    answers: u32,
+    corrections: u32,
+    dialog: Vec<Turn>,
+    /// Plan changes the agent reported (written into the record).
+    pub plan_changes: u32,
     t0: Instant,
 }
 
@@ -339,6 +394,11 @@ impl EvalRun {
             stopped: false,
             commander,
             said: 0,
+            questions: 0,
+            answers: 0,
+            corrections: 0,
+            dialog: Vec::new(),
+            plan_changes: 0,
             t0,
         })
     }
@@ -356,9 +416,41 @@ impl EvalRun {
     /// TATC: the commander's turn before the follower's next action (what it
     /// says, if anything). Other benchmarks: nothing.
     pub fn commander_turn(&mut self) -> Option<Message> {
-        let m = self.commander.as_mut()?.act(self.ep.sim())?;
+        let m = self
+            .commander
+            .as_mut()?
+            .act(self.ep.sim(), self.last.as_ref())?;
         self.said += 1;
+        match m.kind {
+            MessageKind::Answer => self.answers += 1,
+            MessageKind::Correction => self.corrections += 1,
+            _ => {}
+        }
+        self.dialog.push(Turn {
+            step: self.ep.sim().steps(),
+            speaker: "Commander".into(),
+            text: m.text.clone(),
+        });
         Some(m)
+    }
+
+    /// TATC: the follower said `text` (with a Text action); the commander hears it.
+    /// Other benchmarks: it is only recorded.
+    pub fn follower_says(&mut self, text: &str) {
+        let text = text.trim();
+        if text.is_empty() {
+            return;
+        }
+        self.dialog.push(Turn {
+            step: self.ep.sim().steps(),
+            speaker: "Follower".into(),
+            text: text.to_string(),
+        });
+        if let Some(c) = self.commander.as_mut() {
+            if c.hear(text).is_some() {
+                self.questions += 1;
+            }
+        }
     }
 
     /// Takes the agent's action.
@@ -413,6 +505,11 @@ impl EvalRun {
                 .as_ref()
                 .map(|c| c.level().name().to_string()),
             utterances: self.said,
+            questions: self.questions,
+            answers: self.answers,
+            corrections: self.corrections,
+            plan_changes: self.plan_changes,
+            dialog: self.dialog.clone(),
             wall_ms: self.t0.elapsed().as_millis() as u64,
         }
     }

@@ -187,6 +187,7 @@ impl Executor {
     }
 
     pub(super) fn explore(&mut self, verb: Verb) -> Decision {
+        self.sub.lost_steps += 1;
         if verb == Verb::Navigate && self.sub.explore_legs > 40 {
             return Decision::GiveUp;
         }

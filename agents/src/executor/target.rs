@@ -67,6 +67,11 @@ struct Acc {
     sv: f32,
 }
 
+/// How far (metres) a candidate may be from where the agent was told its object
+/// is and still count as that object (the told offsets are rounded to 0.1 m and
+/// name the object's centre, the candidate's cell is where its click lands).
+pub const NEAR_TOLD: f32 = 0.35;
+
 /// What to look for in a frame.
 #[derive(Clone, Copy, Debug)]
 pub struct Want<'a> {
@@ -80,6 +85,11 @@ pub struct Want<'a> {
     pub only: bool,
     /// Clicks within this distance (metres) are in reach.
     pub reach: f32,
+    /// The instance the agent was told is the one (it wins, reachable or not).
+    pub favour: Option<u32>,
+    /// The map cell the agent was told the object is at: the instance nearest it
+    /// wins, instances far from it are not candidates.
+    pub near: Option<(i32, i32)>,
 }
 
 /// The best visible candidate among `want.classes`, skipping excluded instances; the
@@ -201,7 +211,29 @@ pub fn pick(
                 0.0
             }
             + a.rank as f32 * 10.0
-            + d;
+            + d
+            + if want.favour == Some(a.inst) {
+                -150.0
+            } else {
+                0.0
+            }
+            + match want.near {
+                // Near where it was said to be (closer is better); elsewhere it
+                // is not the object meant.
+                Some((x, z)) => {
+                    let e = (((c.cell.0 - x).pow(2) + (c.cell.1 - z).pow(2)) as f32).sqrt()
+                        * crate::semantic_map::CELL;
+                    let size = a.class.info().size;
+                    if e <= NEAR_TOLD + 0.5 * size[0].max(size[2]) {
+                        -150.0 + e
+                    } else if want.favour == Some(a.inst) {
+                        0.0
+                    } else {
+                        continue;
+                    }
+                }
+                None => 0.0,
+            };
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, c));
         }
@@ -283,6 +315,8 @@ mod tests {
                 prefer: None,
                 only: false,
                 reach: REACH,
+                favour: None,
+                near: None,
             },
         )
         .unwrap();
@@ -306,6 +340,8 @@ mod tests {
                 prefer: None,
                 only: false,
                 reach: REACH,
+                favour: None,
+                near: None,
             },
         )
         .unwrap();
@@ -322,6 +358,8 @@ mod tests {
                 prefer: Some(7),
                 only: true,
                 reach: REACH,
+                favour: None,
+                near: None,
             },
         )
         .unwrap();
@@ -337,6 +375,8 @@ mod tests {
                 prefer: None,
                 only: false,
                 reach: REACH,
+                favour: None,
+                near: None,
             }
         )
         .is_none());

@@ -91,6 +91,9 @@ pub struct Step {
     pub object: ObjectId,
     /// The condition.
     pub need: Need,
+    /// A placement's receptacle: the one the step counts towards (the tail
+    /// with most heads already on it); `None` for other steps.
+    pub into: Option<ObjectId>,
 }
 
 /// The condition a step is about.
@@ -238,6 +241,7 @@ fn part_steps(
         if missing.is_empty() {
             if let Some(r) = representative {
                 steps.push(Step {
+                    into: None,
                     done: true,
                     object: r,
                     need,
@@ -245,6 +249,7 @@ fn part_steps(
             }
         } else {
             steps.extend(missing.into_iter().map(|object| Step {
+                into: None,
                 done: false,
                 object,
                 need: need.clone(),
@@ -483,17 +488,34 @@ fn check_placement(
     if tails.is_empty() {
         return sub;
     }
-    let todo = |objs: &[ObjectId]| -> Vec<Step> {
+    let todo = |objs: &[ObjectId], into: ObjectId| -> Vec<Step> {
         objs.iter()
             .map(|&object| Step {
                 done: false,
                 object,
                 need: need.clone(),
+                into: Some(into),
             })
             .collect()
     };
     match pl.mode {
         Tail::Any => {
+            // The tail with most heads on it already (the first on a tie).
+            let on = |t: ObjectId| {
+                heads
+                    .iter()
+                    .flat_map(|(objs, _)| objs.iter())
+                    .filter(|&&o| rests_on(world, o, t))
+                    .count()
+            };
+            let best = tails
+                .iter()
+                .copied()
+                .fold(None::<(usize, ObjectId)>, |b, t| match b {
+                    Some((k, _)) if k >= on(t) => b,
+                    _ => Some((on(t), t)),
+                })
+                .map_or(tails[0], |(_, t)| t);
             let mut success = true;
             let mut all_placed = Vec::new();
             for (objs, det) in &heads {
@@ -504,12 +526,13 @@ fn check_placement(
                 if *det == Determiner::All {
                     if !unplaced.is_empty() {
                         success = false;
-                        sub.steps.extend(todo(&unplaced));
+                        sub.steps.extend(todo(&unplaced, best));
                     } else if let Some(&r) = placed.first() {
                         sub.steps.push(Step {
                             done: true,
                             object: r,
                             need: need.clone(),
+                            into: None,
                         });
                     }
                 } else {
@@ -517,7 +540,7 @@ fn check_placement(
                     if placed.len() < needed {
                         success = false;
                         let k = (needed - placed.len()).min(unplaced.len());
-                        sub.steps.extend(todo(&unplaced[..k]));
+                        sub.steps.extend(todo(&unplaced[..k], best));
                     }
                 }
                 all_placed.extend(placed);
@@ -529,14 +552,15 @@ fn check_placement(
                         done: true,
                         object: r,
                         need,
+                        into: None,
                     });
                 }
             }
         }
         Tail::One => {
             let mut complete: Vec<Vec<HeadStatus>> = Vec::new();
-            // (heads complete, places filled, statuses), best first.
-            let mut partial: Vec<(u32, u32, Vec<HeadStatus>)> = Vec::new();
+            // (heads complete, places filled, statuses, tail), best first.
+            let mut partial: Vec<(u32, u32, Vec<HeadStatus>, ObjectId)> = Vec::new();
             for &t in tails {
                 let status: Vec<HeadStatus> = heads
                     .iter()
@@ -571,9 +595,9 @@ fn check_placement(
                     .sum();
                 let at = partial
                     .iter()
-                    .position(|(hd, f, _)| heads_done > *hd || filled > *f)
+                    .position(|(hd, f, _, _)| heads_done > *hd || filled > *f)
                     .unwrap_or(partial.len());
-                partial.insert(at, (heads_done, filled, status));
+                partial.insert(at, (heads_done, filled, status, t));
                 partial.truncate((n as usize).saturating_sub(complete.len()));
             }
             let filled = |s: &[HeadStatus]| -> u32 {
@@ -582,13 +606,13 @@ fn check_placement(
             sub.success = complete.len() as u32 >= n;
             sub.satisfied = complete.iter().map(|s| filled(s)).sum();
             let missing = (n as usize).saturating_sub(complete.len());
-            for (_, _, s) in partial.iter().take(missing) {
+            for (_, _, s, t) in partial.iter().take(missing) {
                 sub.satisfied += filled(s);
                 for h in s {
                     let k = (h.needed as usize)
                         .saturating_sub(h.placed.len())
                         .min(h.unplaced.len());
-                    sub.steps.extend(todo(&h.unplaced[..k]));
+                    sub.steps.extend(todo(&h.unplaced[..k], *t));
                 }
             }
             if sub.success && sub.steps.is_empty() {
@@ -597,6 +621,7 @@ fn check_placement(
                         done: true,
                         object: r,
                         need,
+                        into: None,
                     });
                 }
             }

@@ -46,6 +46,8 @@ pub struct StepStatus {
     pub object_id: Option<ObjectId>,
     /// Its type (or the class's first type when there is no candidate).
     pub object_type: Option<ObjectType>,
+    /// A placement's receptacle: the one it counts towards (`None` for other steps).
+    pub into_id: Option<ObjectId>,
     /// Why it is not done, naming the unmet condition; `None` when done.
     pub failure: Option<String>,
 }
@@ -125,6 +127,7 @@ fn step_status(world: &World, st: &Step) -> StepStatus {
         done: st.done,
         object_id: Some(st.object),
         object_type: Some(t),
+        into_id: st.into,
         failure: (!st.done).then_some(failure),
     }
 }
