@@ -11,7 +11,7 @@ import argparse
 import time
 from typing import Any
 
-from hearth import data
+from hearth import data, ray_backend
 
 
 def _size(text: str) -> tuple[str, int]:
@@ -79,6 +79,8 @@ def cmd_generate(args: argparse.Namespace) -> int:
         workers=args.workers,
         force=args.force,
         progress=not args.quiet,
+        backend=args.backend,
+        address=args.address,
     )
     elapsed = time.monotonic() - t0
     print(summary(manifest))
@@ -115,4 +117,5 @@ def add_parser(sub: Any) -> None:
     g.add_argument("--workers", type=int, default=0, help="threads (default: one per core)")
     g.add_argument("--force", action="store_true", help="replace an existing dataset")
     g.add_argument("--quiet", action="store_true", help="no progress bar")
+    ray_backend.add_arguments(g)
     g.set_defaults(func=cmd_generate)

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from hearth import data
+from hearth import data, ray_backend
 from hearth import evaluation as evaluate
 from hearth._core import DatasetError
 
@@ -37,6 +37,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
         planner=args.planner,
         perception=args.perception,
         explorer=args.explorer,
+        backend=args.backend,
+        address=args.address,
     )
     print(evaluate.render_summary(summary))
     print()
@@ -217,6 +219,7 @@ def add_parsers(sub: Any) -> None:
     )
     e.add_argument("--data", help="dataset folder (default: the cache; generated if missing)")
     e.add_argument("--quiet", action="store_true", help="no progress bar")
+    ray_backend.add_arguments(e)
     e.set_defaults(func=cmd_eval)
 
     q = sub.add_parser("planner", help="language-planner accuracy (exact / edit distance)")

@@ -33,7 +33,7 @@ import json
 import os
 import shutil
 import sys
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Generator, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -568,10 +568,24 @@ def _generate_split(
     expert: str,
     workers: int,
     progress: Progress | None,
+    source: Callable[..., Generator[dict[str, Any], None, None]] | None = None,
 ) -> tuple[dict[str, Any], dict[str, list[str]]]:
     stats = _new_split_stats(n)
     out: dict[str, list[str]] = {k: [] for k in KINDS}
     start, limit = 0, 4 * n
+    if source is not None:  # another backend's slots (ray_backend.slots), in slot order
+        slots = source(name, seed, families, expert, limit, n)
+        try:
+            for slot in slots:
+                if stats["counts"]["games"] >= n:
+                    break
+                _absorb(stats, slot, out)
+                if progress is not None:
+                    progress.update(stats["counts"]["games"])
+        finally:
+            slots.close()
+        _finish_stats(stats)
+        return stats, out
     while stats["counts"]["games"] < n and start < limit:
         # Never much more than the games still needed (small splits stay cheap).
         count = min(_CHUNK, limit - start, max(2 * (n - stats["counts"]["games"]), 2))
@@ -639,6 +653,8 @@ def generate(
     workers: int = 0,
     force: bool = False,
     progress: bool = True,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Generates a dataset into `path` (default :func:`data_dir`); returns its manifest.
 
@@ -652,7 +668,13 @@ def generate(
         force: replace an existing dataset (otherwise an identical one is kept
             and a different one is an error).
         progress: draw a progress bar on stderr.
+        backend: "local" (this machine's threads) or "ray" (chunks of slots on a Ray
+            cluster, the same bytes; `workers` then caps the chunks in flight).
+        address: the Ray cluster (see :func:`hearth.ray_backend.connect`).
     """
+    from hearth import ray_backend
+
+    ray_backend.check_backend(backend, address)
     target = Path(path) if path is not None else data_dir()
     sizes = dict(DEFAULT_SIZES if sizes is None else sizes)
     for name, n in sizes.items():
@@ -699,9 +721,12 @@ def generate(
             "splits": {},
             "files": {},
         }
+        source = ray_backend.slots(address, workers) if backend == "ray" else None
         for name in [s for s in SPLITS if s in sizes]:
             bar = Progress(f"{name:<12}", sizes[name], unit="games") if progress else None
-            stats, out = _generate_split(name, sizes[name], seed, fams, expert, workers, bar)
+            stats, out = _generate_split(
+                name, sizes[name], seed, fams, expert, workers, bar, source
+            )
             if bar is not None:
                 bar.close()
             if stats["counts"]["games"] < sizes[name]:

@@ -105,6 +105,8 @@ def run(
     planner: str = "lexicon",
     perception: str = "oracle",
     explorer: str = "frontier",
+    backend: str = "local",
+    address: str | None = None,
 ) -> Summary:
     """Evaluates `agent` on `benchmark` instances of `split`; returns the summary.
 
@@ -129,7 +131,14 @@ def run(
     split's instances (each in the first unseen home where its task is feasible);
     ``"human-heldout"`` on their held-out part; ``"human-generated"`` on the same
     instances with the generator's dialogs (the control for the dialogs' effect).
+
+    ``backend="ray"`` plays the instances in chunks on a Ray cluster (`address`; see
+    :mod:`hearth.ray_backend`) and writes the same records; `workers` then caps the
+    chunks in flight.
     """
+    from hearth import ray_backend
+
+    ray_backend.check_backend(backend, address)
     rust = isinstance(agent, str) and agent in AGENTS
     if isinstance(agent, str):
         factory: Any = None if rust else policy_factory(agent, dataset)
@@ -255,7 +264,29 @@ def run(
     )
     if bar is not None:
         bar.update(len(done))
-    if rust:
+    if backend == "ray":
+        batches = ray_backend.eval_batches(
+            address=address,
+            workers=workers,
+            todo=todo,
+            rust=rust,
+            agent=agent,
+            factory=factory,
+            label=label,
+            benchmark=benchmark,
+            split=split,
+            dataset=None if dataset is None else str(dataset),
+            root=part.root,
+            dialogs=dialogs,
+            seed=seed,
+            commander=commander,
+            ablation=ablation,
+            config=config,
+            planner=config.get("planner"),
+            perception=config.get("perception"),
+            explorer=config.get("explorer"),
+        )
+    elif rust:
         batches = _rust_batches(
             agent,
             benchmark,
@@ -284,6 +315,9 @@ def run(
                 bar.update(len(lines))
     if bar is not None:
         bar.close()
+    if backend == "ray":  # chunks finish in any order: the file in instance order
+        lines = ray_backend.in_order(lines, instances)
+        _atomic_write(results_file, "".join(line + "\n" for line in lines))
     summary = summarize(lines, config)
     _atomic_write(folder / "summary.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
     _atomic_write(folder / "summary.md", render_summary(summary) + "\n")
@@ -593,6 +627,8 @@ def evaluate(
     dialogs: str = "generated",
     dataset: str | os.PathLike[str] | None = None,
     progress: bool = False,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Summary:
     """Evaluates `policy` on a benchmark split exactly as ``hearth eval`` does.
 
@@ -614,6 +650,9 @@ def evaluate(
             (see :func:`run`).
         dataset: a dataset folder (default: the cache).
         progress: show a progress bar.
+        backend: "local" (this machine) or "ray" (chunks of instances on a Ray cluster;
+            the policy must pickle, and `workers` caps the chunks in flight).
+        address: the Ray cluster (see :func:`hearth.ray_backend.connect`).
 
     Returns:
         The :class:`Summary` (SR, GC, TLW, per family, failure reasons, records).
@@ -626,6 +665,8 @@ def evaluate(
         dialogs=dialogs,
         dataset=dataset,
         progress=progress,
+        backend=backend,
+        address=address,
     )
     if out is not None:
         return run(policy, benchmark, split, out, **kw)
