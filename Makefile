@@ -41,13 +41,13 @@ test: setup build lint test-rust test-py
 lint: setup
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
-	$(BIN)/ruff check python tests
-	$(BIN)/ruff format --check python tests
+	$(BIN)/ruff check python tests examples
+	$(BIN)/ruff format --check python tests examples
 
 fmt: setup
 	cargo fmt --all
-	$(BIN)/ruff format python tests
-	$(BIN)/ruff check --fix python tests
+	$(BIN)/ruff format python tests examples
+	$(BIN)/ruff check --fix python tests examples
 
 demo: build
 	$(BIN)/python -m hearth demo --out $(DEMO_OUT)

@@ -91,8 +91,11 @@ def _ray() -> Any:
 
 def connect(address: str | None = None) -> Any:
     """The ``ray`` module, connected: an already initialised Ray is used as it is;
-    otherwise `address` is joined (``None``: ``$RAY_ADDRESS`` if set, else a new Ray
-    instance on this machine, which stops when the process ends)."""
+    otherwise `address` is joined. ``None`` follows Ray's own rule: ``$RAY_ADDRESS`` if
+    set, else a cluster started on this machine with ``ray start``, else a new Ray
+    instance for this process (it stops when the process ends). A HOST:PORT that does
+    not answer within :data:`CONNECT_TIMEOUT_S` is refused at once (Ray itself would
+    wait for minutes)."""
     ray = _ray()
     if ray.is_initialized():
         return ray
@@ -134,7 +137,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--address",
         metavar="ADDR",
         help="with --backend ray: the cluster, 'auto' or HOST:PORT of its head node "
-        "(default: $RAY_ADDRESS, else start Ray on this machine)",
+        "(default: $RAY_ADDRESS, else the one `ray start` started here, else a new one)",
     )
 
 
