@@ -163,6 +163,10 @@ def test_a_worker_refuses_another_dataset(ray: Any, dataset: Path, tmp_path: Pat
         ray_backend._split(str(other), "valid_unseen", sha)
     with pytest.raises(hearth.DatasetError, match=r"manifest\.json is missing"):
         ray_backend._split(str(tmp_path / "none"), "valid_unseen", sha)
+    # Raised on a worker, the error reaches the driver as itself.
+    ref = ray.remote(ray_backend._split).remote(str(other), "valid_unseen", sha)
+    with pytest.raises(hearth.DatasetError, match=r"on Ray node .* not the driver's"):
+        ray_backend._get(ray, ref, "a chunk")
 
 
 def test_bad_backends_and_addresses_name_what_is_allowed(

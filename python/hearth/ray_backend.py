@@ -359,6 +359,8 @@ def eval_batches(
     Ray workers (not in instance order: see :func:`in_order`). `workers` caps the chunks
     in flight (0: twice the cluster's CPUs). The module spellings are ``None`` when the
     run uses none (the lexicon, the oracle, frontier exploration)."""
+    if not todo:
+        return
     ray = connect(address)
     spec = {
         "versions": _versions(),
