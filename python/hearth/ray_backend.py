@@ -86,6 +86,11 @@ def _ray() -> Any:
         raise InvalidOptionError(
             f"--backend ray needs Ray, which is not installed: {INSTALL}"
         ) from None
+    if not callable(getattr(ray, "init", None)):  # e.g. a folder named ray on sys.path
+        where = list(getattr(ray, "__path__", [])) or getattr(ray, "__file__", "?")
+        raise InvalidOptionError(
+            f"--backend ray needs Ray, but the 'ray' imported from {where} is not Ray: {INSTALL}"
+        )
     return ray
 
 
