@@ -13,6 +13,7 @@
 pub mod learned;
 pub mod lexicon;
 pub mod recipes;
+pub mod vocab;
 
 use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};

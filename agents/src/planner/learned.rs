@@ -118,12 +118,13 @@ const EXTRA_NAMES: &[(&str, T)] = &[
     ("greens", T::Lettuce),
 ];
 
-/// Object phrases for canonicalisation: the lexicon's and [`EXTRA_NAMES`],
+/// Object phrases for canonicalisation: the lexicon's original ones (the
+/// planners were trained on them, see `lexicon::trained_phrases`) and [`EXTRA_NAMES`],
 /// longest first.
 fn object_phrases() -> &'static [(Vec<String>, T)] {
     static PHRASES: OnceLock<Vec<(Vec<String>, T)>> = OnceLock::new();
     PHRASES.get_or_init(|| {
-        let mut out: Vec<(Vec<String>, T)> = super::lexicon::phrases().to_vec();
+        let mut out: Vec<(Vec<String>, T)> = super::lexicon::trained_phrases().to_vec();
         out.extend(EXTRA_NAMES.iter().map(|(p, t)| (words(p), *t)));
         out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
         out

@@ -15,7 +15,8 @@ pub struct Task {
     pub params: Vec<String>,
 }
 
-/// Extra names beyond the split type name.
+/// The lexicon's original names beyond the split type name (the
+/// vocabulary's first entries; see [`trained_phrases`]).
 const SYNONYMS: &[(&str, T)] = &[
     ("refrigerator", T::Fridge),
     ("fridge", T::Fridge),
@@ -145,23 +146,35 @@ fn split_camel(name: &str) -> String {
     out.replace("t v", "tv")
 }
 
-/// Every object phrase the lexicon knows (type names split into words, and the
-/// synonyms), longest first, with its type.
+/// Every object phrase the lexicon knows (the whole [`vocab`](super::vocab):
+/// type names split into words, synonyms, the names people use), longest
+/// first, with its type.
 pub fn phrases() -> &'static [(Vec<String>, T)] {
     static PHRASES: std::sync::OnceLock<Vec<(Vec<String>, T)>> = std::sync::OnceLock::new();
-    PHRASES.get_or_init(lexicon)
+    PHRASES.get_or_init(|| {
+        super::vocab::entries()
+            .iter()
+            .map(|e| (e.words.clone(), e.ty))
+            .collect()
+    })
 }
 
-fn lexicon() -> Vec<(Vec<String>, T)> {
-    let mut out: Vec<(Vec<String>, T)> = T::ALL
-        .iter()
-        .filter(|t| !matches!(t, T::Floor | T::Wall))
-        .map(|&t| (words(&split_camel(t.name())), t))
-        .collect();
-    out.extend(SYNONYMS.iter().map(|(s, t)| (words(s), *t)));
-    // Longest phrases first, so "coffee table" wins over "table".
-    out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
-    out
+/// The lexicon's original phrases (type names split into words and the first
+/// synonym list, longest first), frozen: the learned planner's type tokens
+/// were trained on them, so its tokenisation reads them and only them.
+pub fn trained_phrases() -> &'static [(Vec<String>, T)] {
+    static PHRASES: std::sync::OnceLock<Vec<(Vec<String>, T)>> = std::sync::OnceLock::new();
+    PHRASES.get_or_init(|| {
+        let mut out: Vec<(Vec<String>, T)> = T::ALL
+            .iter()
+            .filter(|t| !matches!(t, T::Floor | T::Wall))
+            .map(|&t| (words(&split_camel(t.name())), t))
+            .collect();
+        out.extend(SYNONYMS.iter().map(|(s, t)| (words(s), *t)));
+        // Longest phrases first, so "coffee table" wins over "table".
+        out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
+        out
+    })
 }
 
 /// The first phrase of `lex` (longest first) that words `ws` spell from word
@@ -177,15 +190,15 @@ pub fn phrase_at(ws: &[String], i: usize, lex: &[(Vec<String>, T)]) -> Option<(u
         .map(|(p, t)| (p.len(), *t))
 }
 
-/// Object mentions in a text, in order: (word index, type).
+/// Object mentions in a text, in order: (word index, type), read with the
+/// whole vocabulary and its matcher ([`vocab::match_at`](super::vocab::match_at)).
 pub fn mentions(text: &str) -> Vec<(usize, T)> {
     let ws = words(text);
     let mut out = Vec::new();
     let mut i = 0;
     while i < ws.len() {
-        match phrase_at(&ws, i, phrases()) {
+        match super::vocab::match_at(&ws, i) {
             Some((n, t)) => {
-                // "coffee" alone is the drink, not a machine or table.
                 out.push((i, t));
                 i += n;
             }
