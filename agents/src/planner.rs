@@ -5,7 +5,8 @@
 //! arguments in the commander's words with a fuzzy lexicon (typos, synonyms, case
 //! and indirect phrasing tolerated, see [`lexicon`]), expands them with a
 //! per-family recipe ([`recipes`]), and drops the prefix the history shows done.
-//! With a history (EDH) it stops after the step the latest instruction asks for.
+//! With a history (EDH) it stops after the last step the latest instruction
+//! asks for (a message can ask for several: [`lexicon::instructions`]).
 //! [`GroundTruth`] returns given subgoals (the "ground-truth subgoals" ablation).
 //! [`learned::LearnedPlanner`] is a trained sequence-to-sequence network run
 //! through ONNX Runtime.
@@ -17,7 +18,7 @@ pub mod vocab;
 
 use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};
-use lexicon::{instruction, Task};
+use lexicon::{instructions, Task};
 
 /// A language planner.
 pub trait Planner {
@@ -73,27 +74,40 @@ impl Lexicon {
         if history.is_empty() {
             return rest;
         }
-        // EDH: stop after the step the latest commander instruction asks for.
-        let last = dialog
+        // EDH: stop after the last step the latest commander instruction asks
+        // for ("grab the knife and slice the bread": after the slicing).
+        let steps = dialog
             .iter()
             .rev()
             .filter(|u| u.speaker == Speaker::Commander)
-            .find_map(|u| instruction(&u.text));
-        match last {
-            Some((verb, class)) => {
-                let hit = rest
-                    .iter()
-                    .position(|g| g.verb == verb && class.is_none_or(|c| g.class == c))
-                    .or_else(|| rest.iter().position(|g| g.verb == verb));
-                match (hit, class) {
-                    (Some(k), _) => rest[..=k].to_vec(),
-                    // An instruction the recipe does not foresee (open this drawer):
-                    // the segment is that step.
-                    (None, Some(c)) => vec![Subgoal { verb, class: c }],
-                    (None, None) => rest,
+            .map(|u| instructions(&u.text))
+            .find(|s| !s.is_empty())
+            .unwrap_or_default();
+        let Some(&(verb, class)) = steps.first() else {
+            return rest;
+        };
+        let find = |from: usize, verb: Verb, class: Option<hearth_env::catalog::ObjectType>| {
+            let tail = &rest[from.min(rest.len())..];
+            tail.iter()
+                .position(|g| g.verb == verb && class.is_none_or(|c| g.class == c))
+                .or_else(|| tail.iter().position(|g| g.verb == verb))
+                .map(|k| from + k)
+        };
+        match (find(0, verb, class), class) {
+            (Some(k), _) => {
+                // Each later step of the message is looked for after the one before.
+                let mut end = k;
+                for &(v, c) in &steps[1..] {
+                    if let Some(j) = find(end + 1, v, c) {
+                        end = j;
+                    }
                 }
+                rest[..=end].to_vec()
             }
-            None => rest,
+            // An instruction the recipe does not foresee (open this drawer):
+            // the segment is that step.
+            (None, Some(c)) => vec![Subgoal { verb, class: c }],
+            (None, None) => rest,
         }
     }
 }

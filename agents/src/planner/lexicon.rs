@@ -256,61 +256,179 @@ fn stem(ws: &[String], stem: &str) -> bool {
     })
 }
 
-/// The family a statement names, by cue words.
+/// Whether a word is a form of "cook" (cook, cooked, fry, fried, microwaved...).
+fn cooking(ws: &[String]) -> bool {
+    ws.iter().any(|w| {
+        w.starts_with("cook")
+            || w.starts_with("fri")
+            || w.starts_with("fry")
+            || w.starts_with("roast")
+            || w.starts_with("microwav")
+            || w == "heat"
+            || w == "heated"
+    })
+}
+
+/// Whether the text asks for slices ("slice", "slices", "pieces", "wedges").
+fn slices_asked(ws: &[String]) -> bool {
+    has(ws, "slice")
+        || has(ws, "slices")
+        || ws
+            .iter()
+            .any(|w| w == "piece" || w == "pieces" || w.starts_with("wedge"))
+}
+
+/// The family a statement names, by cue words. Indirect phrasings count
+/// ("the plant looks thirsty", "i'm hungry, toast would be great"), and a
+/// statement that names two meals (coffee and toast) is a breakfast.
 pub fn family_cue(text: &str) -> Option<&'static str> {
     let ws = words(text);
-    let m = mentions(text);
-    let slice = has(&ws, "slice") || has(&ws, "slices");
+    let m = corrected_mentions(text);
+    let slice = slices_asked(&ws);
     let tidy = ws
         .windows(2)
         .any(|p| p[1] == "up" && p[0].starts_with("ti"));
     let all = has(&ws, "all") || has(&ws, "every") || has(&ws, "them") || tidy;
-    Some(if has(&ws, "breakfast") {
-        "Breakfast"
-    } else if has(&ws, "sandwich") {
-        "Sandwich"
-    } else if has(&ws, "salad") {
-        "Salad"
-    } else if ws.iter().any(|w| {
-        w.starts_with("boil") || (w != "bowl" && w.len() >= 3 && edit_distance(w, "boil") <= 1)
-    }) {
-        "Boil X"
-    } else if has(&ws, "toast") && !slice || has(&ws, "toast") && has(&ws, "plate") {
-        "Plate Of Toast"
-    } else if slice && food(text).is_some() {
-        if has(&ws, "cooked") {
-            "N Cooked Slices Of X In Y"
+    let coffee = has(&ws, "coffee") && !m.iter().any(|(_, t)| *t == T::CoffeeTable);
+    // The drink itself, not the machine or the table.
+    let drink = ws.iter().enumerate().any(|(i, w)| {
+        word_matches(w, "coffee")
+            && !ws
+                .get(i + 1)
+                .is_some_and(|n| matches!(n.as_str(), "table" | "machine" | "maker" | "pot"))
+    });
+    let toast = has(&ws, "toast") || has(&ws, "tost");
+    let meals = [
+        drink,
+        toast && !has(&ws, "sandwich"),
+        has(&ws, "sandwich") || has(&ws, "sandwhich"),
+        has(&ws, "salad"),
+    ];
+    let plant = m.iter().any(|(_, t)| *t == T::HousePlant) || has(&ws, "plant");
+    let thirsty = has(&ws, "water")
+        || has(&ws, "dry")
+        || ws.iter().any(|w| {
+            w.starts_with("thirst")
+                || w.starts_with("drink")
+                || w.starts_with("wilt")
+                || w.starts_with("watr")
+                || w == "pour"
+        });
+    let plural_x = m.first().is_some_and(|(i, _)| {
+        let w = &ws[*i..];
+        w.iter()
+            .take(3)
+            .any(|x| x.len() > 3 && x.ends_with('s') && !x.ends_with("ss"))
+    });
+    let moving = ["move", "put", "bring", "gather", "collect", "place", "take"]
+        .iter()
+        .any(|k| ws.iter().any(|w| w == k));
+    Some(
+        if has(&ws, "breakfast") || meals.iter().filter(|x| **x).count() >= 2 {
+            "Breakfast"
+        } else if has(&ws, "sandwich") || has(&ws, "sandwhich") {
+            "Sandwich"
+        } else if has(&ws, "salad") {
+            "Salad"
+        } else if ws.iter().any(|w| {
+            w.starts_with("boil") || (w != "bowl" && w.len() >= 3 && edit_distance(w, "boil") <= 1)
+        }) {
+            "Boil X"
+        } else if toast && (!slice || has(&ws, "plate") || food(text) == Some(T::Bread)) {
+            "Plate Of Toast"
+        } else if slice && food(text).is_some() {
+            if has(&ws, "cooked") || cooking(&ws) {
+                "N Cooked Slices Of X In Y"
+            } else {
+                "N Slices Of X In Y"
+            }
+        } else if coffee {
+            "Coffee"
+        } else if plant && thirsty {
+            "Water Plant"
+        } else if (stem(&ws, "clean") || stem(&ws, "rinse") || stem(&ws, "wash")) && all {
+            "Clean All X"
+        } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
+            "Put All X In One Y"
+        } else if all && m.len() >= 2 || moving && plural_x && m.len() >= 2 {
+            "Put All X On Y"
         } else {
-            "N Slices Of X In Y"
-        }
-    } else if has(&ws, "coffee") && !m.iter().any(|(_, t)| *t == T::CoffeeTable) {
-        "Coffee"
-    } else if has(&ws, "plant") && (has(&ws, "water") || has(&ws, "dry")) {
-        "Water Plant"
-    } else if (stem(&ws, "clean") || stem(&ws, "rinse") || stem(&ws, "wash")) && all {
-        "Clean All X"
-    } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
-        "Put All X In One Y"
-    } else if all && m.len() >= 2 {
-        "Put All X On Y"
-    } else {
-        return None;
-    })
+            return None;
+        },
+    )
 }
 
 /// The first commander utterance that names a family (the task statement).
 pub fn statement(dialog: &[Utterance]) -> Option<(&'static str, &str)> {
+    let said: Vec<&Utterance> = dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .collect();
+    if let Some(found) = said
+        .iter()
+        .find_map(|u| family_cue(&u.text).map(|f| (f, u.text.as_str())))
+    {
+        return Some(found);
+    }
+    None
+}
+
+/// Every commander utterance as one text, in order, each ending a sentence.
+pub fn commander_text(dialog: &[Utterance]) -> String {
     dialog
         .iter()
         .filter(|u| u.speaker == Speaker::Commander)
-        .find_map(|u| family_cue(&u.text).map(|f| (f, u.text.as_str())))
+        .map(|u| {
+            let t = u.text.trim();
+            if t.ends_with(['.', '!', '?']) {
+                t.to_string()
+            } else {
+                format!("{t}.")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Words that take back what was just said ("the mug, sorry, i mean the cup").
+const CORRECTIONS: &[&str] = &["sorry", "mean", "actually", "rather", "instead", "oops"];
+
+/// [`mentions`] less the names the speaker takes back: a name negated ("the
+/// mug, not a cup": the cup) and a name corrected by a later one of the same
+/// kind ("the sofa? no, the bed", "the mug, sorry i mean the cup": the sofa,
+/// the mug). Kinds: things to carry, and places to put them.
+pub fn corrected_mentions(text: &str) -> Vec<(usize, T)> {
+    use hearth_env::catalog::Affordances;
+    let ws = words(text);
+    let m = mentions(text);
+    let kind = |t: T| t.has(Affordances::PICKUPABLE);
+    let mut keep = vec![true; m.len()];
+    for (k, &(i, _)) in m.iter().enumerate() {
+        let before = &ws[i.saturating_sub(2)..i];
+        if before.iter().any(|w| w == "not" || w == "no") {
+            keep[k] = false;
+        }
+        if let Some(&(j, u)) = m.get(k + 1) {
+            let between = &ws[i + 1..j];
+            let corrected = between
+                .iter()
+                .any(|w| CORRECTIONS.contains(&w.as_str()) || w == "no" || w == "wait");
+            if corrected && kind(u) == kind(m[k].1) && j - i <= 8 {
+                keep[k] = false;
+            }
+        }
+    }
+    m.into_iter()
+        .zip(keep)
+        .filter_map(|(x, k)| k.then_some(x))
+        .collect()
 }
 
 /// The (verb, object) a step instruction asks for, e.g. "now put that in the sink"
 /// -> (Place, Sink), "turn the water on" -> (ToggleOn, Faucet).
 pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     let ws = words(text);
-    let m = mentions(text);
+    let m = corrected_mentions(text);
     let first = m.first().map(|(_, t)| t.task_class());
     let last = m.last().map(|(_, t)| t.task_class());
     let w = |k: &str| has(&ws, k);
@@ -359,11 +477,71 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     None
 }
 
+/// Splits a message into its steps: at sentence ends, commas, semicolons,
+/// "and", "then", "after that", "first", "next", "finally".
+pub fn steps(text: &str) -> Vec<String> {
+    let lower = text.to_lowercase();
+    let mut out = vec![];
+    for sentence in lower.split(['.', ';', '!', '?', ',']) {
+        let ws = words(sentence);
+        let mut cur: Vec<String> = vec![];
+        let mut k = 0;
+        while k < ws.len() {
+            let w = ws[k].as_str();
+            let two = ws.get(k + 1).map(String::as_str);
+            let cut = matches!(w, "and" | "then" | "next" | "finally" | "afterwards")
+                || (w == "after" && two == Some("that"));
+            if cut {
+                if !cur.is_empty() {
+                    out.push(cur.join(" "));
+                    cur.clear();
+                }
+                k += if w == "after" { 2 } else { 1 };
+                continue;
+            }
+            cur.push(ws[k].clone());
+            k += 1;
+        }
+        if !cur.is_empty() {
+            out.push(cur.join(" "));
+        }
+    }
+    out
+}
+
+/// Every (verb, object) a message asks for, in order: "grab the knife and
+/// slice the bread, then put a slice on the plate" -> (Pickup, Knife),
+/// (Slice, Bread), (Place, Plate). A part that names an object but no verb
+/// ("the mug, sorry i mean the cup") corrects the step before it; a step that
+/// names no verb is dropped.
+pub fn instructions(text: &str) -> Vec<(Verb, Option<T>)> {
+    let mut out: Vec<(Verb, Option<T>)> = vec![];
+    for part in steps(text) {
+        match instruction(&part) {
+            Some(step) => out.push(step),
+            None => {
+                // An object alone takes the place of the last step's object
+                // when it is of the same kind.
+                let m = corrected_mentions(&part);
+                if let (Some(last), Some(&(_, t))) = (out.last_mut(), m.last()) {
+                    let fixes = words(&part)
+                        .iter()
+                        .any(|w| CORRECTIONS.contains(&w.as_str()) || w == "no");
+                    if fixes && last.1.is_some() {
+                        last.1 = Some(t.task_class());
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Every type the commander mentions anywhere, in order of first mention.
 pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
     let mut out: Vec<T> = Vec::new();
     for u in dialog.iter().filter(|u| u.speaker == Speaker::Commander) {
-        for (_, t) in mentions(&u.text) {
+        for (_, t) in corrected_mentions(&u.text) {
             if !out.contains(&t) {
                 out.push(t);
             }
@@ -374,9 +552,29 @@ pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
 
 /// The task a dialog describes: family from the statement, arguments from it (and
 /// from later instructions where the statement is vague).
+///
+/// The statement is the first commander utterance that names a family; when
+/// none does, two consecutive commander utterances read together ("the mugs
+/// are all dirty" / "could you wash every one of them"), then all of them.
 pub fn detect(dialog: &[Utterance]) -> Option<Task> {
-    let (family, text) = statement(dialog)?;
-    super::recipes::arguments(family, text, dialog)
+    if let Some((family, text)) = statement(dialog) {
+        return super::recipes::arguments(family, text, dialog);
+    }
+    let said: Vec<&str> = dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .map(|u| u.text.as_str())
+        .collect();
+    let joined = said
+        .windows(2)
+        .map(|p| format!("{} {}", p[0], p[1]))
+        .chain(std::iter::once(commander_text(dialog)));
+    for text in joined {
+        if let Some(family) = family_cue(&text) {
+            return super::recipes::arguments(family, &text, dialog);
+        }
+    }
+    None
 }
 
 #[cfg(test)]

@@ -4,9 +4,9 @@
 //! container carries water, microwave or stove, knife or butter knife, which table)
 //! follow what the commander mentions anywhere in the dialog.
 
-use super::lexicon::{all_mentions, count_word, mentions, words, Task};
-use hearth_env::catalog::{classes, Affordances, ObjectType as T};
-use hearth_env::dialog::Utterance;
+use super::lexicon::{all_mentions, corrected_mentions, count_word, words, Task};
+use hearth_env::catalog::{classes, ObjectType as T};
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};
 
 fn sg(verb: Verb, class: T) -> Subgoal {
@@ -34,21 +34,29 @@ fn class_word(ws: &[String], m: &[(usize, T)], i: usize) -> Option<String> {
 /// The (X, prep, Y) of a "put"/"clean"/"slices" statement.
 fn xy(text: &str) -> (Option<String>, String, Option<String>) {
     let ws = words(text);
-    let m = mentions(text);
-    let prep_at = ws
-        .iter()
-        .position(|w| w == "in" || w == "on" || w == "into");
-    let prep = prep_at.map_or("on", |i| if ws[i] == "on" { "on" } else { "in" });
+    let m = corrected_mentions(text);
+    let prep_at = ws.iter().position(|w| {
+        matches!(
+            w.as_str(),
+            "in" | "on" | "into" | "onto" | "inside" | "atop"
+        )
+    });
+    let prep = prep_at.map_or("on", |i| {
+        if matches!(ws[i].as_str(), "on" | "onto" | "atop") {
+            "on"
+        } else {
+            "in"
+        }
+    });
     let mut x = None;
     let mut y = None;
-    for (i, w) in ws.iter().enumerate() {
+    for i in 0..ws.len() {
         let set = class_word(&ws, &m, i);
         let ty = m
             .iter()
             .find(|(k, _)| *k == i)
             .map(|(_, t)| t.name().to_string());
         let Some(name) = set.or(ty) else {
-            let _ = w;
             continue;
         };
         if prep_at.is_some_and(|p| i > p) {
@@ -62,146 +70,286 @@ fn xy(text: &str) -> (Option<String>, String, Option<String>) {
     (x, prep.to_string(), y)
 }
 
-fn slices_count(ws: &[String], food: &str) -> u32 {
-    // "two slices of tomato", "3 tomato slices", "a tomato slice".
-    for i in 0..ws.len() {
-        let fits = |j: usize| {
-            ws.get(j)
-                .is_some_and(|w| super::lexicon::word_matches(w, food))
-        };
-        let is_slice = |j: usize| ws.get(j).is_some_and(|w| w.starts_with("slice"));
-        if fits(i) {
-            if is_slice(i + 1) {
-                if let Some(n) = i.checked_sub(1).and_then(|j| count_word(&ws[j])) {
-                    return n;
-                }
-                if let Some(n) = i.checked_sub(2).and_then(|j| count_word(&ws[j])) {
-                    return n;
-                }
-            }
-            // "<n> slices of (cooked) food"
-            for back in 2..=4 {
-                if let Some(j) = i.checked_sub(back) {
-                    if is_slice(j + 1) || is_slice(j) {
-                        let k = if is_slice(j + 1) {
-                            j
-                        } else {
-                            j.wrapping_sub(1)
-                        };
-                        if let Some(n) = ws.get(k).and_then(|w| count_word(w)) {
-                            return n;
-                        }
-                    }
-                }
-            }
-            return 1;
-        }
-    }
-    0
+fn is_slice_word(w: &str) -> bool {
+    w.starts_with("slice") || w.starts_with("piece") || w.starts_with("wedge")
 }
 
-/// The parameters of `family` from its statement `text` (and the dialog for defaults).
+/// How many slices a text asks for: the count just before a slice word
+/// ("two slices", "three pieces", "2 cooked potato slices", "a slice"), or
+/// before "of them".
+fn asked_slices(ws: &[String]) -> Option<u32> {
+    for (i, w) in ws.iter().enumerate() {
+        let of_them = w == "of" && ws.get(i + 1).is_some_and(|n| n == "them");
+        if is_slice_word(w) || of_them {
+            for back in 1..=3 {
+                let Some(j) = i.checked_sub(back) else { break };
+                if let Some(n) = count_word(&ws[j]) {
+                    return Some(n);
+                }
+                if matches!(ws[j].as_str(), "and" | "the" | "then" | "on" | "in") {
+                    break;
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The commander utterances after the one `text` starts with (the statement).
+fn after_statement<'a>(dialog: &'a [Utterance], text: &str) -> Vec<&'a Utterance> {
+    let first = dialog.iter().position(|u| {
+        u.speaker == Speaker::Commander && !u.text.trim().is_empty() && text.contains(u.text.trim())
+    });
+    let Some(k) = first else { return vec![] };
+    let last_of_text = (k..dialog.len())
+        .take_while(|&j| {
+            dialog[j].speaker != Speaker::Commander || text.contains(dialog[j].text.trim())
+        })
+        .last()
+        .unwrap_or(k);
+    dialog[last_of_text + 1..].iter().collect()
+}
+
+/// A count the commander gives after the statement in answer to a question
+/// ("how many?" / "two") or as a correction ("sorry, i said two? it's three"):
+/// the last count word of that answer (not "a").
+fn late_count(dialog: &[Utterance], text: &str) -> Option<u32> {
+    let later = after_statement(dialog, text);
+    let mut out = None;
+    let mut prev_follower_question = false;
+    for u in dialog {
+        let ws = words(&u.text);
+        if u.speaker == Speaker::Follower {
+            prev_follower_question =
+                u.text.contains('?') || u.text.to_lowercase().contains("how many");
+            continue;
+        }
+        if !later.iter().any(|l| std::ptr::eq(*l, u)) {
+            prev_follower_question = false;
+            continue;
+        }
+        let fixes = ws
+            .iter()
+            .any(|w| matches!(w.as_str(), "sorry" | "actually" | "mean" | "said"));
+        if prev_follower_question || fixes {
+            let n = ws
+                .iter()
+                .filter(|w| !matches!(w.as_str(), "a" | "an"))
+                .filter_map(|w| count_word(w))
+                .next_back();
+            if n.is_some() {
+                out = n;
+            }
+        }
+        prev_follower_question = false;
+    }
+    out
+}
+
+/// Commander text from the statement on (the statement, then what the
+/// commander adds after it).
+fn from_statement(dialog: &[Utterance], text: &str) -> String {
+    let mut out = text.to_string();
+    for u in after_statement(dialog, text) {
+        if u.speaker == Speaker::Commander {
+            out.push_str(". ");
+            out.push_str(&u.text);
+        }
+    }
+    out
+}
+
+/// The slice counts of `foods` in a recipe description ("two lettuce
+/// slices, one tomato slice", "2 lettuce and 1 tomato slice", "one slice
+/// each of lettuce, tomato and cooked potato", "one slice of lettuce and two
+/// of tomato", "no potato"): a food's count is the count word of its part of
+/// the text, "each" carries a count over the list, "no"/"without" is 0.
+/// `None` for a food the text does not name.
+fn food_counts(text: &str, foods: &[&str]) -> Vec<Option<u32>> {
+    let lower = text.to_lowercase();
+    let mut out: Vec<Option<u32>> = vec![None; foods.len()];
+    for sentence in lower.split(['.', ';', '!', '?', ':']) {
+        let mut each: Option<u32> = None;
+        for part in sentence.split(',').flat_map(|p| p.split(" and ")) {
+            let ws = words(part);
+            let first_count = ws.iter().find_map(|w| count_word(w));
+            let none = ws
+                .iter()
+                .any(|w| matches!(w.as_str(), "no" | "without" | "not" | "skip"));
+            if ws.iter().any(|w| w == "each") {
+                each = first_count;
+            }
+            for (k, f) in foods.iter().enumerate() {
+                if out[k].is_some_and(|n| n > 0) && !none {
+                    continue;
+                }
+                let Some(at) = ws.iter().position(|w| super::lexicon::word_matches(w, f)) else {
+                    continue;
+                };
+                // The count nearest before the food, else the part's count.
+                let count = ws[..at]
+                    .iter()
+                    .rev()
+                    .find_map(|w| count_word(w))
+                    .or(first_count);
+                out[k] = Some(if none { 0 } else { count.or(each).unwrap_or(1) });
+            }
+        }
+    }
+    out
+}
+
+/// The parameters of `family` from its statement `text` (and the dialog for
+/// what the statement leaves out: the object of "wash every one of them",
+/// a count given when the follower asks, the recipe's slices, the menu).
 pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Option<Task> {
+    use hearth_env::catalog::Affordances as A;
+    let context = super::lexicon::commander_text(dialog);
+    let later = from_statement(dialog, text);
     let params: Vec<String> = match family {
         "Water Plant" | "Coffee" | "Plate Of Toast" => vec![],
         "Boil X" => vec!["Potato".into()],
         "Clean All X" => {
             let (x, _, _) = xy(text);
-            vec![x.unwrap_or_else(|| "Dishware".into())]
+            let dirty = || {
+                corrected_mentions(&context)
+                    .into_iter()
+                    .map(|(_, t)| t)
+                    .find(|t| t.has(A::DIRTYABLE) && t.has(A::PICKUPABLE))
+                    .map(|t| t.name().to_string())
+            };
+            vec![x.or_else(dirty).unwrap_or_else(|| "Dishware".into())]
         }
         "Put All X On Y" | "Put All X In One Y" => {
             let (x, prep, y) = xy(text);
+            let x = x.or_else(|| {
+                corrected_mentions(&context)
+                    .into_iter()
+                    .map(|(_, t)| t)
+                    .find(|t| t.has(A::PICKUPABLE))
+                    .map(|t| t.name().to_string())
+            });
+            let (prep, y) = match y {
+                Some(y) => (prep, Some(y)),
+                None => {
+                    let (_, p2, y2) = xy(&later);
+                    (p2, y2)
+                }
+            };
             vec![x?, prep, y?]
         }
         "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => {
-            let ws = words(text);
-            let food = super::lexicon::food(text)?;
+            let food = super::lexicon::food(text).or_else(|| super::lexicon::food(&later))?;
             let product = food.info().slices_into.map(|(p, _)| p)?;
-            let fname = food.name().to_lowercase();
-            let n = slices_count(&ws, &fname).max(1);
+            let ws = words(text);
+            let n = late_count(dialog, text)
+                .or_else(|| asked_slices(&ws))
+                .unwrap_or(1)
+                .max(1);
+            let receptacle = |y: &String| T::from_name(y).is_some_and(|t| t.has(A::RECEPTACLE));
             let (_, prep, y) = xy(text);
-            let y = y
-                .filter(|y| T::from_name(y).is_some_and(|t| t.has(Affordances::RECEPTACLE)))
-                .unwrap_or_else(|| "Plate".into());
+            let (prep, y) = match y.filter(receptacle) {
+                Some(y) => (prep, y),
+                None => {
+                    let (_, p2, y2) = xy(&later);
+                    match y2.filter(receptacle) {
+                        Some(y) => (p2, y),
+                        None => (prep, "Plate".into()),
+                    }
+                }
+            };
             vec![n.to_string(), product.name().into(), prep, y]
         }
         "Sandwich" | "Salad" => {
-            let ws = words(text);
-            let mut p = vec![
-                slices_count(&ws, "lettuce").to_string(),
-                slices_count(&ws, "tomato").to_string(),
-            ];
-            if family == "Salad" {
-                p.push(slices_count(&ws, "potato").to_string());
-            }
-            p
+            let foods: &[&str] = if family == "Salad" {
+                &["lettuce", "tomato", "potato"]
+            } else {
+                &["lettuce", "tomato"]
+            };
+            let counts = food_counts(&later, foods);
+            let said = counts.iter().any(Option::is_some);
+            counts
+                .iter()
+                .map(|c| c.unwrap_or(u32::from(!said)).to_string())
+                .collect()
         }
-        "Breakfast" => breakfast_arguments(text),
-        _ => {
-            let _ = dialog;
-            return None;
-        }
+        "Breakfast" => breakfast_arguments(text, &later),
+        _ => return None,
     };
     Some(Task { family, params })
 }
 
+/// Where a breakfast is served: tables, counters and seats, not appliances.
+fn serving_spot(t: T) -> bool {
+    matches!(
+        t,
+        T::CounterTop
+            | T::DiningTable
+            | T::CoffeeTable
+            | T::SideTable
+            | T::Desk
+            | T::Shelf
+            | T::Dresser
+            | T::TVStand
+            | T::Sofa
+            | T::ArmChair
+            | T::Bed
+            | T::Chair
+            | T::Stool
+            | T::Ottoman
+    )
+}
+
 /// Breakfast's 14 parameters from its statement ("a coffee, two plates of
 /// toast, a bowl with two cooked potato slices, a plate with an apple slice, a
-/// sandwich and a salad, all on the counter"): counts per item, the dishes'
-/// receptacles, and the serving receptacle (the last one named). A sandwich
-/// and a salad default to one slice of each of their foods (the statement does
-/// not say).
-fn breakfast_arguments(text: &str) -> Vec<String> {
-    let lower = text.to_lowercase();
-    let receptacle = |t: &T| t.has(Affordances::RECEPTACLE);
-    let serve = mentions(text)
-        .into_iter()
-        .rev()
-        .map(|(_, t)| t)
-        .find(|t| receptacle(t) && !matches!(t, T::Plate | T::Bowl))
+/// sandwich and a salad, all on the counter"), or, when the statement names no
+/// item ("set breakfast on the table"), from what the commander says after
+/// it (`later`): counts per item, the dishes' receptacles, and the serving
+/// spot (the last one named). A potato dish holds two slices and an apple
+/// dish one, so a count of slices there is not a count of dishes. A sandwich
+/// and a salad default to one slice of each of their foods (the statement
+/// does not say).
+fn breakfast_arguments(text: &str, later: &str) -> Vec<String> {
+    let items = breakfast_items(text);
+    let items = if items.iter().take(6).all(|n| *n == 0) {
+        breakfast_items(later)
+    } else {
+        items
+    };
+    let spot = |t: &str| {
+        corrected_mentions(t)
+            .into_iter()
+            .rev()
+            .map(|(_, t)| t)
+            .find(|t| serving_spot(*t))
+    };
+    let serve = spot(text)
+        .or_else(|| {
+            later
+                .split(['.', '!', '?', ';'])
+                .filter(|s| {
+                    let ws = words(s);
+                    ws.iter().any(|w| {
+                        matches!(
+                            w.as_str(),
+                            "serve" | "served" | "leave" | "set" | "put" | "all"
+                        )
+                    })
+                })
+                .filter_map(spot)
+                .next_back()
+        })
         .unwrap_or(T::CounterTop);
-    let (mut coffee, mut toast, mut potato, mut apple, mut sandwich, mut salad) =
-        (0, 0, 0, 0, 0, 0);
-    let (mut potato_y, mut apple_y) = (T::Plate, T::Plate);
-    let segments = lower
-        .split([',', ';', '.', ':', '!'])
-        .flat_map(|s| s.split(" and "))
-        .collect::<Vec<_>>();
-    for seg in segments {
-        let ws = words(seg);
-        let n = ws.iter().find_map(|w| count_word(w)).unwrap_or(1);
-        let has = |k: &str| ws.iter().any(|w| super::lexicon::word_matches(w, k));
-        let dish = || {
-            mentions(seg)
-                .into_iter()
-                .map(|(_, t)| t)
-                .find(|t| matches!(t, T::Plate | T::Bowl))
-                .unwrap_or(T::Plate)
-        };
-        if has("toast") {
-            toast = n;
-        } else if has("coffee") && !has("table") {
-            coffee = n;
-        } else if has("potato") {
-            potato = n;
-            potato_y = dish();
-        } else if has("apple") {
-            apple = n;
-            apple_y = dish();
-        } else if has("sandwich") {
-            sandwich = n;
-        } else if has("salad") {
-            salad = n;
-        }
-    }
+    let [coffee, toast, potato, potato_y, apple, apple_y, sandwich, salad] = items;
+    let dish = |k: u32| if k == 1 { T::Bowl } else { T::Plate };
     let one = |k: u32| if k > 0 { "1" } else { "0" };
     [
         coffee.to_string(),
         toast.to_string(),
         potato.to_string(),
-        potato_y.name().to_string(),
+        dish(potato_y).name().to_string(),
         apple.to_string(),
-        apple_y.name().to_string(),
+        dish(apple_y).name().to_string(),
         sandwich.to_string(),
         one(sandwich).into(),
         one(sandwich).into(),
@@ -212,6 +360,73 @@ fn breakfast_arguments(text: &str) -> Vec<String> {
         serve.name().to_string(),
     ]
     .to_vec()
+}
+
+/// Breakfast items of a text: counts of coffee, toast, potato dishes, (potato
+/// dish is a bowl: 1), apple dishes, (apple dish is a bowl), sandwiches,
+/// salads.
+fn breakfast_items(text: &str) -> [u32; 8] {
+    let lower = text.to_lowercase();
+    let (mut coffee, mut toast, mut potato, mut apple, mut sandwich, mut salad) =
+        (0, 0, 0, 0, 0, 0);
+    let (mut potato_y, mut apple_y) = (0, 0);
+    let segments = lower
+        .split([',', ';', '.', ':', '!'])
+        .flat_map(|s| s.split(" and "))
+        .collect::<Vec<_>>();
+    for seg in segments {
+        let ws = words(seg);
+        // A count of dishes or items ("two plates of toast", "one coffee"),
+        // not of slices ("two cooked potato slices").
+        let item = |x: &str| {
+            matches!(
+                x,
+                "plate" | "plates" | "bowl" | "bowls" | "dish" | "dishes" | "mug" | "mugs"
+            )
+        };
+        let n = ws
+            .iter()
+            .enumerate()
+            .find_map(|(i, w)| {
+                let c = count_word(w)?;
+                for x in ws.iter().skip(i + 1).take(3) {
+                    if is_slice_word(x) {
+                        return None;
+                    }
+                    if item(x) {
+                        break;
+                    }
+                }
+                Some(c)
+            })
+            .unwrap_or(1);
+        let has = |k: &str| ws.iter().any(|w| super::lexicon::word_matches(w, k));
+        let bowl = || {
+            corrected_mentions(seg)
+                .into_iter()
+                .map(|(_, t)| t)
+                .find(|t| matches!(t, T::Plate | T::Bowl))
+                .is_some_and(|t| t == T::Bowl)
+        };
+        if has("toast") {
+            toast = n;
+        } else if has("coffee") && !has("table") {
+            coffee = n;
+        } else if has("potato") {
+            potato = n;
+            potato_y = u32::from(bowl());
+        } else if has("apple") {
+            apple = n;
+            apple_y = u32::from(bowl());
+        } else if has("sandwich") {
+            sandwich = n;
+        } else if has("salad") {
+            salad = n;
+        }
+    }
+    [
+        coffee, toast, potato, potato_y, apple, apple_y, sandwich, salad,
+    ]
 }
 
 /// The first of `options` the commander mentions, else `default`.
@@ -251,7 +466,9 @@ fn wash(out: &mut Vec<Subgoal>, x: T) {
     ]);
 }
 
-/// Cooks the held slice `s` and picks it up again (microwave if mentioned, else stove).
+/// Cooks the held slice `s` and picks it up again: in the microwave, unless the
+/// commander names the stove or a pan and not the microwave (a slice needs a
+/// pan on a burner, which a home may not have ready).
 fn cook_held(out: &mut Vec<Subgoal>, s: T, mentioned: &[T]) {
     if s == T::BreadSliced && mentioned.contains(&T::Toaster) {
         out.extend([
@@ -259,7 +476,11 @@ fn cook_held(out: &mut Vec<Subgoal>, s: T, mentioned: &[T]) {
             sg(Verb::ToggleOn, T::Toaster),
             sg(Verb::ToggleOff, T::Toaster),
         ]);
-    } else if mentioned.contains(&T::Microwave) {
+    } else if mentioned.contains(&T::Microwave)
+        || !mentioned
+            .iter()
+            .any(|t| matches!(t, T::StoveBurner | T::StoveKnob | T::Pan))
+    {
         out.extend([
             sg(Verb::Open, T::Microwave),
             sg(Verb::Place, T::Microwave),
@@ -299,6 +520,15 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
     let fill_words = mentioned
         .iter()
         .any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet));
+    // "rinse it first", "it needs washing", "the mug might be dirty" (not
+    // "a clean mug": statements say that whether or not it is dirty).
+    let wash_words = dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .flat_map(|u| words(&u.text))
+        .any(|w| {
+            w.starts_with("wash") || w.starts_with("rins") || w.starts_with("dirt") || w == "filthy"
+        });
     match task.family {
         "Water Plant" => {
             let fillable = [
@@ -313,14 +543,14 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
             ];
             let c = choose(&mentioned, &fillable, T::Cup);
             out.push(sg(Verb::Pickup, c));
-            if fill_words {
-                wash(&mut out, c);
-            }
+            // Filled at the sink whether or not the commander says so: the
+            // container found may be empty, and filling a full one is harmless.
+            wash(&mut out, c);
             out.push(sg(Verb::Pour, T::HousePlant));
         }
         "Coffee" => {
             out.push(sg(Verb::Pickup, T::Mug));
-            if fill_words {
+            if fill_words || wash_words {
                 wash(&mut out, T::Mug);
                 out.push(sg(Verb::Pour, T::Sink));
             }
@@ -496,7 +726,6 @@ fn plated(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hearth_env::dialog::Speaker;
 
     fn say(text: &str) -> Utterance {
         Utterance {
@@ -646,9 +875,17 @@ mod tests {
             },
             &[say("get the pot")],
         );
+        // The container is filled at the sink even when nobody says so.
         assert_eq!(
             w,
-            vec![sg(Verb::Pickup, T::Pot), sg(Verb::Pour, T::HousePlant)]
+            vec![
+                sg(Verb::Pickup, T::Pot),
+                sg(Verb::Place, T::Sink),
+                sg(Verb::ToggleOn, T::Faucet),
+                sg(Verb::ToggleOff, T::Faucet),
+                sg(Verb::Pickup, T::Pot),
+                sg(Verb::Pour, T::HousePlant)
+            ]
         );
     }
 }
