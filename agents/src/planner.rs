@@ -11,6 +11,7 @@
 //! [`learned::LearnedPlanner`] is a trained sequence-to-sequence network run
 //! through ONNX Runtime.
 
+pub mod arguments;
 pub mod learned;
 pub mod lexicon;
 pub mod recipes;
@@ -168,5 +169,22 @@ mod tests {
         ];
         let p = Lexicon.plan(&d3, &[sg(Verb::Navigate, T::Cabinet)]);
         assert_eq!(p, vec![sg(Verb::Open, T::Cabinet)]);
+    }
+
+    #[test]
+    fn edh_stops_after_the_last_step_of_a_message() {
+        let d = [
+            say("i'd like a plate of toast"),
+            say("slice the bread, then put the knife down on the counter"),
+        ];
+        let p = Lexicon.plan(&d, &[sg(Verb::Navigate, T::Knife)]);
+        assert_eq!(
+            p,
+            vec![
+                sg(Verb::Pickup, T::Knife),
+                sg(Verb::Slice, T::Bread),
+                sg(Verb::Place, T::CounterTop),
+            ]
+        );
     }
 }

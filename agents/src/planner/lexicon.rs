@@ -1,6 +1,26 @@
-//! The fuzzy lexicon: object names and synonyms matched word by word with a small
-//! edit distance (typos), singular/plural folded, lower case; task-family cues;
-//! counts; and the (verb, object) of a step instruction.
+//! The fuzzy lexicon: what a commander's words say about the task.
+//!
+//! - Objects: [`mentions`] reads object names with the vocabulary of
+//!   [`vocab`](super::vocab) (every catalog type, the names people use,
+//!   typos by edit distance and by sound, ordinary words never read as
+//!   names); [`corrected_mentions`] drops the names a speaker takes back
+//!   ("not a cup", "the sofa? no, the bed"). [`phrase_at`] and
+//!   [`word_matches`] are the original word-by-word matcher, which the
+//!   learned planner's tokenisation keeps with [`trained_phrases`].
+//! - Families: [`family_cue`] names the family of one text by cue words,
+//!   indirect ones included ("the plant looks thirsty", "coffee and toast
+//!   please" is a breakfast); [`detect`] finds the statement, reading two
+//!   consecutive messages together when neither names a family alone, and
+//!   hands it to [`recipes::arguments`](super::recipes::arguments), which
+//!   fills what the statement leaves out from the rest of the dialog.
+//! - Steps: [`instruction`] is the (verb, object) of one step;
+//!   [`instructions`] splits a message into its steps ([`steps`]: at
+//!   sentence ends, commas, "and", "then", "after that") and lets a bare
+//!   correction ("sorry, i mean the cup") replace the object of the step
+//!   before it.
+//! - Counts: [`count_word`] ("a", "two", "3").
+//!
+//! Everything is a pure function of the text: lower-cased words, no state.
 
 use hearth_env::catalog::ObjectType as T;
 use hearth_env::dialog::{Speaker, Utterance};
@@ -289,14 +309,15 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
         .windows(2)
         .any(|p| p[1] == "up" && p[0].starts_with("ti"));
     let all = has(&ws, "all") || has(&ws, "every") || has(&ws, "them") || tidy;
-    let coffee = has(&ws, "coffee") && !m.iter().any(|(_, t)| *t == T::CoffeeTable);
-    // The drink itself, not the machine or the table.
+    // The drink itself, not the machine or the table ("next to the coffee
+    // maker" asks for nothing).
     let drink = ws.iter().enumerate().any(|(i, w)| {
         word_matches(w, "coffee")
             && !ws
                 .get(i + 1)
                 .is_some_and(|n| matches!(n.as_str(), "table" | "machine" | "maker" | "pot"))
     });
+    let coffee = drink && !m.iter().any(|(_, t)| *t == T::CoffeeTable);
     let toast = has(&ws, "toast") || has(&ws, "tost");
     let meals = [
         drink,
@@ -404,8 +425,9 @@ pub fn corrected_mentions(text: &str) -> Vec<(usize, T)> {
     let kind = |t: T| t.has(Affordances::PICKUPABLE);
     let mut keep = vec![true; m.len()];
     for (k, &(i, _)) in m.iter().enumerate() {
+        // "not a cup", "no potato"; not "no, the bed" (a correction).
         let before = &ws[i.saturating_sub(2)..i];
-        if before.iter().any(|w| w == "not" || w == "no") {
+        if before.iter().any(|w| w == "not") || i > 0 && ws[i - 1] == "no" {
             keep[k] = false;
         }
         if let Some(&(j, u)) = m.get(k + 1) {
@@ -451,7 +473,34 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     if w("turn") || w("switch") || w("start") || w("toast") && w("it") || w("cook") && w("it") {
         return Some((Verb::ToggleOn, first));
     }
-    if w("slice") || w("cut") {
+    // "slice the bread" asks to slice; "put a slice on the plate" does not.
+    let noun = |k: usize| {
+        k > 0
+            && matches!(
+                ws[k - 1].as_str(),
+                "a" | "an"
+                    | "the"
+                    | "one"
+                    | "two"
+                    | "three"
+                    | "each"
+                    | "that"
+                    | "this"
+                    | "another"
+                    | "other"
+                    | "second"
+                    | "first"
+                    | "third"
+                    | "cooked"
+                    | "toasted"
+                    | "of"
+            )
+    };
+    let slicing = ws
+        .iter()
+        .enumerate()
+        .any(|(k, x)| word_matches(x, "slice") && !noun(k));
+    if slicing || w("cut") {
         return Some((
             Verb::Slice,
             m.iter()
@@ -578,104 +627,4 @@ pub fn detect(dialog: &[Utterance]) -> Option<Task> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn typos_plurals_and_synonyms_match() {
-        assert!(word_matches("tomatoo", "tomato"));
-        assert!(word_matches("potaot", "potato"));
-        assert!(word_matches("potatoes", "potato"));
-        assert!(word_matches("frdige", "fridge"));
-        assert!(!word_matches("pot", "potato"));
-        assert!(!word_matches("pan", "plan"));
-        let m: Vec<T> = mentions("Put it on teh coffee mcahine, not the counter top")
-            .into_iter()
-            .map(|x| x.1)
-            .collect();
-        assert_eq!(m, vec![T::CoffeeMachine, T::CounterTop]);
-        assert_eq!(mentions("the refrigerator")[0].1, T::Fridge);
-        assert_eq!(mentions("a low table")[0].1, T::CoffeeTable);
-    }
-
-    #[test]
-    fn family_cues() {
-        assert_eq!(
-            family_cue("Your task: can you water the plant?"),
-            Some("Water Plant")
-        );
-        assert_eq!(family_cue("so, can you make me a coffee?"), Some("Coffee"));
-        assert_eq!(
-            family_cue("please clean all dishes in thee room"),
-            Some("Clean All X")
-        );
-        assert_eq!(
-            family_cue("so, move every potato on a kitchen table."),
-            Some("Put All X On Y")
-        );
-        assert_eq!(
-            family_cue("put every potato in one trash."),
-            Some("Put All X In One Y")
-        );
-        assert_eq!(family_cue("cook a potato in boiling water"), Some("Boil X"));
-        assert_eq!(
-            family_cue("i'd like some toast on a clean plate."),
-            Some("Plate Of Toast")
-        );
-        assert_eq!(
-            family_cue("please place two slices of tomatoo on a plate."),
-            Some("N Slices Of X In Y")
-        );
-        assert_eq!(
-            family_cue("place two slices of cookedd potato on a bowl."),
-            Some("N Cooked Slices Of X In Y")
-        );
-        assert_eq!(family_cue("Make a sandwich."), Some("Sandwich"));
-        assert_eq!(family_cue("hello, thanks for helping."), None);
-        assert_eq!(
-            family_cue("today: two bread slices on a plate."),
-            Some("N Slices Of X In Y")
-        );
-        assert_eq!(
-            family_cue("so, all the pans need to be cleaned."),
-            Some("Clean All X")
-        );
-        assert_eq!(family_cue("Bol the potato"), Some("Boil X"));
-        assert_eq!(family_cue("put the bowl in the sink"), None);
-        assert_eq!(
-            family_cue("today we tiy up: soap in the cabinets."),
-            Some("Put All X On Y")
-        );
-    }
-
-    #[test]
-    fn instructions() {
-        assert_eq!(
-            instruction("now put that in the bin."),
-            Some((Verb::Place, Some(T::GarbageCan)))
-        );
-        assert_eq!(
-            instruction("run it under the faucet"),
-            Some((Verb::ToggleOn, Some(T::Faucet)))
-        );
-        assert_eq!(
-            instruction("Turn the water off."),
-            Some((Verb::ToggleOff, Some(T::Faucet)))
-        );
-        assert_eq!(
-            instruction("grab teh bowl"),
-            Some((Verb::Pickup, Some(T::Bowl)))
-        );
-        assert_eq!(
-            instruction("cut the potaot."),
-            Some((Verb::Slice, Some(T::Potato)))
-        );
-        assert_eq!(
-            instruction("turn on teh microwave"),
-            Some((Verb::ToggleOn, Some(T::Microwave)))
-        );
-        assert_eq!(instruction("lol."), None);
-        assert_eq!(count_word("two"), Some(2));
-        assert_eq!(count_word("3"), Some(3));
-    }
-}
+mod tests;

@@ -1,0 +1,261 @@
+//! The lexicon on single texts and on short dialogs.
+
+use super::*;
+
+#[test]
+fn typos_plurals_and_synonyms_match() {
+    assert!(word_matches("tomatoo", "tomato"));
+    assert!(word_matches("potaot", "potato"));
+    assert!(word_matches("potatoes", "potato"));
+    assert!(word_matches("frdige", "fridge"));
+    assert!(!word_matches("pot", "potato"));
+    assert!(!word_matches("pan", "plan"));
+    let m: Vec<T> = mentions("Put it on teh coffee mcahine, not the counter top")
+        .into_iter()
+        .map(|x| x.1)
+        .collect();
+    assert_eq!(m, vec![T::CoffeeMachine, T::CounterTop]);
+    assert_eq!(mentions("the refrigerator")[0].1, T::Fridge);
+    assert_eq!(mentions("a low table")[0].1, T::CoffeeTable);
+}
+
+#[test]
+fn family_cues() {
+    assert_eq!(
+        family_cue("Your task: can you water the plant?"),
+        Some("Water Plant")
+    );
+    assert_eq!(family_cue("so, can you make me a coffee?"), Some("Coffee"));
+    assert_eq!(
+        family_cue("please clean all dishes in thee room"),
+        Some("Clean All X")
+    );
+    assert_eq!(
+        family_cue("so, move every potato on a kitchen table."),
+        Some("Put All X On Y")
+    );
+    assert_eq!(
+        family_cue("put every potato in one trash."),
+        Some("Put All X In One Y")
+    );
+    assert_eq!(family_cue("cook a potato in boiling water"), Some("Boil X"));
+    assert_eq!(
+        family_cue("i'd like some toast on a clean plate."),
+        Some("Plate Of Toast")
+    );
+    assert_eq!(
+        family_cue("please place two slices of tomatoo on a plate."),
+        Some("N Slices Of X In Y")
+    );
+    assert_eq!(
+        family_cue("place two slices of cookedd potato on a bowl."),
+        Some("N Cooked Slices Of X In Y")
+    );
+    assert_eq!(family_cue("Make a sandwich."), Some("Sandwich"));
+    assert_eq!(family_cue("hello, thanks for helping."), None);
+    assert_eq!(
+        family_cue("today: two bread slices on a plate."),
+        Some("N Slices Of X In Y")
+    );
+    assert_eq!(
+        family_cue("so, all the pans need to be cleaned."),
+        Some("Clean All X")
+    );
+    assert_eq!(family_cue("Bol the potato"), Some("Boil X"));
+    assert_eq!(family_cue("put the bowl in the sink"), None);
+    assert_eq!(
+        family_cue("today we tiy up: soap in the cabinets."),
+        Some("Put All X On Y")
+    );
+}
+
+#[test]
+fn single_step_instructions() {
+    assert_eq!(
+        instruction("now put that in the bin."),
+        Some((Verb::Place, Some(T::GarbageCan)))
+    );
+    assert_eq!(
+        instruction("run it under the faucet"),
+        Some((Verb::ToggleOn, Some(T::Faucet)))
+    );
+    assert_eq!(
+        instruction("Turn the water off."),
+        Some((Verb::ToggleOff, Some(T::Faucet)))
+    );
+    assert_eq!(
+        instruction("grab teh bowl"),
+        Some((Verb::Pickup, Some(T::Bowl)))
+    );
+    assert_eq!(
+        instruction("cut the potaot."),
+        Some((Verb::Slice, Some(T::Potato)))
+    );
+    assert_eq!(
+        instruction("turn on teh microwave"),
+        Some((Verb::ToggleOn, Some(T::Microwave)))
+    );
+    assert_eq!(instruction("lol."), None);
+    assert_eq!(count_word("two"), Some(2));
+    assert_eq!(count_word("3"), Some(3));
+}
+
+fn c(text: &str) -> Utterance {
+    Utterance {
+        speaker: Speaker::Commander,
+        text: text.to_string(),
+        at: 0,
+    }
+}
+fn f(text: &str) -> Utterance {
+    Utterance {
+        speaker: Speaker::Follower,
+        text: text.to_string(),
+        at: 0,
+    }
+}
+
+#[test]
+fn multi_step_messages_split_into_steps() {
+    assert_eq!(
+        instructions("grab the knife and slice the bread, then put a slice on the plate"),
+        vec![
+            (Verb::Pickup, Some(T::Knife)),
+            (Verb::Slice, Some(T::Bread)),
+            (Verb::Place, Some(T::Plate)),
+        ]
+    );
+    assert_eq!(
+        instructions("First open the fridge. After that take out the lettuce"),
+        vec![
+            (Verb::Open, Some(T::Fridge)),
+            (Verb::Pickup, Some(T::Lettuce))
+        ]
+    );
+    assert_eq!(instructions("hi, how are you?"), vec![]);
+    // One step stays one step, as `instruction` reads it.
+    assert_eq!(
+        instructions("now put that in the bin."),
+        vec![(Verb::Place, Some(T::GarbageCan))]
+    );
+}
+
+#[test]
+fn corrections_take_names_back() {
+    assert_eq!(
+        instructions("grab the mug, sorry I mean the cup"),
+        vec![(Verb::Pickup, Some(T::Cup))]
+    );
+    let kept = |t: &str| -> Vec<T> { corrected_mentions(t).into_iter().map(|m| m.1).collect() };
+    assert_eq!(kept("Use the mug, not a cup."), vec![T::Mug]);
+    assert_eq!(kept("wait, did i say the sofa? no, the bed"), vec![T::Bed]);
+    // A place after a thing corrects nothing.
+    assert_eq!(
+        kept("the mug, sorry, it is in the sink"),
+        vec![T::Mug, T::Sink]
+    );
+}
+
+#[test]
+fn indirect_requests_name_their_family() {
+    assert_eq!(
+        family_cue("the plant looks really thirsty"),
+        Some("Water Plant")
+    );
+    assert_eq!(
+        family_cue("Today we need to pour some water on the houseplant."),
+        Some("Water Plant")
+    );
+    assert_eq!(
+        family_cue("I'm hungry, toast would be great"),
+        Some("Plate Of Toast")
+    );
+    assert_eq!(
+        family_cue("i'm hungry, could you toast a slice of bread for me"),
+        Some("Plate Of Toast")
+    );
+    assert_eq!(family_cue("coffee and toast please"), Some("Breakfast"));
+    assert_eq!(
+        family_cue("i could really use a cup of coffee right now"),
+        Some("Coffee")
+    );
+    assert_eq!(
+        family_cue("Please fry three pieces of potato and put them on a clean plate."),
+        Some("N Cooked Slices Of X In Y")
+    );
+    assert_eq!(
+        family_cue("Move the apples onto the dining table."),
+        Some("Put All X On Y")
+    );
+    assert_eq!(family_cue("the toaster is next to the coffee maker"), None);
+}
+
+#[test]
+fn tasks_read_across_messages() {
+    let task = |d: &[Utterance]| detect(d).map(|t| (t.family, t.params));
+    let p = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    // The object of "wash every one of them" is in the message before.
+    let d = [
+        c("the mugs are all dirty"),
+        c("could you wash every one of them in the sink"),
+    ];
+    assert_eq!(task(&d), Some(("Clean All X", p(&["Mug"]))));
+    // A count given when asked, and a count corrected.
+    let d = [
+        c("hey, we need bread slices on a plate"),
+        f("how many"),
+        c("two. not toasted"),
+    ];
+    assert_eq!(
+        task(&d),
+        Some((
+            "N Slices Of X In Y",
+            p(&["2", "BreadSliced", "on", "Plate"])
+        ))
+    );
+    let d = [
+        c("slice an apple and put three pieces on the plate"),
+        c("sorry, i meant two"),
+    ];
+    assert_eq!(task(&d).unwrap().1[0], "2");
+    // Recipe slices in a later message, per food.
+    let d = [
+        c("make me a sandwich"),
+        c("two pieces of toast, a slice of lettuce and two of tomato"),
+    ];
+    assert_eq!(task(&d), Some(("Sandwich", p(&["1", "2"]))));
+    let d = [
+        c("let's make a salad"),
+        c("one slice each of lettuce, tomato and cooked potato"),
+    ];
+    assert_eq!(task(&d), Some(("Salad", p(&["1", "1", "1"]))));
+    let d = [
+        c("make a salad pls. 2 lettuce and 1 tomato slice"),
+        c("no potato this time"),
+    ];
+    assert_eq!(task(&d), Some(("Salad", p(&["2", "1", "0"]))));
+    // The breakfast menu after the statement; the spot from the statement.
+    let d = [
+        c("hi, set breakfast on the dining table"),
+        f("what do you want"),
+        c("cooked potato slices on a plate, 2 of them, and an apple slice in a bowl"),
+    ];
+    let t = task(&d).unwrap();
+    assert_eq!(t.0, "Breakfast");
+    assert_eq!(t.1[..6], p(&["0", "0", "1", "Plate", "1", "Bowl"]));
+    assert_eq!(t.1[13], "DiningTable");
+    // Put all: the objects named alone first, then where they go.
+    let d = [
+        c("hi. soap bottles"),
+        c("gather every one of them on a single sink"),
+    ];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X In One Y", p(&["SoapBottle", "on", "Sink"])))
+    );
+    let d = [c("collect all the credit cards onto one shelf please")];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X In One Y", p(&["CreditCard", "on", "Shelf"])))
+    );
+}
