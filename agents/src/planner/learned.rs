@@ -670,6 +670,28 @@ mod tests {
     }
 
     #[test]
+    fn type_tokens_keep_the_phrases_training_saw() {
+        let ws = |t: &str| t.split(' ').map(str::to_string).collect::<Vec<_>>();
+        // Trained names become type tokens, the typo matcher included...
+        assert_eq!(
+            canonical_objects(ws("put the coffee cup in the frdige")),
+            ["put", "the", "#Mug", "in", "the", "#Fridge"]
+        );
+        // ...and the "place" near "plate" of the original matcher stays.
+        assert_eq!(canonical_objects(ws("place it")), ["#Plate", "it"]);
+        // Names the vocabulary added later are words here, as in training.
+        assert_eq!(
+            canonical_objects(ws("the nightstand")),
+            ["the", "nightstand"]
+        );
+        assert!(crate::planner::lexicon::phrases().len() > trained_phrases_len());
+    }
+
+    fn trained_phrases_len() -> usize {
+        crate::planner::lexicon::trained_phrases().len()
+    }
+
+    #[test]
     fn subgoal_tokens_round_trip() {
         for g in [
             Subgoal {

@@ -1,0 +1,86 @@
+//! The lexicon planner on the hand-written dialogs that are not held out: the
+//! task it detects beside the fixture's, and its plan.
+//! `cargo run --release -p hearth-agents --example human_plans [k]` (dialog
+//! `k` only; `ALL=1` prints every plan, `GEN=1` also the plan of the same
+//! instance's generated dialog). Held-out dialogs are skipped: they are kept
+//! out of any tuning.
+
+use hearth_agents::eval::human_dialogs;
+use hearth_agents::planner::{Lexicon, Planner};
+use hearth_env::dialog::{Speaker, Utterance};
+
+fn main() {
+    let only: Option<usize> = std::env::args().nth(1).and_then(|a| a.parse().ok());
+    let ds = human_dialogs().expect("fixture");
+    let mut right = 0;
+    let mut n = 0;
+    for (k, d) in ds.iter().enumerate() {
+        if d.heldout || only.is_some_and(|o| o != k) {
+            continue;
+        }
+        let u: Vec<Utterance> = d
+            .dialog
+            .iter()
+            .map(|(s, t)| Utterance {
+                speaker: if s == "Commander" {
+                    Speaker::Commander
+                } else {
+                    Speaker::Follower
+                },
+                text: t.clone(),
+                at: 0,
+            })
+            .collect();
+        let task = Lexicon.task(&u);
+        let got = task
+            .as_ref()
+            .map(|t| format!("{} {:?}", t.family, t.params))
+            .unwrap_or_else(|| "-".into());
+        // Parameters that do not change the task compare equal: a product
+        // and its source, "in" and "on", the details of an item asked 0 times.
+        let norm = |p: &[String]| -> Vec<String> {
+            let mut v: Vec<String> = p
+                .iter()
+                .map(|s| match s.as_str() {
+                    "in" => "on".to_string(),
+                    s => s.trim_end_matches("Sliced").to_string(),
+                })
+                .collect();
+            if v.len() == 14 {
+                for (count, details) in [(2, 3..4), (4, 5..6), (6, 7..9), (9, 10..13)] {
+                    if v[count] == "0" {
+                        for i in details {
+                            v[i] = "*".into();
+                        }
+                    }
+                }
+            }
+            v
+        };
+        let ok = task
+            .as_ref()
+            .is_some_and(|t| t.family == d.family && norm(&t.params) == norm(&d.params));
+        n += 1;
+        right += usize::from(ok);
+        println!(
+            "{k:02} {} want {} {:?}\n   got  {got}",
+            if ok { "OK " } else { "BAD" },
+            d.family,
+            d.params
+        );
+        let show = |plan: &[hearth_env::subgoal::Subgoal]| -> String {
+            plan.iter()
+                .map(|g| format!("{:?}:{}", g.verb, g.class.name()))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        if only.is_some() || !ok || std::env::var("ALL").is_ok() {
+            println!("   plan {}", show(&Lexicon.plan(&u, &[])));
+            if std::env::var("GEN").is_ok() {
+                let inst = hearth_agents::eval::human_instance_with(k, d, true).expect("instance");
+                println!("   gen  {}", show(&Lexicon.plan(&inst.dialog, &[])));
+            }
+        }
+    }
+    println!("tasks right: {right}/{n}");
+}
