@@ -149,6 +149,10 @@ def test_hand_written_dialogs_and_planner_quality(dataset: Path, tmp_path: Path)
                         dialogs="human-heldout", limit=2, progress=False)  # fmt: skip
     heldout_ids = [h["id"] for h, x in zip(human, _core.human_dialogs_heldout(), strict=True) if x]
     assert _ids(tmp_path / "hh") == heldout_ids[:2] and held["overall"]["sr"] == 1.0
+    # The held-out part's control: the same held-out instances, generated dialogs.
+    evaluate.run("expert", "tfd", "valid_seen", tmp_path / "hg", dataset=dataset,
+                 dialogs="human-heldout-generated", limit=2, progress=False)  # fmt: skip
+    assert _ids(tmp_path / "hg") == heldout_ids[:2]
     for scores in q.values():
         for v in scores.values():
             assert 0 <= v["exact"] <= v["edit"] <= 1 and 0 <= v["exact_no_nav"] <= 1

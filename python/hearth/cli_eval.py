@@ -184,7 +184,7 @@ def add_parsers(sub: Any) -> None:
         default="generated",
         help="TfD: the dataset's dialogs (default), the hand-written human-style ones "
         "(human, or only the held-out ones: human-heldout), or the same instances with the "
-        "generator's dialogs (human-generated)",
+        "generator's dialogs (human-generated, human-heldout-generated)",
     )
     e.add_argument(
         "--planner",

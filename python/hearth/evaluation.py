@@ -58,8 +58,9 @@ BENCHMARKS: dict[str, str] = {"edh": "edh", "tfd": "tfd", "tatc": "tatc"}
 ABLATIONS: tuple[str, ...] = tuple(_core.JARVIS_ABLATIONS)
 #: Dialog sources: the dataset's generated dialogs; the hand-written human-style ones
 #: ("human"), or only their held-out part ("human-heldout"); the same instances with the
-#: generator's dialogs ("human-generated", the control: same homes and tasks).
-DIALOGS = ("generated", "human", "human-heldout", "human-generated")
+#: generator's dialogs ("human-generated", the control: same homes and tasks), or only the
+#: held-out ones ("human-heldout-generated", the held-out part's control).
+DIALOGS = ("generated", "human", "human-heldout", "human-generated", "human-heldout-generated")
 #: The TATC commander's information levels (Table 2).
 COMMANDER_LEVELS: tuple[str, ...] = tuple(_core.COMMANDER_LEVELS)
 #: Failure-count buckets of Table 5.
@@ -128,7 +129,8 @@ def run(
     (TfD only) evaluates on the hand-written human-style dialogs instead of the
     split's instances (each in the first unseen home where its task is feasible);
     ``"human-heldout"`` on their held-out part; ``"human-generated"`` on the same
-    instances with the generator's dialogs (the control for the dialogs' effect).
+    instances with the generator's dialogs (the control for the dialogs' effect), and
+    ``"human-heldout-generated"`` on the held-out part's instances with theirs.
     """
     rust = isinstance(agent, str) and agent in AGENTS
     if isinstance(agent, str):
@@ -196,8 +198,8 @@ def run(
             ablation = "no_exploration"
     part = data.load(split, dataset)
     if dialogs != "generated":
-        raws = _core.human_tfd_instances(dialogs == "human-generated")
-        if dialogs == "human-heldout":
+        raws = _core.human_tfd_instances(dialogs.endswith("-generated"))
+        if dialogs in ("human-heldout", "human-heldout-generated"):
             raws = [r for r, h in zip(raws, _core.human_dialogs_heldout(), strict=True) if h]
         instances = [data.TfdInstance.from_json(r) for r in raws]
     else:
@@ -610,8 +612,8 @@ def evaluate(
         seed: seed of stochastic policies (each instance's ``reset(seed=...)`` gets
             its own seed from this one and its id).
         commander: TATC commander information level.
-        dialogs: "generated", or (TfD only) "human", "human-heldout" or "human-generated"
-            (see :func:`run`).
+        dialogs: "generated", or (TfD only) "human", "human-heldout", "human-generated" or
+            "human-heldout-generated" (see :func:`run`).
         dataset: a dataset folder (default: the cache).
         progress: show a progress bar.
 
@@ -699,6 +701,7 @@ def render_summary(s: dict[str, Any]) -> str:
             "human": ", hand-written dialogs",
             "human-heldout": ", held-out hand-written dialogs",
             "human-generated": ", generated dialogs of the hand-written dialogs' instances",
+            "human-heldout-generated": ", generated dialogs of the held-out dialogs' instances",
         }.get(c["dialogs"], f", {c['dialogs']} dialogs")
     out = [
         f"# {title} on {c['benchmark'].upper()} {c['split']}",
