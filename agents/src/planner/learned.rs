@@ -118,12 +118,13 @@ const EXTRA_NAMES: &[(&str, T)] = &[
     ("greens", T::Lettuce),
 ];
 
-/// Object phrases for canonicalisation: the lexicon's and [`EXTRA_NAMES`],
+/// Object phrases for canonicalisation: the lexicon's original ones (the
+/// planners were trained on them, see `lexicon::trained_phrases`) and [`EXTRA_NAMES`],
 /// longest first.
 fn object_phrases() -> &'static [(Vec<String>, T)] {
     static PHRASES: OnceLock<Vec<(Vec<String>, T)>> = OnceLock::new();
     PHRASES.get_or_init(|| {
-        let mut out: Vec<(Vec<String>, T)> = super::lexicon::phrases().to_vec();
+        let mut out: Vec<(Vec<String>, T)> = super::lexicon::trained_phrases().to_vec();
         out.extend(EXTRA_NAMES.iter().map(|(p, t)| (words(p), *t)));
         out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
         out
@@ -666,6 +667,28 @@ mod tests {
         );
         assert_eq!(words("a1b  C"), ["a", "1", "b", "c"]);
         assert!(words("   ").is_empty());
+    }
+
+    #[test]
+    fn type_tokens_keep_the_phrases_training_saw() {
+        let ws = |t: &str| t.split(' ').map(str::to_string).collect::<Vec<_>>();
+        // Trained names become type tokens, the typo matcher included...
+        assert_eq!(
+            canonical_objects(ws("put the coffee cup in the frdige")),
+            ["put", "the", "#Mug", "in", "the", "#Fridge"]
+        );
+        // ...and the "place" near "plate" of the original matcher stays.
+        assert_eq!(canonical_objects(ws("place it")), ["#Plate", "it"]);
+        // Names the vocabulary added later are words here, as in training.
+        assert_eq!(
+            canonical_objects(ws("the nightstand")),
+            ["the", "nightstand"]
+        );
+        assert!(crate::planner::lexicon::phrases().len() > trained_phrases_len());
+    }
+
+    fn trained_phrases_len() -> usize {
+        crate::planner::lexicon::trained_phrases().len()
     }
 
     #[test]

@@ -1,6 +1,26 @@
-//! The fuzzy lexicon: object names and synonyms matched word by word with a small
-//! edit distance (typos), singular/plural folded, lower case; task-family cues;
-//! counts; and the (verb, object) of a step instruction.
+//! The fuzzy lexicon: what a commander's words say about the task.
+//!
+//! - Objects: [`mentions`] reads object names with the vocabulary of
+//!   [`vocab`](super::vocab) (every catalog type, the names people use,
+//!   typos by edit distance and by sound, ordinary words never read as
+//!   names); [`corrected_mentions`] drops the names a speaker takes back
+//!   ("not a cup", "the sofa? no, the bed"). [`phrase_at`] and
+//!   [`word_matches`] are the original word-by-word matcher, which the
+//!   learned planner's tokenisation keeps with [`trained_phrases`].
+//! - Families: [`family_cue`] names the family of one text by cue words,
+//!   indirect ones included ("the plant looks thirsty", "coffee and toast
+//!   please" is a breakfast); [`detect`] finds the statement, reading two
+//!   consecutive messages together when neither names a family alone, and
+//!   hands it to [`recipes::arguments`](super::recipes::arguments), which
+//!   fills what the statement leaves out from the rest of the dialog.
+//! - Steps: [`instruction`] is the (verb, object) of one step;
+//!   [`instructions`] splits a message into its steps ([`steps`]: at
+//!   sentence ends, commas, "and", "then", "after that") and lets a bare
+//!   correction ("sorry, i mean the cup") replace the object of the step
+//!   before it.
+//! - Counts: [`count_word`] ("a", "two", "3").
+//!
+//! Everything is a pure function of the text: lower-cased words, no state.
 
 use hearth_env::catalog::ObjectType as T;
 use hearth_env::dialog::{Speaker, Utterance};
@@ -15,7 +35,8 @@ pub struct Task {
     pub params: Vec<String>,
 }
 
-/// Extra names beyond the split type name.
+/// The lexicon's original names beyond the split type name (the
+/// vocabulary's first entries; see [`trained_phrases`]).
 const SYNONYMS: &[(&str, T)] = &[
     ("refrigerator", T::Fridge),
     ("fridge", T::Fridge),
@@ -145,23 +166,35 @@ fn split_camel(name: &str) -> String {
     out.replace("t v", "tv")
 }
 
-/// Every object phrase the lexicon knows (type names split into words, and the
-/// synonyms), longest first, with its type.
+/// Every object phrase the lexicon knows (the whole [`vocab`](super::vocab):
+/// type names split into words, synonyms, the names people use), longest
+/// first, with its type.
 pub fn phrases() -> &'static [(Vec<String>, T)] {
     static PHRASES: std::sync::OnceLock<Vec<(Vec<String>, T)>> = std::sync::OnceLock::new();
-    PHRASES.get_or_init(lexicon)
+    PHRASES.get_or_init(|| {
+        super::vocab::entries()
+            .iter()
+            .map(|e| (e.words.clone(), e.ty))
+            .collect()
+    })
 }
 
-fn lexicon() -> Vec<(Vec<String>, T)> {
-    let mut out: Vec<(Vec<String>, T)> = T::ALL
-        .iter()
-        .filter(|t| !matches!(t, T::Floor | T::Wall))
-        .map(|&t| (words(&split_camel(t.name())), t))
-        .collect();
-    out.extend(SYNONYMS.iter().map(|(s, t)| (words(s), *t)));
-    // Longest phrases first, so "coffee table" wins over "table".
-    out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
-    out
+/// The lexicon's original phrases (type names split into words and the first
+/// synonym list, longest first), frozen: the learned planner's type tokens
+/// were trained on them, so its tokenisation reads them and only them.
+pub fn trained_phrases() -> &'static [(Vec<String>, T)] {
+    static PHRASES: std::sync::OnceLock<Vec<(Vec<String>, T)>> = std::sync::OnceLock::new();
+    PHRASES.get_or_init(|| {
+        let mut out: Vec<(Vec<String>, T)> = T::ALL
+            .iter()
+            .filter(|t| !matches!(t, T::Floor | T::Wall))
+            .map(|&t| (words(&split_camel(t.name())), t))
+            .collect();
+        out.extend(SYNONYMS.iter().map(|(s, t)| (words(s), *t)));
+        // Longest phrases first, so "coffee table" wins over "table".
+        out.sort_by_key(|(w, _)| std::cmp::Reverse(w.len()));
+        out
+    })
 }
 
 /// The first phrase of `lex` (longest first) that words `ws` spell from word
@@ -177,15 +210,15 @@ pub fn phrase_at(ws: &[String], i: usize, lex: &[(Vec<String>, T)]) -> Option<(u
         .map(|(p, t)| (p.len(), *t))
 }
 
-/// Object mentions in a text, in order: (word index, type).
+/// Object mentions in a text, in order: (word index, type), read with the
+/// whole vocabulary and its matcher ([`vocab::match_at`](super::vocab::match_at)).
 pub fn mentions(text: &str) -> Vec<(usize, T)> {
     let ws = words(text);
     let mut out = Vec::new();
     let mut i = 0;
     while i < ws.len() {
-        match phrase_at(&ws, i, phrases()) {
+        match super::vocab::match_at(&ws, i) {
             Some((n, t)) => {
-                // "coffee" alone is the drink, not a machine or table.
                 out.push((i, t));
                 i += n;
             }
@@ -243,61 +276,181 @@ fn stem(ws: &[String], stem: &str) -> bool {
     })
 }
 
-/// The family a statement names, by cue words.
+/// Whether a word is a form of "cook" (cook, cooked, fry, fried, microwaved...).
+fn cooking(ws: &[String]) -> bool {
+    ws.iter().any(|w| {
+        w.starts_with("cook")
+            || w.starts_with("fri")
+            || w.starts_with("fry")
+            || w.starts_with("roast")
+            || w.starts_with("microwav")
+            || w == "heat"
+            || w == "heated"
+    })
+}
+
+/// Whether the text asks for slices ("slice", "slices", "pieces", "wedges").
+fn slices_asked(ws: &[String]) -> bool {
+    has(ws, "slice")
+        || has(ws, "slices")
+        || ws
+            .iter()
+            .any(|w| w == "piece" || w == "pieces" || w.starts_with("wedge"))
+}
+
+/// The family a statement names, by cue words. Indirect phrasings count
+/// ("the plant looks thirsty", "i'm hungry, toast would be great"), and a
+/// statement that names two meals (coffee and toast) is a breakfast.
 pub fn family_cue(text: &str) -> Option<&'static str> {
     let ws = words(text);
-    let m = mentions(text);
-    let slice = has(&ws, "slice") || has(&ws, "slices");
+    let m = corrected_mentions(text);
+    let slice = slices_asked(&ws);
     let tidy = ws
         .windows(2)
         .any(|p| p[1] == "up" && p[0].starts_with("ti"));
     let all = has(&ws, "all") || has(&ws, "every") || has(&ws, "them") || tidy;
-    Some(if has(&ws, "breakfast") {
-        "Breakfast"
-    } else if has(&ws, "sandwich") {
-        "Sandwich"
-    } else if has(&ws, "salad") {
-        "Salad"
-    } else if ws.iter().any(|w| {
-        w.starts_with("boil") || (w != "bowl" && w.len() >= 3 && edit_distance(w, "boil") <= 1)
-    }) {
-        "Boil X"
-    } else if has(&ws, "toast") && !slice || has(&ws, "toast") && has(&ws, "plate") {
-        "Plate Of Toast"
-    } else if slice && food(text).is_some() {
-        if has(&ws, "cooked") {
-            "N Cooked Slices Of X In Y"
+    // The drink itself, not the machine or the table ("next to the coffee
+    // maker" asks for nothing).
+    let drink = ws.iter().enumerate().any(|(i, w)| {
+        word_matches(w, "coffee")
+            && !ws
+                .get(i + 1)
+                .is_some_and(|n| matches!(n.as_str(), "table" | "machine" | "maker" | "pot"))
+    });
+    let coffee = drink && !m.iter().any(|(_, t)| *t == T::CoffeeTable);
+    let toast = has(&ws, "toast") || has(&ws, "tost");
+    let meals = [
+        drink,
+        toast && !has(&ws, "sandwich"),
+        has(&ws, "sandwich") || has(&ws, "sandwhich"),
+        has(&ws, "salad"),
+    ];
+    let plant = m.iter().any(|(_, t)| *t == T::HousePlant) || has(&ws, "plant");
+    let thirsty = has(&ws, "water")
+        || has(&ws, "dry")
+        || ws.iter().any(|w| {
+            w.starts_with("thirst")
+                || w.starts_with("drink")
+                || w.starts_with("wilt")
+                || w.starts_with("watr")
+                || w == "pour"
+        });
+    let plural_x = m.first().is_some_and(|(i, _)| {
+        let w = &ws[*i..];
+        w.iter()
+            .take(3)
+            .any(|x| x.len() > 3 && x.ends_with('s') && !x.ends_with("ss"))
+    });
+    let moving = ["move", "put", "bring", "gather", "collect", "place", "take"]
+        .iter()
+        .any(|k| ws.iter().any(|w| w == k));
+    Some(
+        if has(&ws, "breakfast") || meals.iter().filter(|x| **x).count() >= 2 {
+            "Breakfast"
+        } else if has(&ws, "sandwich") || has(&ws, "sandwhich") {
+            "Sandwich"
+        } else if has(&ws, "salad") {
+            "Salad"
+        } else if ws.iter().any(|w| {
+            w.starts_with("boil") || (w != "bowl" && w.len() >= 3 && edit_distance(w, "boil") <= 1)
+        }) {
+            "Boil X"
+        } else if toast && (!slice || has(&ws, "plate") || food(text) == Some(T::Bread)) {
+            "Plate Of Toast"
+        } else if slice && food(text).is_some() {
+            if has(&ws, "cooked") || cooking(&ws) {
+                "N Cooked Slices Of X In Y"
+            } else {
+                "N Slices Of X In Y"
+            }
+        } else if coffee {
+            "Coffee"
+        } else if plant && thirsty {
+            "Water Plant"
+        } else if (stem(&ws, "clean") || stem(&ws, "rinse") || stem(&ws, "wash")) && all {
+            "Clean All X"
+        } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
+            "Put All X In One Y"
+        } else if all && m.len() >= 2 || moving && plural_x && m.len() >= 2 {
+            "Put All X On Y"
         } else {
-            "N Slices Of X In Y"
-        }
-    } else if has(&ws, "coffee") && !m.iter().any(|(_, t)| *t == T::CoffeeTable) {
-        "Coffee"
-    } else if has(&ws, "plant") && (has(&ws, "water") || has(&ws, "dry")) {
-        "Water Plant"
-    } else if (stem(&ws, "clean") || stem(&ws, "rinse") || stem(&ws, "wash")) && all {
-        "Clean All X"
-    } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
-        "Put All X In One Y"
-    } else if all && m.len() >= 2 {
-        "Put All X On Y"
-    } else {
-        return None;
-    })
+            return None;
+        },
+    )
 }
 
 /// The first commander utterance that names a family (the task statement).
 pub fn statement(dialog: &[Utterance]) -> Option<(&'static str, &str)> {
+    let said: Vec<&Utterance> = dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .collect();
+    if let Some(found) = said
+        .iter()
+        .find_map(|u| family_cue(&u.text).map(|f| (f, u.text.as_str())))
+    {
+        return Some(found);
+    }
+    None
+}
+
+/// Every commander utterance as one text, in order, each ending a sentence.
+pub fn commander_text(dialog: &[Utterance]) -> String {
     dialog
         .iter()
         .filter(|u| u.speaker == Speaker::Commander)
-        .find_map(|u| family_cue(&u.text).map(|f| (f, u.text.as_str())))
+        .map(|u| {
+            let t = u.text.trim();
+            if t.ends_with(['.', '!', '?']) {
+                t.to_string()
+            } else {
+                format!("{t}.")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Words that take back what was just said ("the mug, sorry, i mean the cup").
+const CORRECTIONS: &[&str] = &["sorry", "mean", "actually", "rather", "instead", "oops"];
+
+/// [`mentions`] less the names the speaker takes back: a name negated ("the
+/// mug, not a cup": the cup) and a name corrected by a later one of the same
+/// kind ("the sofa? no, the bed", "the mug, sorry i mean the cup": the sofa,
+/// the mug). Kinds: things to carry, and places to put them.
+pub fn corrected_mentions(text: &str) -> Vec<(usize, T)> {
+    use hearth_env::catalog::Affordances;
+    let ws = words(text);
+    let m = mentions(text);
+    let kind = |t: T| t.has(Affordances::PICKUPABLE);
+    let mut keep = vec![true; m.len()];
+    for (k, &(i, _)) in m.iter().enumerate() {
+        // "not a cup", "no potato"; not "no, the bed" (a correction).
+        let before = &ws[i.saturating_sub(2)..i];
+        if before.iter().any(|w| w == "not") || i > 0 && ws[i - 1] == "no" {
+            keep[k] = false;
+        }
+        if let Some(&(j, u)) = m.get(k + 1) {
+            let between = &ws[i + 1..j];
+            let corrected = between
+                .iter()
+                .any(|w| CORRECTIONS.contains(&w.as_str()) || w == "no" || w == "wait");
+            if corrected && kind(u) == kind(m[k].1) && j - i <= 8 {
+                keep[k] = false;
+            }
+        }
+    }
+    m.into_iter()
+        .zip(keep)
+        .filter_map(|(x, k)| k.then_some(x))
+        .collect()
 }
 
 /// The (verb, object) a step instruction asks for, e.g. "now put that in the sink"
 /// -> (Place, Sink), "turn the water on" -> (ToggleOn, Faucet).
 pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     let ws = words(text);
-    let m = mentions(text);
+    let m = corrected_mentions(text);
     let first = m.first().map(|(_, t)| t.task_class());
     let last = m.last().map(|(_, t)| t.task_class());
     let w = |k: &str| has(&ws, k);
@@ -320,7 +473,34 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     if w("turn") || w("switch") || w("start") || w("toast") && w("it") || w("cook") && w("it") {
         return Some((Verb::ToggleOn, first));
     }
-    if w("slice") || w("cut") {
+    // "slice the bread" asks to slice; "put a slice on the plate" does not.
+    let noun = |k: usize| {
+        k > 0
+            && matches!(
+                ws[k - 1].as_str(),
+                "a" | "an"
+                    | "the"
+                    | "one"
+                    | "two"
+                    | "three"
+                    | "each"
+                    | "that"
+                    | "this"
+                    | "another"
+                    | "other"
+                    | "second"
+                    | "first"
+                    | "third"
+                    | "cooked"
+                    | "toasted"
+                    | "of"
+            )
+    };
+    let slicing = ws
+        .iter()
+        .enumerate()
+        .any(|(k, x)| word_matches(x, "slice") && !noun(k));
+    if slicing || w("cut") {
         return Some((
             Verb::Slice,
             m.iter()
@@ -346,11 +526,71 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     None
 }
 
+/// Splits a message into its steps: at sentence ends, commas, semicolons,
+/// "and", "then", "after that", "first", "next", "finally".
+pub fn steps(text: &str) -> Vec<String> {
+    let lower = text.to_lowercase();
+    let mut out = vec![];
+    for sentence in lower.split(['.', ';', '!', '?', ',']) {
+        let ws = words(sentence);
+        let mut cur: Vec<String> = vec![];
+        let mut k = 0;
+        while k < ws.len() {
+            let w = ws[k].as_str();
+            let two = ws.get(k + 1).map(String::as_str);
+            let cut = matches!(w, "and" | "then" | "next" | "finally" | "afterwards")
+                || (w == "after" && two == Some("that"));
+            if cut {
+                if !cur.is_empty() {
+                    out.push(cur.join(" "));
+                    cur.clear();
+                }
+                k += if w == "after" { 2 } else { 1 };
+                continue;
+            }
+            cur.push(ws[k].clone());
+            k += 1;
+        }
+        if !cur.is_empty() {
+            out.push(cur.join(" "));
+        }
+    }
+    out
+}
+
+/// Every (verb, object) a message asks for, in order: "grab the knife and
+/// slice the bread, then put a slice on the plate" -> (Pickup, Knife),
+/// (Slice, Bread), (Place, Plate). A part that names an object but no verb
+/// ("the mug, sorry i mean the cup") corrects the step before it; a step that
+/// names no verb is dropped.
+pub fn instructions(text: &str) -> Vec<(Verb, Option<T>)> {
+    let mut out: Vec<(Verb, Option<T>)> = vec![];
+    for part in steps(text) {
+        match instruction(&part) {
+            Some(step) => out.push(step),
+            None => {
+                // An object alone takes the place of the last step's object
+                // when it is of the same kind.
+                let m = corrected_mentions(&part);
+                if let (Some(last), Some(&(_, t))) = (out.last_mut(), m.last()) {
+                    let fixes = words(&part)
+                        .iter()
+                        .any(|w| CORRECTIONS.contains(&w.as_str()) || w == "no");
+                    if fixes && last.1.is_some() {
+                        last.1 = Some(t.task_class());
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Every type the commander mentions anywhere, in order of first mention.
 pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
     let mut out: Vec<T> = Vec::new();
     for u in dialog.iter().filter(|u| u.speaker == Speaker::Commander) {
-        for (_, t) in mentions(&u.text) {
+        for (_, t) in corrected_mentions(&u.text) {
             if !out.contains(&t) {
                 out.push(t);
             }
@@ -361,110 +601,30 @@ pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
 
 /// The task a dialog describes: family from the statement, arguments from it (and
 /// from later instructions where the statement is vague).
+///
+/// The statement is the first commander utterance that names a family; when
+/// none does, two consecutive commander utterances read together ("the mugs
+/// are all dirty" / "could you wash every one of them"), then all of them.
 pub fn detect(dialog: &[Utterance]) -> Option<Task> {
-    let (family, text) = statement(dialog)?;
-    super::recipes::arguments(family, text, dialog)
+    if let Some((family, text)) = statement(dialog) {
+        return super::recipes::arguments(family, text, dialog);
+    }
+    let said: Vec<&str> = dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .map(|u| u.text.as_str())
+        .collect();
+    let joined = said
+        .windows(2)
+        .map(|p| format!("{} {}", p[0], p[1]))
+        .chain(std::iter::once(commander_text(dialog)));
+    for text in joined {
+        if let Some(family) = family_cue(&text) {
+            return super::recipes::arguments(family, &text, dialog);
+        }
+    }
+    None
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn typos_plurals_and_synonyms_match() {
-        assert!(word_matches("tomatoo", "tomato"));
-        assert!(word_matches("potaot", "potato"));
-        assert!(word_matches("potatoes", "potato"));
-        assert!(word_matches("frdige", "fridge"));
-        assert!(!word_matches("pot", "potato"));
-        assert!(!word_matches("pan", "plan"));
-        let m: Vec<T> = mentions("Put it on teh coffee mcahine, not the counter top")
-            .into_iter()
-            .map(|x| x.1)
-            .collect();
-        assert_eq!(m, vec![T::CoffeeMachine, T::CounterTop]);
-        assert_eq!(mentions("the refrigerator")[0].1, T::Fridge);
-        assert_eq!(mentions("a low table")[0].1, T::CoffeeTable);
-    }
-
-    #[test]
-    fn family_cues() {
-        assert_eq!(
-            family_cue("Your task: can you water the plant?"),
-            Some("Water Plant")
-        );
-        assert_eq!(family_cue("so, can you make me a coffee?"), Some("Coffee"));
-        assert_eq!(
-            family_cue("please clean all dishes in thee room"),
-            Some("Clean All X")
-        );
-        assert_eq!(
-            family_cue("so, move every potato on a kitchen table."),
-            Some("Put All X On Y")
-        );
-        assert_eq!(
-            family_cue("put every potato in one trash."),
-            Some("Put All X In One Y")
-        );
-        assert_eq!(family_cue("cook a potato in boiling water"), Some("Boil X"));
-        assert_eq!(
-            family_cue("i'd like some toast on a clean plate."),
-            Some("Plate Of Toast")
-        );
-        assert_eq!(
-            family_cue("please place two slices of tomatoo on a plate."),
-            Some("N Slices Of X In Y")
-        );
-        assert_eq!(
-            family_cue("place two slices of cookedd potato on a bowl."),
-            Some("N Cooked Slices Of X In Y")
-        );
-        assert_eq!(family_cue("Make a sandwich."), Some("Sandwich"));
-        assert_eq!(family_cue("hello, thanks for helping."), None);
-        assert_eq!(
-            family_cue("today: two bread slices on a plate."),
-            Some("N Slices Of X In Y")
-        );
-        assert_eq!(
-            family_cue("so, all the pans need to be cleaned."),
-            Some("Clean All X")
-        );
-        assert_eq!(family_cue("Bol the potato"), Some("Boil X"));
-        assert_eq!(family_cue("put the bowl in the sink"), None);
-        assert_eq!(
-            family_cue("today we tiy up: soap in the cabinets."),
-            Some("Put All X On Y")
-        );
-    }
-
-    #[test]
-    fn instructions() {
-        assert_eq!(
-            instruction("now put that in the bin."),
-            Some((Verb::Place, Some(T::GarbageCan)))
-        );
-        assert_eq!(
-            instruction("run it under the faucet"),
-            Some((Verb::ToggleOn, Some(T::Faucet)))
-        );
-        assert_eq!(
-            instruction("Turn the water off."),
-            Some((Verb::ToggleOff, Some(T::Faucet)))
-        );
-        assert_eq!(
-            instruction("grab teh bowl"),
-            Some((Verb::Pickup, Some(T::Bowl)))
-        );
-        assert_eq!(
-            instruction("cut the potaot."),
-            Some((Verb::Slice, Some(T::Potato)))
-        );
-        assert_eq!(
-            instruction("turn on teh microwave"),
-            Some((Verb::ToggleOn, Some(T::Microwave)))
-        );
-        assert_eq!(instruction("lol."), None);
-        assert_eq!(count_word("two"), Some(2));
-        assert_eq!(count_word("3"), Some(3));
-    }
-}
+mod tests;

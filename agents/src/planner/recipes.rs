@@ -1,12 +1,14 @@
-//! Per-family recipes: a detected task (family + arguments) expanded into subgoals,
+//! Per-family recipes: a detected task (family + arguments, read by
+//! [`arguments`]) expanded into subgoals,
 //! FILM-style templates of (verb, object) steps. Navigation is implicit (the executor
 //! goes to each interaction's object). Choices the family leaves open (which
 //! container carries water, microwave or stove, knife or butter knife, which table)
 //! follow what the commander mentions anywhere in the dialog.
 
-use super::lexicon::{all_mentions, count_word, mentions, words, Task};
-use hearth_env::catalog::{classes, Affordances, ObjectType as T};
-use hearth_env::dialog::Utterance;
+pub use super::arguments::arguments;
+use super::lexicon::{all_mentions, words, Task};
+use hearth_env::catalog::{classes, ObjectType as T};
+use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};
 
 fn sg(verb: Verb, class: T) -> Subgoal {
@@ -15,204 +17,6 @@ fn sg(verb: Verb, class: T) -> Subgoal {
 
 /// How many instances an "all" recipe handles (the planner cannot count them).
 pub const ALL_REPEAT: usize = 3;
-
-fn class_word(ws: &[String], m: &[(usize, T)], i: usize) -> Option<String> {
-    // Class sets by their nouns.
-    let w = ws.get(i).map(String::as_str).unwrap_or("");
-    let _ = m;
-    Some(
-        match w {
-            "dish" | "dishes" | "dishware" => "Dishware",
-            "drinkware" => "Drinkware",
-            "tables" | "surface" | "surfaces" => "Tables",
-            _ => return None,
-        }
-        .to_string(),
-    )
-}
-
-/// The (X, prep, Y) of a "put"/"clean"/"slices" statement.
-fn xy(text: &str) -> (Option<String>, String, Option<String>) {
-    let ws = words(text);
-    let m = mentions(text);
-    let prep_at = ws
-        .iter()
-        .position(|w| w == "in" || w == "on" || w == "into");
-    let prep = prep_at.map_or("on", |i| if ws[i] == "on" { "on" } else { "in" });
-    let mut x = None;
-    let mut y = None;
-    for (i, w) in ws.iter().enumerate() {
-        let set = class_word(&ws, &m, i);
-        let ty = m
-            .iter()
-            .find(|(k, _)| *k == i)
-            .map(|(_, t)| t.name().to_string());
-        let Some(name) = set.or(ty) else {
-            let _ = w;
-            continue;
-        };
-        if prep_at.is_some_and(|p| i > p) {
-            if y.is_none() {
-                y = Some(name);
-            }
-        } else if x.is_none() {
-            x = Some(name);
-        }
-    }
-    (x, prep.to_string(), y)
-}
-
-fn slices_count(ws: &[String], food: &str) -> u32 {
-    // "two slices of tomato", "3 tomato slices", "a tomato slice".
-    for i in 0..ws.len() {
-        let fits = |j: usize| {
-            ws.get(j)
-                .is_some_and(|w| super::lexicon::word_matches(w, food))
-        };
-        let is_slice = |j: usize| ws.get(j).is_some_and(|w| w.starts_with("slice"));
-        if fits(i) {
-            if is_slice(i + 1) {
-                if let Some(n) = i.checked_sub(1).and_then(|j| count_word(&ws[j])) {
-                    return n;
-                }
-                if let Some(n) = i.checked_sub(2).and_then(|j| count_word(&ws[j])) {
-                    return n;
-                }
-            }
-            // "<n> slices of (cooked) food"
-            for back in 2..=4 {
-                if let Some(j) = i.checked_sub(back) {
-                    if is_slice(j + 1) || is_slice(j) {
-                        let k = if is_slice(j + 1) {
-                            j
-                        } else {
-                            j.wrapping_sub(1)
-                        };
-                        if let Some(n) = ws.get(k).and_then(|w| count_word(w)) {
-                            return n;
-                        }
-                    }
-                }
-            }
-            return 1;
-        }
-    }
-    0
-}
-
-/// The parameters of `family` from its statement `text` (and the dialog for defaults).
-pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Option<Task> {
-    let params: Vec<String> = match family {
-        "Water Plant" | "Coffee" | "Plate Of Toast" => vec![],
-        "Boil X" => vec!["Potato".into()],
-        "Clean All X" => {
-            let (x, _, _) = xy(text);
-            vec![x.unwrap_or_else(|| "Dishware".into())]
-        }
-        "Put All X On Y" | "Put All X In One Y" => {
-            let (x, prep, y) = xy(text);
-            vec![x?, prep, y?]
-        }
-        "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => {
-            let ws = words(text);
-            let food = super::lexicon::food(text)?;
-            let product = food.info().slices_into.map(|(p, _)| p)?;
-            let fname = food.name().to_lowercase();
-            let n = slices_count(&ws, &fname).max(1);
-            let (_, prep, y) = xy(text);
-            let y = y
-                .filter(|y| T::from_name(y).is_some_and(|t| t.has(Affordances::RECEPTACLE)))
-                .unwrap_or_else(|| "Plate".into());
-            vec![n.to_string(), product.name().into(), prep, y]
-        }
-        "Sandwich" | "Salad" => {
-            let ws = words(text);
-            let mut p = vec![
-                slices_count(&ws, "lettuce").to_string(),
-                slices_count(&ws, "tomato").to_string(),
-            ];
-            if family == "Salad" {
-                p.push(slices_count(&ws, "potato").to_string());
-            }
-            p
-        }
-        "Breakfast" => breakfast_arguments(text),
-        _ => {
-            let _ = dialog;
-            return None;
-        }
-    };
-    Some(Task { family, params })
-}
-
-/// Breakfast's 14 parameters from its statement ("a coffee, two plates of
-/// toast, a bowl with two cooked potato slices, a plate with an apple slice, a
-/// sandwich and a salad, all on the counter"): counts per item, the dishes'
-/// receptacles, and the serving receptacle (the last one named). A sandwich
-/// and a salad default to one slice of each of their foods (the statement does
-/// not say).
-fn breakfast_arguments(text: &str) -> Vec<String> {
-    let lower = text.to_lowercase();
-    let receptacle = |t: &T| t.has(Affordances::RECEPTACLE);
-    let serve = mentions(text)
-        .into_iter()
-        .rev()
-        .map(|(_, t)| t)
-        .find(|t| receptacle(t) && !matches!(t, T::Plate | T::Bowl))
-        .unwrap_or(T::CounterTop);
-    let (mut coffee, mut toast, mut potato, mut apple, mut sandwich, mut salad) =
-        (0, 0, 0, 0, 0, 0);
-    let (mut potato_y, mut apple_y) = (T::Plate, T::Plate);
-    let segments = lower
-        .split([',', ';', '.', ':', '!'])
-        .flat_map(|s| s.split(" and "))
-        .collect::<Vec<_>>();
-    for seg in segments {
-        let ws = words(seg);
-        let n = ws.iter().find_map(|w| count_word(w)).unwrap_or(1);
-        let has = |k: &str| ws.iter().any(|w| super::lexicon::word_matches(w, k));
-        let dish = || {
-            mentions(seg)
-                .into_iter()
-                .map(|(_, t)| t)
-                .find(|t| matches!(t, T::Plate | T::Bowl))
-                .unwrap_or(T::Plate)
-        };
-        if has("toast") {
-            toast = n;
-        } else if has("coffee") && !has("table") {
-            coffee = n;
-        } else if has("potato") {
-            potato = n;
-            potato_y = dish();
-        } else if has("apple") {
-            apple = n;
-            apple_y = dish();
-        } else if has("sandwich") {
-            sandwich = n;
-        } else if has("salad") {
-            salad = n;
-        }
-    }
-    let one = |k: u32| if k > 0 { "1" } else { "0" };
-    [
-        coffee.to_string(),
-        toast.to_string(),
-        potato.to_string(),
-        potato_y.name().to_string(),
-        apple.to_string(),
-        apple_y.name().to_string(),
-        sandwich.to_string(),
-        one(sandwich).into(),
-        one(sandwich).into(),
-        salad.to_string(),
-        one(salad).into(),
-        one(salad).into(),
-        one(salad).into(),
-        serve.name().to_string(),
-    ]
-    .to_vec()
-}
 
 /// The first of `options` the commander mentions, else `default`.
 fn choose(mentioned: &[T], options: &[T], default: T) -> T {
@@ -251,7 +55,9 @@ fn wash(out: &mut Vec<Subgoal>, x: T) {
     ]);
 }
 
-/// Cooks the held slice `s` and picks it up again (microwave if mentioned, else stove).
+/// Cooks the held slice `s` and picks it up again: in the microwave, unless the
+/// commander names the stove or a pan and not the microwave (a slice needs a
+/// pan on a burner, which a home may not have ready).
 fn cook_held(out: &mut Vec<Subgoal>, s: T, mentioned: &[T]) {
     if s == T::BreadSliced && mentioned.contains(&T::Toaster) {
         out.extend([
@@ -259,7 +65,11 @@ fn cook_held(out: &mut Vec<Subgoal>, s: T, mentioned: &[T]) {
             sg(Verb::ToggleOn, T::Toaster),
             sg(Verb::ToggleOff, T::Toaster),
         ]);
-    } else if mentioned.contains(&T::Microwave) {
+    } else if mentioned.contains(&T::Microwave)
+        || !mentioned
+            .iter()
+            .any(|t| matches!(t, T::StoveBurner | T::StoveKnob | T::Pan))
+    {
         out.extend([
             sg(Verb::Open, T::Microwave),
             sg(Verb::Place, T::Microwave),
@@ -299,6 +109,15 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
     let fill_words = mentioned
         .iter()
         .any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet));
+    // "rinse it first", "it needs washing", "the mug might be dirty" (not
+    // "a clean mug": statements say that whether or not it is dirty).
+    let wash_words = dialog
+        .iter()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .flat_map(|u| words(&u.text))
+        .any(|w| {
+            w.starts_with("wash") || w.starts_with("rins") || w.starts_with("dirt") || w == "filthy"
+        });
     match task.family {
         "Water Plant" => {
             let fillable = [
@@ -313,14 +132,14 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
             ];
             let c = choose(&mentioned, &fillable, T::Cup);
             out.push(sg(Verb::Pickup, c));
-            if fill_words {
-                wash(&mut out, c);
-            }
+            // Filled at the sink whether or not the commander says so: the
+            // container found may be empty, and filling a full one is harmless.
+            wash(&mut out, c);
             out.push(sg(Verb::Pour, T::HousePlant));
         }
         "Coffee" => {
             out.push(sg(Verb::Pickup, T::Mug));
-            if fill_words {
+            if fill_words || wash_words {
                 wash(&mut out, T::Mug);
                 out.push(sg(Verb::Pour, T::Sink));
             }
@@ -496,7 +315,6 @@ fn plated(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hearth_env::dialog::Speaker;
 
     fn say(text: &str) -> Utterance {
         Utterance {
@@ -504,115 +322,6 @@ mod tests {
             text: text.to_string(),
             at: 0,
         }
-    }
-
-    #[test]
-    fn arguments_of_put_and_slices() {
-        let d = [say("x")];
-        let t = arguments(
-            "Put All X On Y",
-            "so, move every potato on a kitchen table.",
-            &d,
-        )
-        .unwrap();
-        assert_eq!(t.params, vec!["Potato", "on", "DiningTable"]);
-        let t = arguments("Put All X In One Y", "put every potato in one trash.", &d).unwrap();
-        assert_eq!(t.params, vec!["Potato", "in", "GarbageCan"]);
-        let t = arguments(
-            "N Slices Of X In Y",
-            "please place two slices of tomatoo on a plate.",
-            &d,
-        )
-        .unwrap();
-        assert_eq!(t.params, vec!["2", "TomatoSliced", "on", "Plate"]);
-        let t = arguments(
-            "N Slices Of X In Y",
-            "today: two bread slices on a plate.",
-            &d,
-        );
-        assert_eq!(t.unwrap().params, vec!["2", "BreadSliced", "on", "Plate"]);
-        let t = arguments(
-            "N Cooked Slices Of X In Y",
-            "place three cooked bread slices on a plate",
-            &d,
-        );
-        assert_eq!(t.unwrap().params, vec!["3", "BreadSliced", "on", "Plate"]);
-        assert_eq!(
-            arguments("Boil X", "Bol the potato in a bowl", &d)
-                .unwrap()
-                .params,
-            vec!["Potato"]
-        );
-        let t = arguments(
-            "Clean All X",
-            "So, please clean all dishes in thee room",
-            &d,
-        )
-        .unwrap();
-        assert_eq!(t.params, vec!["Dishware"]);
-        let t = arguments(
-            "Salad",
-            "Make a salad: a slice of lettuce and 2 tomato slices on a plate.",
-            &d,
-        )
-        .unwrap();
-        assert_eq!(t.params, vec!["1", "2", "0"]);
-    }
-
-    #[test]
-    fn breakfast_statements_give_their_items_and_serving_spot() {
-        let text = "Prepare breakfast: a coffee, two plates of toast, a bowl with two cooked \
-                    potato slices, a plate with an apple slice and a salad, all on the dining table.";
-        let t = arguments("Breakfast", text, &[say(text)]).unwrap();
-        assert_eq!(
-            t.params,
-            [
-                "1",
-                "2",
-                "1",
-                "Bowl",
-                "1",
-                "Plate",
-                "0",
-                "0",
-                "0",
-                "1",
-                "1",
-                "1",
-                "1",
-                "DiningTable"
-            ]
-        );
-        let g = expand(&t, &[say(text)]);
-        let serve = sg(Verb::Place, T::DiningTable);
-        // The mug, two toast plates, the bowl, the apple plate and the salad plate are served.
-        assert_eq!(g.iter().filter(|x| **x == serve).count(), 6);
-        assert_eq!(
-            g[..4],
-            [
-                sg(Verb::Pickup, T::Mug),
-                sg(Verb::Place, T::CoffeeMachine),
-                sg(Verb::ToggleOn, T::CoffeeMachine),
-                sg(Verb::Pickup, T::Mug),
-            ]
-        );
-        // Each cooked slice is picked up twice (to cook it, then to plate it).
-        let pickups = |c: T| {
-            g.iter()
-                .filter(|x| x.verb == Verb::Pickup && x.class == c)
-                .count()
-        };
-        assert_eq!(pickups(T::BreadSliced), 2 * 2);
-        assert_eq!(
-            pickups(T::PotatoSliced),
-            2 * 2 + 2,
-            "two for the dish, one for the salad"
-        );
-        assert_eq!(pickups(T::AppleSliced), 1);
-        let sandwich = "Can you make breakfast? A sandwich, served on the counter.";
-        let t = arguments("Breakfast", sandwich, &[say(sandwich)]).unwrap();
-        assert_eq!(t.params[6..9], ["1", "1", "1"]);
-        assert_eq!(t.params[13], "CounterTop");
     }
 
     #[test]
@@ -646,9 +355,17 @@ mod tests {
             },
             &[say("get the pot")],
         );
+        // The container is filled at the sink even when nobody says so.
         assert_eq!(
             w,
-            vec![sg(Verb::Pickup, T::Pot), sg(Verb::Pour, T::HousePlant)]
+            vec![
+                sg(Verb::Pickup, T::Pot),
+                sg(Verb::Place, T::Sink),
+                sg(Verb::ToggleOn, T::Faucet),
+                sg(Verb::ToggleOff, T::Faucet),
+                sg(Verb::Pickup, T::Pot),
+                sg(Verb::Pour, T::HousePlant)
+            ]
         );
     }
 }
