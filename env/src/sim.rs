@@ -477,7 +477,7 @@ impl Sim {
             }
         }
         // Hotspot window: the afforded object with the largest share of its visible pixels
-        // inside the window. Visible pixel counts need the full frame, so count them only for
+        // inside the window. Visible pixel counts need the whole image, so count them only for
         // the few candidates.
         let mut cands: Vec<(ObjectId, u32)> = Vec::new();
         for y in y0..y1 {
@@ -502,10 +502,12 @@ impl Sim {
         let best = if cands.len() == 1 {
             cands[0].0
         } else {
-            let full = render::render(&self.world, &cam);
+            // Each candidate's pixels over the rectangle it can cover: the same
+            // count as over the full frame.
             let mut best = (cands[0].0, -1.0f32);
             for (id, inside) in &cands {
-                let total = full
+                let (rx0, ry0, rx1, ry1) = render::object_rect(&self.world, &cam, *id);
+                let total = render::render_region(&self.world, &cam, rx0, ry0, rx1, ry1)
                     .instance
                     .iter()
                     .filter(|v| **v == id.instance())

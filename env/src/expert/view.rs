@@ -11,7 +11,7 @@
 use crate::catalog::{Affordances, Surface};
 use crate::geom::Pose;
 use crate::geom::Vec3;
-use crate::render::{render_region, Camera};
+use crate::render::{object_rect, render_region, Camera};
 use crate::sim::{Sim, TARGET_RES};
 use crate::world::{body_at, Agent, ObjectId, World, REACH};
 
@@ -39,10 +39,13 @@ impl Pixel {
     }
 }
 
-/// The usable pixels of `target` seen by `agent` in `world`.
+/// The usable pixels of `target` seen by `agent` in `world`, in row-major order.
+/// Only the rectangle the target can cover is rendered (its pixels there are its
+/// pixels in the full frame, bit for bit).
 pub fn usable_pixels(world: &World, agent: &Agent, target: ObjectId) -> Vec<Pixel> {
     let cam = Camera::egocentric(agent, TARGET_RES, TARGET_RES);
-    let f = render_region(world, &cam, 0, 0, TARGET_RES, TARGET_RES);
+    let (x0, y0, x1, y1) = object_rect(world, &cam, target);
+    let f = render_region(world, &cam, x0, y0, x1, y1);
     let (fwd, _, _) = cam.basis();
     let want = target.instance();
     let mut out = Vec::new();
@@ -50,7 +53,7 @@ pub fn usable_pixels(world: &World, agent: &Agent, target: ObjectId) -> Vec<Pixe
         if *v != want {
             continue;
         }
-        let (x, y) = (i % TARGET_RES, i / TARGET_RES);
+        let (x, y) = (x0 + i % f.width, y0 + i / f.width);
         let r = TARGET_RES as f32;
         let (o, dir) = cam.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
         let t = f.depth[i] / dir.dot(fwd);

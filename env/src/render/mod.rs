@@ -355,6 +355,42 @@ struct Run {
     v: [f32; 3],
 }
 
+/// A pixel rectangle `[x0, x1) x [y0, y1)` of the camera's image that holds every
+/// pixel where object `id` can be drawn: the projection of the box that bounds
+/// its geometry (the box the renderer culls with), widened by a pixel for vertex
+/// snapping; the whole image when the box reaches behind the near plane (then
+/// clipping can put its outline anywhere). With [`render_region`] the pixels of
+/// `id` in this rectangle are exactly its pixels in the full frame.
+pub fn object_rect(world: &World, camera: &Camera, id: ObjectId) -> (usize, usize, usize, usize) {
+    let full = (0, 0, camera.width, camera.height);
+    let Some(o) = world.objects.get(id.index()) else {
+        return full;
+    };
+    let b = mesh::bounds(o);
+    let v = View::new(camera);
+    let (mut lx, mut hx, mut ly, mut hy) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+    for k in 0..8 {
+        let p = Vec3::new(
+            if k & 1 == 0 { b.min.x } else { b.max.x },
+            if k & 2 == 0 { b.min.y } else { b.max.y },
+            if k & 4 == 0 { b.min.z } else { b.max.z },
+        );
+        let c = v.cam_of(p);
+        if c[2] < NEAR {
+            return full;
+        }
+        let (sx, sy) = (v.cx + c[0] / c[2] * v.f, v.cy - c[1] / c[2] * v.f);
+        (lx, hx, ly, hy) = (lx.min(sx), hx.max(sx), ly.min(sy), hy.max(sy));
+    }
+    let clamp = |x: f32, n: usize| x.clamp(0.0, n as f32) as usize;
+    let (x0, x1) = (clamp(lx - 1.0, camera.width), clamp(hx + 2.0, camera.width));
+    let (y0, y1) = (
+        clamp(ly - 1.0, camera.height),
+        clamp(hy + 2.0, camera.height),
+    );
+    (x0, y0, x1.max(x0), y1.max(y0))
+}
+
 /// Renders the world from a camera.
 pub fn render(world: &World, camera: &Camera) -> Frame {
     draw(world, camera, 0, 0, camera.width, camera.height, true)
