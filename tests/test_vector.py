@@ -76,6 +76,56 @@ def test_same_step_autoreset_reports_the_final_observation() -> None:
     assert info["steps"].tolist() == [0, 1]  # env 0 was reset in the same step
 
 
+class _NoResetCore:
+    """A core whose ``reset`` fails: steps must restart ended envs themselves."""
+
+    def __init__(self, core: object) -> None:
+        self._core = core
+
+    def reset(self, *args: object, **kwargs: object) -> None:
+        raise AssertionError("an autoreset went through a second, serial core call")
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._core, name)
+
+
+def _episode_starts(mode: AutoresetMode, threads: int, steps: int = 30) -> list[list[int]]:
+    """Per env, the seeds of the episodes it played (``info["seed"]`` at each start)."""
+    venv = HearthVectorEnv(
+        num_envs=3, threads=threads, autoreset_mode=mode, generate_dialog=False, **KW
+    )
+    _, info = venv.reset(seed=7)
+    starts = [[int(s)] for s in info["seed"]]
+    if mode is AutoresetMode.SAME_STEP:
+        venv._core = _NoResetCore(venv._core)
+    pending = np.zeros(3, dtype=bool)
+    for a in _actions(3, steps, 7):
+        _, _, term, trunc, info = venv.step(a)
+        done = term | trunc
+        for i in range(3):
+            if mode is AutoresetMode.SAME_STEP and done[i]:
+                assert info["final_info"][i]["seed"] == starts[i][-1]
+                starts[i].append(int(info["seed"][i]))
+            elif mode is AutoresetMode.NEXT_STEP and pending[i]:
+                starts[i].append(int(info["seed"][i]))
+        pending = done
+    return starts
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_same_step_autoresets_run_in_the_step_and_start_the_next_step_episodes(
+    threads: int,
+) -> None:
+    same = _episode_starts(AutoresetMode.SAME_STEP, threads)
+    nxt = _episode_starts(AutoresetMode.NEXT_STEP, threads)
+    assert sum(len(s) for s in same) >= 6  # episodes ended and restarted
+    # The same episode seeds in the same order: a step that looks ahead at an env's
+    # next seed does not use it up unless that env restarts.
+    for a, b in zip(same, nxt, strict=True):
+        assert a == b[: len(a)] or b == a[: len(b)]
+    assert same == _episode_starts(AutoresetMode.SAME_STEP, 3 - threads)
+
+
 def test_vector_env_results_do_not_depend_on_threads() -> None:
     acts = _actions(4, 20, 5)
     outs = []

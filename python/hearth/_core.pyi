@@ -184,9 +184,14 @@ class VecCore:
         points: npt.NDArray[np.float32],
         reset_seeds: list[int],
         reset_mask: list[bool],
+        autoreset_seeds: list[int] | None = None,
     ) -> dict[str, Any]: ...
     def step_flat(
-        self, actions: npt.NDArray[np.int64], reset_seeds: list[int], reset_mask: list[bool]
+        self,
+        actions: npt.NDArray[np.int64],
+        reset_seeds: list[int],
+        reset_mask: list[bool],
+        autoreset_seeds: list[int] | None = None,
     ) -> dict[str, Any]: ...
     def action_masks(self) -> npt.NDArray[np.bool_]: ...
     def env_info(self, i: int) -> dict[str, Any]: ...

@@ -10,7 +10,7 @@ use crate::config::config_arg;
 use crate::env::{info, spec};
 use crate::errors::{episode_error, err, guard, Kind};
 use crate::obs;
-use hearth_env::episode::{Batch, EnvConfig, Job, ResetSpec};
+use hearth_env::episode::{Batch, EnvConfig, Job, Numbers, ResetSpec};
 use hearth_env::Sim;
 use numpy::ndarray::Array1;
 use numpy::{Element, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
@@ -24,6 +24,30 @@ pub struct VecCore {
     batch: Batch,
     /// Set when a call panicked: episodes may be half-updated.
     broken: bool,
+}
+
+/// The numeric info columns of the envs' numbers.
+fn numeric_info<'py>(py: Python<'py>, nums: &[Numbers]) -> PyResult<Bound<'py, PyDict>> {
+    let ints = |f: &dyn Fn(&Numbers) -> i64| column(py, nums.iter().map(f).collect::<Vec<i64>>());
+    let d = PyDict::new(py);
+    d.set_item("floorplan", ints(&|k| i64::from(k.floorplan)))?;
+    d.set_item("steps", ints(&|k| i64::from(k.steps)))?;
+    d.set_item("failures", ints(&|k| i64::from(k.failures)))?;
+    d.set_item("goal_satisfied", ints(&|k| i64::from(k.goal.0)))?;
+    d.set_item("goal_total", ints(&|k| i64::from(k.goal.1)))?;
+    d.set_item("action", ints(&|k| k.action))?;
+    d.set_item("seed", column(py, nums.iter().map(|k| k.seed).collect()))?;
+    d.set_item(
+        "progress",
+        column(py, nums.iter().map(|k| k.progress).collect()),
+    )?;
+    d.set_item(
+        "success",
+        column(py, nums.iter().map(|k| k.success).collect()),
+    )?;
+    let ok = nums.iter().map(|k| k.action_success);
+    d.set_item("action_success", column(py, ok.collect()))?;
+    Ok(d)
 }
 
 fn column<'py, T: Element>(py: Python<'py>, v: Vec<T>) -> Bound<'py, PyArray1<T>> {
@@ -53,19 +77,30 @@ impl VecCore {
         };
         let n = res.len();
         let mut obs = Vec::with_capacity(n);
+        let mut nums = Vec::with_capacity(n);
+        let mut last = Vec::with_capacity(n);
         let (mut rew, mut term, mut trunc) = (vec![0f64; n], vec![false; n], vec![false; n]);
         let mut first_err = None;
-        for (i, (r, ep)) in res.into_iter().zip(self.batch.episodes()).enumerate() {
+        for (i, r) in res.into_iter().enumerate() {
             match r {
                 Some(Ok(o)) => {
                     (rew[i], term[i], trunc[i]) = (o.reward, o.terminated, o.truncated);
                     obs.push(o.obs);
+                    nums.push(o.numbers);
+                    last.push(o.last);
                 }
-                Some(Err(e)) => {
-                    first_err.get_or_insert((i, e));
-                    obs.push(ep.observe());
+                other => {
+                    if let Some(Err(e)) = other {
+                        first_err.get_or_insert((i, e));
+                    }
+                    let (o, k) = self
+                        .batch
+                        .with(i, |ep| (ep.observe(), Numbers::of(ep)))
+                        .ok_or_else(|| err(Kind::Internal, "batch lost an env"))?;
+                    obs.push(o);
+                    nums.push(k);
+                    last.push(None);
                 }
-                None => obs.push(ep.observe()),
             }
         }
         if let Some((i, e)) = first_err {
@@ -74,46 +109,33 @@ impl VecCore {
             return Err(PyErr::from_type(e.get_type(py), msg));
         }
         let d = PyDict::new(py);
+        if last.iter().any(Option::is_some) {
+            // Same-step autoresets: the ended episodes' rows (other rows repeat the
+            // current ones and are not read).
+            let (mut fo, mut fi) = (Vec::with_capacity(n), Vec::with_capacity(n));
+            let mut ended = vec![false; n];
+            for (i, l) in last.into_iter().enumerate() {
+                match l {
+                    Some((o, k)) => {
+                        ended[i] = true;
+                        fo.push(o);
+                        fi.push(k);
+                    }
+                    None => {
+                        fo.push(obs[i].clone());
+                        fi.push(nums[i].clone());
+                    }
+                }
+            }
+            d.set_item("final_obs", obs::batch(py, &self.cfg, &fo)?)?;
+            d.set_item("final_info", numeric_info(py, &fi)?)?;
+            d.set_item("final", column(py, ended))?;
+        }
         d.set_item("obs", obs::batch(py, &self.cfg, &obs)?)?;
         d.set_item("reward", column(py, rew))?;
         d.set_item("terminated", column(py, term))?;
         d.set_item("truncated", column(py, trunc))?;
-        d.set_item("info", self.numeric_info(py)?)?;
-        Ok(d)
-    }
-
-    fn numeric_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let eps = self.batch.episodes();
-        let ints = |f: &dyn Fn(&hearth_env::episode::Episode) -> i64| {
-            column(py, eps.iter().map(f).collect::<Vec<i64>>())
-        };
-        let d = PyDict::new(py);
-        d.set_item("floorplan", ints(&|e| i64::from(e.world().floorplan)))?;
-        d.set_item("steps", ints(&|e| i64::from(e.sim().steps())))?;
-        d.set_item("failures", ints(&|e| i64::from(e.sim().failures())))?;
-        d.set_item(
-            "goal_satisfied",
-            ints(&|e| i64::from(e.goal_conditions().0)),
-        )?;
-        d.set_item("goal_total", ints(&|e| i64::from(e.goal_conditions().1)))?;
-        d.set_item(
-            "action",
-            ints(&|e| e.last().map_or(-1, |r| i64::from(r.action.kind.id()))),
-        )?;
-        d.set_item(
-            "seed",
-            column(py, eps.iter().map(|e| e.world().seed).collect()),
-        )?;
-        d.set_item(
-            "progress",
-            column(py, eps.iter().map(|e| e.progress()).collect()),
-        )?;
-        d.set_item(
-            "success",
-            column(py, eps.iter().map(|e| e.success()).collect()),
-        )?;
-        let ok = eps.iter().map(|e| e.last().is_none_or(|r| r.success));
-        d.set_item("action_success", column(py, ok.collect()))?;
+        d.set_item("info", numeric_info(py, &nums)?)?;
         Ok(d)
     }
 
@@ -128,6 +150,14 @@ impl VecCore {
             ));
         }
         Ok(())
+    }
+
+    /// The same-step autoreset seeds, checked.
+    fn autoreset(&self, seeds: Option<Vec<u64>>) -> PyResult<Option<Vec<u64>>> {
+        if let Some(s) = &seeds {
+            self.check_len(s.len(), "autoreset_seeds")?;
+        }
+        Ok(seeds)
     }
 
     /// Reset jobs where `mask` is set, `other(i)` elsewhere.
@@ -212,7 +242,11 @@ impl VecCore {
     }
 
     /// Steps every env: `actions` (N,) ids in 0..=16, `points` (N, 2) in [0, 1];
-    /// envs with `reset_mask[i]` are reset with `reset_seeds[i]` instead.
+    /// envs with `reset_mask[i]` are reset with `reset_seeds[i]` instead. With
+    /// `autoreset_seeds`, an env whose episode ends is started again with its seed
+    /// on its worker in the same call (same-step autoreset): the output then has
+    /// `final` (bool, N), `final_obs` and `final_info` (the ended episodes' rows).
+    #[pyo3(signature = (actions, points, reset_seeds, reset_mask, autoreset_seeds = None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -220,7 +254,9 @@ impl VecCore {
         points: PyReadonlyArray2<'py, f32>,
         reset_seeds: Vec<u64>,
         reset_mask: Vec<bool>,
+        autoreset_seeds: Option<Vec<u64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let again = self.autoreset(autoreset_seeds)?;
         let (acts, pts) = (actions.as_array(), points.as_array());
         self.check_len(acts.len(), "actions")?;
         let n = self.batch.len();
@@ -243,20 +279,26 @@ impl VecCore {
             }
             let a = Sim::decode_action(id, pts[[i, 0]], pts[[i, 1]])
                 .map_err(|e| err(Kind::InvalidPoint, format!("env {i}: {e}")))?;
-            Ok(Some(Job::Step(a)))
+            Ok(Some(match again.as_ref() {
+                Some(seeds) => Job::StepReset(a, seeds[i]),
+                None => Job::Step(a),
+            }))
         })?;
         self.finish(py, jobs, ResetSpec::default())
     }
 
     /// Steps every env with flat actions (N,) (see `hearth.wrappers.FlatActions`);
-    /// envs with `reset_mask[i]` are reset instead.
+    /// envs with `reset_mask[i]` are reset instead; `autoreset_seeds` as in `step`.
+    #[pyo3(signature = (actions, reset_seeds, reset_mask, autoreset_seeds = None))]
     fn step_flat<'py>(
         &mut self,
         py: Python<'py>,
         actions: PyReadonlyArray1<'py, i64>,
         reset_seeds: Vec<u64>,
         reset_mask: Vec<bool>,
+        autoreset_seeds: Option<Vec<u64>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let again = self.autoreset(autoreset_seeds)?;
         let acts = actions.as_array();
         self.check_len(acts.len(), "actions")?;
         let n = self.cfg.flat_actions();
@@ -267,31 +309,28 @@ impl VecCore {
                     format!("env {i}: unknown flat action {}: valid are 0..{n}", acts[i]),
                 ));
             }
-            Ok(Some(Job::Flat(acts[i])))
+            Ok(Some(match again.as_ref() {
+                Some(seeds) => Job::FlatReset(acts[i], seeds[i]),
+                None => Job::Flat(acts[i]),
+            }))
         })?;
         self.finish(py, jobs, ResetSpec::default())
     }
 
     /// The flat action masks, (N, flat_n) bool.
     fn action_masks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<bool>>> {
-        let rows: Vec<Vec<bool>> = self
-            .batch
-            .episodes()
-            .iter()
-            .map(|e| e.flat_mask())
-            .collect();
+        let rows: Vec<Vec<bool>> = self.batch.map(|e| e.flat_mask());
         PyArray2::from_vec2(py, &rows).map_err(|e| err(Kind::Internal, e.to_string()))
     }
 
     /// The full info dict of env `i` (task, dialog, last action, ...).
     fn env_info<'py>(&self, py: Python<'py>, i: usize) -> PyResult<Bound<'py, PyDict>> {
-        let eps = self.batch.episodes();
-        let ep = eps.get(i).ok_or_else(|| {
+        let n = self.batch.len();
+        self.batch.with(i, |ep| info(py, ep)).ok_or_else(|| {
             err(
                 Kind::InvalidOption,
-                format!("env index {i} out of range 0..{}", eps.len()),
+                format!("env index {i} out of range 0..{n}"),
             )
-        })?;
-        info(py, ep)
+        })?
     }
 }

@@ -32,7 +32,7 @@ mod instance;
 #[cfg(test)]
 mod tests;
 
-pub use batch::{Batch, Job, Outcome};
+pub use batch::{Batch, Job, Numbers, Outcome, SPIN};
 pub use choose::ResetSpec;
 use choose::Start;
 pub use config::{ConfigError, EnvConfig, Kind, ObsKeys, MAX_RES, MAX_SLOTS};

@@ -440,6 +440,48 @@ fn a_batch_equals_its_episodes_stepped_alone_whatever_the_threads() {
 }
 
 #[test]
+fn a_same_step_autoreset_job_steps_then_starts_again_on_its_thread() {
+    let cfg = EnvConfig {
+        width: 12,
+        height: 12,
+        dialog: false,
+        floorplans: vec![1, 201],
+        ..EnvConfig::household()
+    };
+    let stop = Action::motion(ActionKind::Stop);
+    let turn = Action::motion(ActionKind::TurnLeft);
+    for threads in [1, 2] {
+        let mut b = Batch::new(cfg.clone(), 2, threads).unwrap();
+        let spec = ResetSpec::default();
+        b.run(&[Some(Job::Reset(4)), Some(Job::Reset(5))], &spec);
+        let before = b.map(|e| (e.observe(), Numbers::of(e)));
+        let out = b.run(
+            &[Some(Job::StepReset(stop, 9)), Some(Job::StepReset(turn, 9))],
+            &spec,
+        );
+        let (a, t) = (
+            out[0].clone().unwrap().unwrap(),
+            out[1].clone().unwrap().unwrap(),
+        );
+        // Env 0 ended with Stop: its last rows are the ended episode, its rows the new one.
+        assert!(a.terminated && a.reward == 0.0);
+        let (last_obs, last_num) = a.last.clone().unwrap();
+        assert_eq!(last_obs, before[0].0);
+        assert_eq!((last_num.steps, last_num.action), (1, 0));
+        let fresh = Episode::new(cfg.clone(), 9, ResetSpec::default()).unwrap();
+        assert_eq!(a.obs, fresh.observe());
+        assert_eq!(a.numbers, Numbers::of(&fresh));
+        assert_eq!(
+            b.with(0, |e| e.world().to_bytes()),
+            Some(fresh.world().to_bytes())
+        );
+        // Env 1 did not end: stepped only.
+        assert!(!t.terminated && t.last.is_none() && t.numbers.steps == 1);
+        assert_eq!(b.with(2, |e| e.sim().steps()), None);
+    }
+}
+
+#[test]
 fn cached_goal_conditions_equal_a_fresh_check_after_every_step() {
     // Goals are re-judged only after successful interactions; random play (half
     // of it interactions) and a whole recorded game must agree with a fresh check.

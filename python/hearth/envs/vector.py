@@ -106,6 +106,8 @@ class HearthVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
+        #: Seeds drawn ahead for same-step autoresets (still to be used).
+        self._next_seeds: list[int | None] = [None] * self.num_envs
         self._needs_reset = np.zeros(self.num_envs, dtype=bool)
         self._started = False
 
@@ -120,11 +122,24 @@ class HearthVectorEnv(VectorEnv):
         return int(self._core.threads)
 
     def _episode_seed(self, i: int) -> int:
+        """The next episode seed of env ``i`` (consumed)."""
+        seed = self._next_seeds[i]
+        if seed is not None:
+            self._next_seeds[i] = None
+            return seed
         rng = self._rngs[i]
         if rng is None:
             rng, _ = seeding.np_random(None)
             self._rngs[i] = rng
         return int(rng.integers(0, 2**63))
+
+    def _peek_seed(self, i: int) -> int:
+        """The next episode seed of env ``i``, left for :meth:`_episode_seed` (each env
+        draws the same sequence whether or not a step looked ahead)."""
+        seed = self._next_seeds[i]
+        if seed is None:
+            seed = self._next_seeds[i] = self._episode_seed(i)
+        return seed
 
     def _seed_list(self, seed: int | Sequence[int | None] | None) -> list[int | None]:
         if seed is None:
@@ -154,6 +169,7 @@ class HearthVectorEnv(VectorEnv):
         for i, s in enumerate(self._seed_list(seed)):
             if mask[i] and (s is not None or self._rngs[i] is None):
                 self._rngs[i], _ = seeding.np_random(s)
+                self._next_seeds[i] = None
         seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
         out = self._reset_envs(seeds, mask, opts)
         self._needs_reset[mask] = False
@@ -223,10 +239,14 @@ class HearthVectorEnv(VectorEnv):
             seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
         else:
             seeds = [0] * self.num_envs
+        # Same-step autoresets run on the workers in the same call, each with the seed
+        # its env would draw next (consumed only where the episode ended).
+        same = self._autoreset is AutoresetMode.SAME_STEP and not self._custom_autoreset()
+        ahead = [self._peek_seed(i) for i in range(self.num_envs)] if same else None
         if pts is None:
-            out = self._core.step_flat(acts, seeds, mask.tolist())
+            out = self._core.step_flat(acts, seeds, mask.tolist(), ahead)
         else:
-            out = self._core.step(acts, pts, seeds, mask.tolist())
+            out = self._core.step(acts, pts, seeds, mask.tolist(), ahead)
         if mask.any() and self._custom_autoreset():
             # The core restarted these envs with a plain start: start them again the
             # way this env chooses its starts and take their rows from that output.
@@ -239,7 +259,19 @@ class HearthVectorEnv(VectorEnv):
         terminated, truncated = out["terminated"], out["truncated"]
         info = self._info(out["info"])
         done = terminated | truncated
-        if self._autoreset is AutoresetMode.SAME_STEP and done.any():
+        if same:
+            if "final" in out:
+                final_obs = np.empty(self.num_envs, dtype=object)
+                final_info = np.empty(self.num_envs, dtype=object)
+                fobs, finfo = out["final_obs"], out["final_info"]
+                for i in np.flatnonzero(done):
+                    self._episode_seed(i)  # the seed its autoreset used
+                    final_obs[i] = {k: v[i].copy() for k, v in fobs.items()}
+                    final_info[i] = {k: finfo[k][i] for k in INFO_KEYS}
+                info["final_obs"], info["_final_obs"] = final_obs, done.copy()
+                info["final_info"], info["_final_info"] = final_info, done.copy()
+            self._needs_reset[:] = False
+        elif self._autoreset is AutoresetMode.SAME_STEP and done.any():
             final_obs = np.empty(self.num_envs, dtype=object)
             final_info = np.empty(self.num_envs, dtype=object)
             for i in np.flatnonzero(done):
