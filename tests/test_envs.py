@@ -209,3 +209,38 @@ def test_rewards_sum_to_the_goal_progress() -> None:
     base = info["goal_total"] - info["goal_satisfied"]
     assert total == pytest.approx(info["progress"], abs=1e-12)
     assert info["progress"] <= 1.0 and (base == 0) == info["success"]
+
+
+def test_fast_action_parsing_equals_the_checked_path() -> None:
+    from hearth.envs import _common
+
+    for action, point in [
+        (3, np.array([0.25, 0.7], np.float32)),
+        (np.int64(9), np.array([0.1, 1.0])),
+    ]:
+        fast = _common.parse_action({"action": action, "point": point})
+        checked = _common.parse_action(
+            {"point": list(point.astype(np.float64)), "action": int(action)}
+        )
+        assert fast == checked and type(fast[0]) is int and type(fast[1]) is float
+    with pytest.raises(hearth.InvalidActionError):
+        _common.parse_action({"action": True, "point": np.array([0.5, 0.5], np.float32)})
+    with pytest.raises(hearth.InvalidPointError):
+        _common.parse_action({"action": 3, "point": np.zeros(3, np.float32)})
+
+
+def test_info_texts_follow_the_episode_and_lists_are_fresh() -> None:
+    env = gym.make("hearth/Household-v0", observations=["pose"], generate_dialog=False)
+    _, first = env.reset(seed=0, options={"task": {"family": "Coffee"}})
+    step = env.step({"action": 3, "point": np.array([0.5, 0.5], np.float32)})[4]
+    assert step["dialog"] == first["dialog"] and step["dialog"] is not first["dialog"]
+    assert step["dialog"][0] is not first["dialog"][0]
+    assert step["task_params"] is not first["task_params"]
+    step["dialog"][0][1] = "edited"
+    assert env.unwrapped.core.info()["dialog"] == first["dialog"]
+    _, other = env.reset(seed=0, options={"task": {"family": "Water Plant"}})
+    assert other["task_family"] == "Water Plant" and other["dialog"] != first["dialog"]
+    _, mine = env.reset(seed=0, options={"dialog": [["Commander", "hello"]]})
+    assert mine["dialog"] == [["Commander", "hello"]]
+    clone = pickle.loads(pickle.dumps(env))
+    assert clone.unwrapped.core.info()["dialog"] == [["Commander", "hello"]]

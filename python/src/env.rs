@@ -17,8 +17,9 @@ use hearth_env::episode::{EnvConfig, Episode, History, ResetSpec, State, StepOut
 use hearth_env::{render, Action, Sim};
 use numpy::ndarray::{Array1, Array3};
 use numpy::{PyArray1, PyArray3};
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList, PyString};
 
 /// What `step` returns: `(obs, reward, terminated, truncated, info)`.
 type StepTuple<'py> = (Bound<'py, PyDict>, f64, bool, bool, Bound<'py, PyDict>);
@@ -68,44 +69,88 @@ pub fn spec(
     })
 }
 
+/// The texts of an episode's info that stay fixed while it runs, as Python strings
+/// made once per episode (strings are immutable, so every info dict may share them;
+/// the lists holding them are fresh per dict).
+pub struct Texts {
+    family: Py<PyString>,
+    params: Vec<Py<PyString>>,
+    description: Py<PyString>,
+    dialog: Vec<(Py<PyString>, Py<PyString>)>,
+}
+
+impl Texts {
+    /// The texts of `ep`.
+    pub fn of(py: Python<'_>, ep: &Episode) -> Texts {
+        let s = |t: &str| PyString::new(py, t).unbind();
+        let goal = ep.goal();
+        Texts {
+            family: s(goal.family()),
+            params: goal.params().iter().map(|p| s(p)).collect(),
+            description: s(&goal.description()),
+            dialog: ep
+                .dialog()
+                .iter()
+                .map(|u| (PyString::intern(py, u.speaker.name()).unbind(), s(&u.text)))
+                .collect(),
+        }
+    }
+}
+
 /// The info dict of an episode.
 pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> {
+    info_with(py, ep, &Texts::of(py, ep))
+}
+
+/// The info dict of an episode whose fixed texts are `t`.
+pub fn info_with<'py>(py: Python<'py>, ep: &Episode, t: &Texts) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     let w = ep.world();
-    let goal = ep.goal();
-    d.set_item("floorplan", w.floorplan)?;
-    d.set_item("seed", w.seed)?;
-    d.set_item("task_family", goal.family())?;
-    d.set_item("task_params", goal.params())?;
-    d.set_item("task_description", goal.description())?;
-    let dialog = PyList::empty(py);
-    for u in ep.dialog() {
-        dialog.append(PyList::new(py, [u.speaker.name(), u.text.as_str()])?)?;
-    }
-    d.set_item("dialog", dialog)?;
-    d.set_item("dialog_generated", ep.dialog_generated())?;
-    d.set_item("steps", ep.sim().steps())?;
-    d.set_item("failures", ep.sim().failures())?;
+    d.set_item(intern!(py, "floorplan"), w.floorplan)?;
+    d.set_item(intern!(py, "seed"), w.seed)?;
+    d.set_item(intern!(py, "task_family"), t.family.bind(py))?;
+    d.set_item(
+        intern!(py, "task_params"),
+        PyList::new(py, t.params.iter().map(|p| p.bind(py)))?,
+    )?;
+    d.set_item(intern!(py, "task_description"), t.description.bind(py))?;
+    let dialog = PyList::new(
+        py,
+        t.dialog
+            .iter()
+            .map(|(s, text)| PyList::new(py, [s.bind(py), text.bind(py)]))
+            .collect::<PyResult<Vec<_>>>()?,
+    )?;
+    d.set_item(intern!(py, "dialog"), dialog)?;
+    d.set_item(intern!(py, "dialog_generated"), ep.dialog_generated())?;
+    d.set_item(intern!(py, "steps"), ep.sim().steps())?;
+    d.set_item(intern!(py, "failures"), ep.sim().failures())?;
     let (sat, tot) = ep.goal_conditions();
-    d.set_item("goal_satisfied", sat)?;
-    d.set_item("goal_total", tot)?;
-    d.set_item("progress", ep.progress())?;
-    d.set_item("success", ep.success())?;
+    d.set_item(intern!(py, "goal_satisfied"), sat)?;
+    d.set_item(intern!(py, "goal_total"), tot)?;
+    d.set_item(intern!(py, "progress"), ep.progress())?;
+    d.set_item(intern!(py, "success"), ep.success())?;
+    let (action, target) = (intern!(py, "action"), intern!(py, "target"));
+    let (ok, failure, message) = (
+        intern!(py, "action_success"),
+        intern!(py, "failure"),
+        intern!(py, "failure_message"),
+    );
     match ep.last() {
         Some(r) => {
-            d.set_item("action", i64::from(r.action.kind.id()))?;
-            d.set_item("action_success", r.success)?;
-            d.set_item("failure", r.failure.map(|f| f.code()))?;
-            d.set_item("failure_message", r.failure.map(|f| f.message()))?;
-            d.set_item("target", r.target.map_or(-1, |t| i64::from(t.0)))?;
+            d.set_item(action, i64::from(r.action.kind.id()))?;
+            d.set_item(ok, r.success)?;
+            d.set_item(failure, r.failure.map(|f| f.code()))?;
+            d.set_item(message, r.failure.map(|f| f.message()))?;
+            d.set_item(target, r.target.map_or(-1, |t| i64::from(t.0)))?;
         }
         None => {
             // -1, not None: Gymnasium's vector envs batch ints into int arrays.
-            d.set_item("action", -1)?;
-            d.set_item("action_success", true)?;
-            d.set_item("failure", py.None())?;
-            d.set_item("failure_message", py.None())?;
-            d.set_item("target", -1)?;
+            d.set_item(action, -1)?;
+            d.set_item(ok, true)?;
+            d.set_item(failure, py.None())?;
+            d.set_item(message, py.None())?;
+            d.set_item(target, -1)?;
         }
     }
     if ep.config().slots > 0 {
@@ -118,7 +163,7 @@ pub fn info<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> 
             o.set_item("point", [s.point[0], s.point[1]])?;
             vis.append(o)?;
         }
-        d.set_item("visible", vis)?;
+        d.set_item(intern!(py, "visible"), vis)?;
     }
     Ok(d)
 }
@@ -176,6 +221,8 @@ pub(crate) fn history<'py>(
 pub struct EnvCore {
     cfg: EnvConfig,
     ep: Option<Episode>,
+    /// The running episode's fixed info texts (made on the first info of an episode).
+    texts: Option<Texts>,
 }
 
 impl EnvCore {
@@ -198,15 +245,30 @@ impl EnvCore {
         let (s, o): (StepOut, _) = py
             .detach(|| guard("step", || ep.step(a).map(|s| (s, ep.observe()))))?
             .map_err(episode_error)?;
-        let ep = self.ep()?;
         Ok((
             obs::single(py, &self.cfg, o)?,
             s.reward,
             s.terminated,
             s.truncated,
-            info(py, ep)?,
+            self.info_now(py)?,
         ))
     }
+    /// The info dict now, the episode's fixed texts made once.
+    fn info_now<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let ep = self
+            .ep
+            .as_ref()
+            .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before step()"))?;
+        let t = self.texts.get_or_insert_with(|| Texts::of(py, ep));
+        info_with(py, ep, t)
+    }
+
+    /// Starts `ep`: the cached texts belong to the episode replaced.
+    fn start(&mut self, ep: Episode) -> &Episode {
+        self.texts = None;
+        self.ep.insert(ep)
+    }
+
     fn flat(&self, a: &Bound<'_, PyAny>) -> PyResult<Action> {
         let n = self.cfg.flat_actions();
         let id = int_arg(a, Kind::InvalidAction, "flat action", &format!("in 0..{n}"))?;
@@ -227,6 +289,7 @@ impl EnvCore {
         Ok(EnvCore {
             cfg: config_arg(config)?,
             ep: None,
+            texts: None,
         })
     }
 
@@ -272,8 +335,8 @@ impl EnvCore {
                 })
             })?
             .map_err(episode_error)?;
-        let ep = self.ep.insert(ep);
-        Ok((obs::single(py, &self.cfg, o)?, info(py, ep)?))
+        self.start(ep);
+        Ok((obs::single(py, &self.cfg, o)?, self.info_now(py)?))
     }
 
     /// Starts the episode of a benchmark instance: `benchmark` ("edh", "tfd",
@@ -308,12 +371,8 @@ impl EnvCore {
                 })
             })?
             .map_err(episode_error)?;
-        let ep = self.ep.insert(ep);
-        Ok((
-            obs::single(py, &self.cfg, o)?,
-            info(py, ep)?,
-            history(py, ep, h)?,
-        ))
+        let hist = history(py, self.start(ep), h)?;
+        Ok((obs::single(py, &self.cfg, o)?, self.info_now(py)?, hist))
     }
 
     /// Takes action id `action` (0..=16) at image point (x, y); returns
@@ -374,8 +433,8 @@ impl EnvCore {
     }
 
     /// The info dict now.
-    fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        info(py, self.ep()?)
+    fn info<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.info_now(py)
     }
 
     /// TEACh's metrics of the episode as it stands: success, initial and final
@@ -470,7 +529,7 @@ impl EnvCore {
         let ep = py
             .detach(|| guard("set_state", || Episode::from_state(cfg, s)))?
             .map_err(episode_error)?;
-        self.ep = Some(ep);
+        self.start(ep);
         Ok(())
     }
 }

@@ -56,8 +56,25 @@ def _is_int(v: Any) -> bool:
     return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
 
 
+#: Point dtypes the fast path of :func:`parse_action` takes as they are.
+_POINT_DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
+
+
 def parse_action(action: Any) -> tuple[Any, float, float]:
     """``(action id, x, y)`` of a Dict action; raises InvalidActionError/InvalidPointError."""
+    # Fast path: what the action space samples and what policies usually pass (a
+    # plain dict of an int or int64 and a float array of shape (2,)); anything else takes the
+    # checks below, which give the same result for these.
+    if type(action) is dict and len(action) == 2:
+        a, p = action.get("action"), action.get("point")
+        if (
+            (type(a) is int or type(a) is np.int64)
+            and type(p) is np.ndarray
+            and p.shape == (2,)
+            and p.dtype in _POINT_DTYPES
+        ):
+            x, y = p.tolist()
+            return int(a), x, y
     if not isinstance(action, Mapping):
         raise InvalidActionError(
             f"an action must be a dict {{'action': int in 0..=16, 'point': (x, y) in [0, 1]}}, "
