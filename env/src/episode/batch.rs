@@ -222,7 +222,7 @@ fn spin_until(ready: impl Fn() -> bool) -> bool {
             continue;
         }
         std::thread::yield_now();
-        if k % 16 == 0 && start.elapsed() >= SPIN {
+        if k.is_multiple_of(16) && start.elapsed() >= SPIN {
             return ready();
         }
     }
