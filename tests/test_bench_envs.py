@@ -1,7 +1,9 @@
-"""``hearth bench`` measures the Gymnasium env, the vector env and a long run."""
+"""``hearth bench`` reports every env case side by side (rates are measured, never
+asserted as timings)."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from pathlib import Path
 
@@ -12,18 +14,43 @@ from hearth.cli import main
 
 
 @pytest.mark.slow
-def test_bench_reports_env_and_vector_cases(tmp_path: Path) -> None:
+def test_bench_reports_every_case_in_one_json(tmp_path: Path) -> None:
     path = tmp_path / "bench.json"
     argv = ["bench", "--seconds", "0.05", "--runs", "1", "--num-envs", "3"]
     assert main([*argv, "--long-run", "3000", "--json", str(path)]) == 0
-    results = json.loads(path.read_text())["results"]
-    labels = [k for k in results if k.startswith("vector env")]
-    assert [results[k]["num_envs"] for k in labels] == [1, 2, 3]
-    assert all(results[k]["median_steps_per_s"] > 0 for k in labels)
-    assert results["env step (no rendering)"]["median_steps_per_s"] > 0
+    report = json.loads(path.read_text())
+    assert report["cores"] >= 1 and len(report["load_average_before"]) == 3
+    results = report["results"]
+    play = results["random play"]
+    hearth_cases = [v for k, v in play.items() if k.startswith("Household-v0")]
+    assert sorted((c["resolution"], c["dialog"]) for c in hearth_cases) == sorted(
+        (r, d) for r in (64, 128, 300) for d in (True, False)
+    )
+    assert all(c["median_steps_per_s"] > 0 for c in play.values())
+    if importlib.util.find_spec("minigrid") is not None:
+        assert play["MiniGrid-Empty-8x8-v0"]["median_steps_per_s"] > 0
+        assert all(c["vs_minigrid"] > 0 for c in hearth_cases)
+    for r in results["reset"].values():
+        assert 0 < r["median_ms"] <= r["p99_ms"] and r["resets"] >= 5
+    over = results["step overhead"]
+    assert over["gym_env_step_per_s"] > 0 and over["sim_step_per_s"] > 0
+    vec = results["vector"]
+    with_dialog = [(1, 1, True), (2, 1, True), (2, 2, True), (3, 1, True), (3, 2, True)]
+    cases = sorted((v["num_envs"], v["threads"], v["dialog"]) for v in vec.values())
+    assert cases == sorted([*with_dialog, (3, 1, False), (3, 2, False)])
+    assert all(v["median_steps_per_s"] > 0 for v in vec.values())
+    assert set(results["vector scaling"]) == {"3 envs", "3 envs, no dialog"}
     run = results["long run"]
     assert run["env_steps"] >= 3000 and run["rss_mib_after"] > 0
 
 
 def test_rss_is_measured() -> None:
     assert bench_envs.rss_mib() > 1.0
+
+
+def test_random_actions_cover_every_id_with_float32_points() -> None:
+    import numpy as np
+
+    acts = bench_envs.random_actions(np.random.default_rng(0), 2000)
+    assert {a["action"] for a in acts} == set(range(17))
+    assert all(a["point"].dtype == np.float32 and a["point"].shape == (2,) for a in acts)

@@ -1,29 +1,33 @@
-"""Environment benchmarks for ``hearth bench``: the Gymnasium env, the native vector env
-at 1, 2 and N envs, MiniGrid as a peer (when installed), and a long-run memory check.
+"""Environment benchmarks for ``hearth bench``: Household-v0 as a new user meets it
+(``gym.make`` / ``gym.make_vec``, random actions, resets included) beside MiniGrid in
+the same process, reset times, the Gymnasium layer's cost over ``Sim.step``, the native
+vector env at 1, 2 and N envs on 1 and 2 threads, and a long-run memory check.
 
-Every rate is env steps per second of wall time with uniformly random actions (ids 1-16
-with random points, so interactions are included; episodes that end are reset, which is
-counted in the time). Resets use ``generate_dialog=False`` (no expert run per episode).
+Random actions are uniform over the 17 action ids (Stop included, so random episodes
+are short and resets weigh as they do for a new user) with uniform points; MiniGrid's
+are uniform over its actions. Every rate is env steps per second of wall time with
+the resets counted; the reset case times resets alone. Medians over runs, measured
+one after the other in one process, so compare ratios within one report.
 """
 
 from __future__ import annotations
 
 import os
+import statistics
 import time
 from collections.abc import Callable
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
-from hearth.envs import HouseholdEnv
+import hearth
 from hearth.envs.vector import HearthVectorEnv
 
-#: (label, observations, resolution) of the single-env cases.
-SINGLE_CASES: tuple[tuple[str, list[str], int], ...] = (
-    ("env step (no rendering)", ["pose"], 300),
-    ("env step + rgb/depth/instance 300x300", ["rgb", "depth", "instance"], 300),
-    ("env step + rgb/depth/instance 128x128", ["rgb", "depth", "instance"], 128),
-)
+#: Image sides of the random-play cases.
+RESOLUTIONS = (64, 128, 300)
+#: (envs, threads) of the vector cases (N is added by ``bench_envs``).
+VECTOR_CASES = ((1, 1), (2, 1), (2, 2))
 
 
 def rate(play: Callable[[int], int], seconds: float) -> float:
@@ -38,17 +42,32 @@ def rate(play: Callable[[int], int], seconds: float) -> float:
         batch = max(1, min(4096, int(done / elapsed * (seconds - elapsed)) + 1))
 
 
-def single_player(observations: list[str], res: int, seed: int) -> Callable[[int], int]:
-    """Random play in one ``HouseholdEnv`` (Python API, Dict actions)."""
-    env = HouseholdEnv(width=res, height=res, observations=observations, generate_dialog=False)
+def household(res: int, observations: list[str], dialog: bool) -> gym.Env:
+    """``gym.make("hearth/Household-v0")`` at ``res`` (``dialog``: generate_dialog)."""
+    return gym.make(
+        "hearth/Household-v0",
+        width=res,
+        height=res,
+        observations=observations,
+        generate_dialog=dialog,
+    )
+
+
+def random_actions(rng: np.random.Generator, n: int) -> list[dict[str, Any]]:
+    """``n`` uniform Dict actions (ids 0..=16, Stop included; float32 points)."""
+    ids = rng.integers(0, 17, size=n).tolist()
+    pts = rng.random((n, 2)).astype(np.float32)
+    return [{"action": a, "point": p} for a, p in zip(ids, pts, strict=True)]
+
+
+def env_player(env: gym.Env, seed: int) -> Callable[[int], int]:
+    """Random play in one Gymnasium env, resetting episodes that end."""
     env.reset(seed=seed)
     rng = np.random.default_rng(seed)
 
     def play(n: int) -> int:
-        acts = rng.integers(1, 17, size=n).tolist()
-        pts = rng.random((n, 2)).astype(np.float32)
-        for a, p in zip(acts, pts, strict=True):
-            _, _, term, trunc, _ = env.step({"action": a, "point": p})
+        for a in random_actions(rng, n):
+            _, _, term, trunc, _ = env.step(a)
             if term or trunc:
                 env.reset()
         return n
@@ -56,12 +75,107 @@ def single_player(observations: list[str], res: int, seed: int) -> Callable[[int
     return play
 
 
+def minigrid_player(seed: int) -> Callable[[int], int] | None:
+    """Random play in MiniGrid-Empty-8x8-v0, or None if minigrid is missing."""
+    try:
+        import minigrid  # noqa: F401
+    except ImportError:
+        return None
+    env = gym.make("MiniGrid-Empty-8x8-v0")
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    n_actions = int(env.action_space.n)
+
+    def play(n: int) -> int:
+        for a in rng.integers(0, n_actions, size=n).tolist():
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+        return n
+
+    return play
+
+
+def reset_times(dialog: bool, res: int, seconds: float, seed: int) -> list[float]:
+    """Milliseconds of successive ``reset()`` calls over about ``seconds``."""
+    env = household(res, ["rgb"], dialog)
+    env.reset(seed=seed)
+    out: list[float] = []
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds or len(out) < 5:
+        t = time.perf_counter()
+        env.reset()
+        out.append(1000 * (time.perf_counter() - t))
+    return out
+
+
+def step_players(seed: int) -> tuple[Callable[[int], int], Callable[[int], int]]:
+    """Timed-step players of the Gymnasium env (``gym.make``, pose only, no rendering)
+    and of ``Sim.step``, on one action stream (ids 1..=16); only the step calls are
+    timed (ended episodes restart untimed). ``play(n)`` returns ``n`` and adds the
+    seconds spent stepping to ``play.spent``."""
+    env = household(300, ["pose"], False)
+    env.reset(seed=seed)
+    sim = hearth.Sim(1, seed)
+    start = sim.snapshot()
+    rng_env, rng_sim = np.random.default_rng(seed), np.random.default_rng(seed)
+    clock = time.perf_counter
+
+    def play_env(n: int) -> int:
+        acts = random_actions(rng_env, n)
+        for a in acts:
+            a["action"] = a["action"] % 16 + 1
+        spent = 0.0
+        for a in acts:
+            t = clock()
+            _, _, term, trunc, _ = env.step(a)
+            spent += clock() - t
+            if term or trunc:
+                env.reset()
+        play_env.spent += spent  # type: ignore[attr-defined]
+        return n
+
+    def play_sim(n: int) -> int:
+        acts = random_actions(rng_sim, n)
+        spent = 0.0
+        for a in acts:
+            x, y = a["point"].tolist()
+            t = clock()
+            sim.step(a["action"] % 16 + 1, x, y)
+            spent += clock() - t
+            if sim.done:
+                sim.restore(start)
+        play_sim.spent += spent  # type: ignore[attr-defined]
+        return n
+
+    play_env.spent = 0.0  # type: ignore[attr-defined]
+    play_sim.spent = 0.0  # type: ignore[attr-defined]
+    return play_env, play_sim
+
+
+def step_rate(play: Callable[[int], int], seconds: float) -> float:
+    """Steps per second of stepping time alone (see :func:`step_players`)."""
+    play(10)
+    play.spent = 0.0  # type: ignore[attr-defined]
+    done, start = 0, time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        done += play(256)
+    return done / max(play.spent, 1e-9)  # type: ignore[attr-defined]
+
+
 def vector_player(
-    num_envs: int, observations: list[str], res: int, seed: int
+    num_envs: int, threads: int, res: int, seed: int, dialog: bool
 ) -> tuple[Callable[[int], int], HearthVectorEnv]:
-    """Random play in a native vector env; ``play(n)`` takes ``n`` batched steps."""
-    venv = HearthVectorEnv(
-        num_envs, width=res, height=res, observations=observations, generate_dialog=False
+    """Random play in the native vector env (``gym.make_vec``, NEXT_STEP autoresets on
+    its workers); ``play(n)`` takes ``n`` batched steps."""
+    venv = gym.make_vec(
+        "hearth/Household-v0",
+        num_envs=num_envs,
+        threads=threads,
+        width=res,
+        height=res,
+        observations=["rgb"],
+        generate_dialog=dialog,
     )
     venv.reset(seed=seed)
     rng = np.random.default_rng(seed)
@@ -70,34 +184,13 @@ def vector_player(
         for _ in range(n):
             venv.step(
                 {
-                    "action": rng.integers(1, 17, size=num_envs),
+                    "action": rng.integers(0, 17, size=num_envs),
                     "point": rng.random((num_envs, 2)).astype(np.float32),
                 }
             )
         return n * num_envs
 
     return play, venv
-
-
-def minigrid_rate(seconds: float, seed: int) -> float | None:
-    """Random-action steps/s of MiniGrid-Empty-8x8-v0, or None if minigrid is missing."""
-    try:
-        import gymnasium as gym
-        import minigrid  # noqa: F401
-    except ImportError:
-        return None
-    env = gym.make("MiniGrid-Empty-8x8-v0")
-    env.reset(seed=seed)
-    env.action_space.seed(seed)
-
-    def play(n: int) -> int:
-        for _ in range(n):
-            _, _, term, trunc, _ = env.step(env.action_space.sample())
-            if term or trunc:
-                env.reset()
-        return n
-
-    return rate(play, seconds)
 
 
 def rss_mib() -> float:
@@ -114,7 +207,20 @@ def rss_mib() -> float:
 
 def long_run(steps: int, num_envs: int, seed: int) -> dict[str, Any]:
     """Steps a vector env (pose observations) ``steps`` env steps; RSS before and after."""
-    play, venv = vector_player(num_envs, ["pose"], 64, seed)
+    venv = HearthVectorEnv(num_envs, observations=["pose"], generate_dialog=False)
+    venv.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+
+    def play(n: int) -> int:
+        for _ in range(n):
+            venv.step(
+                {
+                    "action": rng.integers(1, 17, size=num_envs),
+                    "point": rng.random((num_envs, 2)).astype(np.float32),
+                }
+            )
+        return n * num_envs
+
     play(200)
     before = rss_mib()
     start = time.perf_counter()
@@ -134,42 +240,97 @@ def long_run(steps: int, num_envs: int, seed: int) -> dict[str, Any]:
     }
 
 
-def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[str, Any]:
-    """Median rates of the env cases (printed as a table as they finish)."""
-    import statistics
+def _row(label: str, value: str, note: str = "") -> None:
+    print(f"  {label:<58} {value:>16}  {note}", flush=True)
 
-    n = num_envs or max(4, 2 * (os.cpu_count() or 1))
-    out: dict[str, Any] = {}
-    for label, keys, res in SINGLE_CASES:
-        play = single_player(keys, res, seed)
+
+def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[str, Any]:
+    """The env cases (a table printed as they finish); returns them for the JSON report.
+
+    Keys: ``random play`` (per case: median steps/s, runs, resolution, dialog, and the
+    ratio to MiniGrid when it is installed), ``reset`` (median and p99 ms, count),
+    ``step overhead`` (Gymnasium ``env.step`` and ``Sim.step`` steps/s and their ratio),
+    ``vector`` (per (envs, threads): median env steps/s, cpu/wall) and
+    ``vector scaling`` (2 threads over 1 at N envs, with and without dialogs).
+    """
+    n = num_envs or 8
+    out: dict[str, Any] = {"random play": {}, "vector": {}, "vector scaling": {}}
+
+    def median_of(play: Callable[[int], int]) -> tuple[float, list[float]]:
         rs = [rate(play, seconds) for _ in range(runs)]
-        out[label] = {"median_steps_per_s": statistics.median(rs), "runs": rs, "resolution": res}
-        print(f"  {label:<44} {statistics.median(rs):>12,.0f} steps/s", flush=True)
-    for envs in (1, 2, n):
-        play, venv = vector_player(envs, ["rgb"], 128, seed)
+        return statistics.median(rs), rs
+
+    print("  random actions, resets included (steps/s):", flush=True)
+    mg_play = minigrid_player(seed)
+    mg = None
+    if mg_play is not None:
+        mg, rs = median_of(mg_play)
+        out["random play"]["MiniGrid-Empty-8x8-v0"] = {"median_steps_per_s": mg, "runs": rs}
+        _row("MiniGrid-Empty-8x8-v0 (gym.make)", f"{mg:,.0f}")
+    else:
+        print("  (minigrid not installed: `pip install minigrid` to measure the peer)")
+    for res in RESOLUTIONS:
+        for dialog in (True, False):
+            label = f"Household-v0 rgb {res}x{res}" + ("" if dialog else ", generate_dialog=False")
+            med, rs = median_of(env_player(household(res, ["rgb"], dialog), seed))
+            case = {"median_steps_per_s": med, "runs": rs, "resolution": res, "dialog": dialog}
+            note = ""
+            if mg:
+                case["vs_minigrid"] = med / mg
+                note = f"{med / mg:.2f}x MiniGrid"
+            out["random play"][label] = case
+            _row(label, f"{med:,.0f}", note)
+
+    print("  reset (ms):", flush=True)
+    out["reset"] = {}
+    for dialog in (True, False):
+        label = "Household-v0 reset, rgb 128x128" + ("" if dialog else ", generate_dialog=False")
+        ms = [t for _ in range(runs) for t in reset_times(dialog, 128, seconds, seed)]
+        med, p99 = statistics.median(ms), float(np.percentile(ms, 99))
+        out["reset"][label] = {"median_ms": med, "p99_ms": p99, "resets": len(ms)}
+        _row(label, f"{med:.2f} ms", f"p99 {p99:.2f} ms, {len(ms)} resets")
+
+    print("  stepping alone, no rendering (steps/s):", flush=True)
+    play_env, play_sim = step_players(seed)
+    env_rs = [step_rate(play_env, seconds) for _ in range(runs)]
+    sim_rs = [step_rate(play_sim, seconds) for _ in range(runs)]
+    e, s = statistics.median(env_rs), statistics.median(sim_rs)
+    out["step overhead"] = {
+        "gym_env_step_per_s": e,
+        "sim_step_per_s": s,
+        "sim_over_env": s / e,
+        "runs_env": env_rs,
+        "runs_sim": sim_rs,
+    }
+    _row("Gymnasium env.step (gym.make, pose only)", f"{e:,.0f}")
+    _row("Sim.step (same actions)", f"{s:,.0f}", f"env.step takes {s / e:.2f}x Sim.step's time")
+
+    print(f"  vector env (gym.make_vec), rgb 128x128 (env steps/s), {os.cpu_count()} cores:")
+    cases = [(k, t, True) for k, t in VECTOR_CASES] + [(n, 1, True), (n, 2, True)]
+    cases += [(n, 1, False), (n, 2, False)]
+    for envs, threads, dialog in cases:
+        play, venv = vector_player(envs, threads, 128, seed, dialog)
         t0 = os.times()
-        rs = [rate(play, seconds) for _ in range(runs)]
+        med, rs = median_of(play)
         t1 = os.times()
         # CPU time of this process per wall second: below the thread count means the
         # machine was busy with other work (the rates then understate the scaling).
         busy = (t1.user + t1.system - t0.user - t0.system) / max(t1.elapsed - t0.elapsed, 1e-9)
-        label = f"vector env {envs} envs, rgb 128x128 ({venv.threads} threads)"
-        out[label] = {
-            "median_steps_per_s": statistics.median(rs),
+        label = f"{envs} envs, {venv.threads} threads" + ("" if dialog else ", no dialog")
+        out["vector"][label] = {
+            "median_steps_per_s": med,
             "runs": rs,
             "num_envs": envs,
             "threads": venv.threads,
+            "dialog": dialog,
             "cpu_per_wall": busy,
         }
-        print(
-            f"  {label:<44} {statistics.median(rs):>12,.0f} steps/s  (cpu/wall {busy:.2f})",
-            flush=True,
-        )
-    mg = [minigrid_rate(seconds, seed) for _ in range(runs)]
-    if mg[0] is not None:
-        med = statistics.median([m for m in mg if m is not None])
-        out["minigrid Empty-8x8 random actions"] = {"median_steps_per_s": med, "runs": mg}
-        print(f"  {'minigrid Empty-8x8 random actions':<44} {med:>12,.0f} steps/s", flush=True)
-    else:
-        print("  (minigrid not installed: `pip install minigrid` to measure the peer)")
+        _row(label, f"{med:,.0f}", f"cpu/wall {busy:.2f}")
+        venv.close()
+    for suffix in ("", ", no dialog"):
+        one = out["vector"][f"{n} envs, 1 threads{suffix}"]["median_steps_per_s"]
+        two_key = f"{n} envs, {min(2, n)} threads{suffix}"
+        two = out["vector"][two_key]["median_steps_per_s"]
+        out["vector scaling"][f"{n} envs{suffix}"] = two / one
+        _row(f"2 threads over 1, {n} envs{suffix}", f"{two / one:.2f}x")
     return out

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import sys
@@ -299,7 +300,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
         ("step + render 128x128", 128),
     ]
     results: dict[str, Any] = {}
-    print(f"hearth {hearth.__version__} bench: {args.runs} runs of {args.seconds:g} s each")
+    load_before = os.getloadavg() if hasattr(os, "getloadavg") else None
+    print(
+        f"hearth {hearth.__version__} bench: {args.runs} runs of {args.seconds:g} s each"
+        + (f" (load average {load_before[0]:.2f})" if load_before else "")
+    )
     for label, res in cases:
         play = _random_player(floorplans, args.seed, res)
         runs = [_rate(play, args.seconds) for _ in range(args.runs)]
@@ -328,6 +333,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
         "machine": platform.machine(),
         "processor": platform.processor(),
         "floorplans": floorplans,
+        "cores": os.cpu_count(),
+        "load_average_before": load_before,
+        "load_average_after": os.getloadavg() if hasattr(os, "getloadavg") else None,
         "seconds_per_run": args.seconds,
         "runs": args.runs,
         "results": results,
@@ -378,7 +386,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--json", help="also write the JSON report to this file")
     bench.add_argument("--no-envs", action="store_true", help="skip the Gymnasium env cases")
     bench.add_argument(
-        "--num-envs", type=int, default=0, help="N of the vector env case (default 2 x cores)"
+        "--num-envs", type=int, default=0, help="N of the vector env cases (default 8)"
     )
     bench.add_argument(
         "--modules",
