@@ -1,24 +1,25 @@
 //! [`Batch`]: N episodes of one config stepped together on persistent worker
 //! threads (the native vector envs).
 //!
-//! The episodes are cut into one contiguous chunk per thread; the caller steps
-//! chunk 0 itself and worker `k` owns chunk `k` for the batch's life. A round
-//! posts every worker its jobs, runs chunk 0, then waits for the workers. Between
-//! rounds a worker spins for [`SPIN`] before it parks (as EnvPool's workers do),
-//! so the next round starts without a wake-up when steps follow each other
-//! closely; a parked worker is woken through its condvar.
+//! A round puts the jobs on one queue; the caller and the workers it wakes take
+//! episodes off it in index order until it is empty, so a long reset holds up only
+//! the thread running it. Between rounds a worker spins for [`SPIN`] (yielding
+//! after a short busy spin) before it parks, as EnvPool's workers do, so steps that
+//! follow each other closely start without a wake-up; a parked worker is woken
+//! through its condvar.
 //!
-//! Invariants: the episodes are independent and each is stepped by exactly one
+//! Invariants: the episodes are independent and each job runs on exactly one
 //! thread, so the results equal N single episodes stepped in turn, whatever the
-//! thread count; an episode given a reset job is reset on its own thread (resets
-//! never wait for the caller); a panic in a worker is re-raised on the caller.
+//! thread count or which thread took which episode; resets (and same-step
+//! autoresets) run inside the round like steps, never afterwards on the caller; a
+//! panic in a worker is re-raised on the caller.
 
 use super::{EnvConfig, Episode, EpisodeError, Observation, ResetSpec};
 use crate::action::Action;
 use crate::sim::SimError;
 use std::any::Any;
 use std::panic::{self, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -149,14 +150,6 @@ impl Episode {
 /// One result per episode of a round (`None`: no job).
 type Results = Vec<Option<Result<Outcome, EpisodeError>>>;
 
-/// Runs `jobs` on `eps` (same order).
-fn work(eps: &mut [Episode], jobs: &[Option<Job>], spec: &ResetSpec) -> Results {
-    eps.iter_mut()
-        .zip(jobs)
-        .map(|(ep, job)| job.map(|j| ep.run(j, spec)))
-        .collect()
-}
-
 /// Locks a mutex whatever a panicking holder left behind (a panic is re-raised on
 /// the caller and the vector env refuses further calls, so the data is not reused
 /// as if whole).
@@ -164,20 +157,40 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// A worker's mailbox: the round posted, its jobs, its results.
-#[derive(Default)]
-struct Mailbox {
-    /// Jobs and reset spec of the posted round.
-    jobs: Option<(Vec<Option<Job>>, ResetSpec)>,
-    /// Results of the finished round, or the panic it raised.
-    results: Option<Result<Results, Box<dyn Any + Send>>>,
+/// The jobs of one round.
+struct Round {
+    jobs: Vec<Option<Job>>,
+    spec: ResetSpec,
 }
 
-/// What the caller and one worker share.
-struct Slot {
-    /// The worker's episodes (locked by the worker for a round, by the caller to read).
-    episodes: Mutex<Vec<Episode>>,
-    mail: Mutex<Mailbox>,
+/// What the caller and the workers share: the episodes and the round's queue.
+struct Pool {
+    episodes: Vec<Mutex<Episode>>,
+    /// One slot per episode for the round's results.
+    results: Vec<Mutex<Option<Result<Outcome, EpisodeError>>>>,
+    round: Mutex<Option<Arc<Round>>>,
+    /// The next episode index of the round to take.
+    next: AtomicUsize,
+}
+
+impl Pool {
+    /// Takes episodes of the round off the queue until it is empty.
+    fn drain(&self, round: &Round) {
+        loop {
+            let i = self.next.fetch_add(1, Ordering::AcqRel);
+            let Some(job) = round.jobs.get(i) else {
+                return;
+            };
+            if let Some(job) = job {
+                let r = lock(&self.episodes[i]).run(*job, &round.spec);
+                *lock(&self.results[i]) = Some(r);
+            }
+        }
+    }
+}
+
+/// One worker's signals.
+struct Signal {
     /// Rounds posted and finished (the worker waits for `posted > finished`).
     posted: AtomicU64,
     finished: AtomicU64,
@@ -187,20 +200,24 @@ struct Slot {
     /// Whether the caller is parked on `done`.
     waiting: AtomicBool,
     done: Condvar,
+    /// The panic of the worker's last round, if any.
+    panic: Mutex<Option<Box<dyn Any + Send>>>,
+    /// Guards the condvars' waits.
+    gate: Mutex<()>,
     stop: AtomicBool,
 }
 
-impl Slot {
-    fn new(episodes: Vec<Episode>) -> Slot {
-        Slot {
-            episodes: Mutex::new(episodes),
-            mail: Mutex::new(Mailbox::default()),
+impl Signal {
+    fn new() -> Signal {
+        Signal {
             posted: AtomicU64::new(0),
             finished: AtomicU64::new(0),
             parked: AtomicBool::new(false),
             wake: Condvar::new(),
             waiting: AtomicBool::new(false),
             done: Condvar::new(),
+            panic: Mutex::new(None),
+            gate: Mutex::new(()),
             stop: AtomicBool::new(false),
         }
     }
@@ -228,45 +245,43 @@ fn spin_until(ready: impl Fn() -> bool) -> bool {
     }
 }
 
-/// A worker's loop: wait for a round (spin, then park), run it, report.
-fn worker(slot: Arc<Slot>) {
+/// A worker's loop: wait for a round (spin, then park), drain its queue, report.
+fn worker(pool: Arc<Pool>, sig: Arc<Signal>) {
     let mut seen = 0u64;
     loop {
         // SeqCst with the caller's post and `parked` check: a post is seen or woken.
-        let posted =
-            || slot.posted.load(Ordering::SeqCst) > seen || slot.stop.load(Ordering::SeqCst);
+        let posted = || sig.posted.load(Ordering::SeqCst) > seen || sig.stop.load(Ordering::SeqCst);
         if !spin_until(posted) {
-            let mut mail = lock(&slot.mail);
-            slot.parked.store(true, Ordering::SeqCst);
+            let mut gate = lock(&sig.gate);
+            sig.parked.store(true, Ordering::SeqCst);
             while !posted() {
-                mail = slot.wake.wait(mail).unwrap_or_else(|e| e.into_inner());
+                gate = sig.wake.wait(gate).unwrap_or_else(|e| e.into_inner());
             }
-            slot.parked.store(false, Ordering::SeqCst);
+            sig.parked.store(false, Ordering::SeqCst);
         }
-        if slot.stop.load(Ordering::SeqCst) {
+        if sig.stop.load(Ordering::SeqCst) {
             return;
         }
-        seen = slot.posted.load(Ordering::SeqCst);
-        let jobs = lock(&slot.mail).jobs.take();
-        let out = panic::catch_unwind(AssertUnwindSafe(|| match &jobs {
-            Some((jobs, spec)) => work(&mut lock(&slot.episodes), jobs, spec),
-            None => Vec::new(),
-        }));
-        let mut mail = lock(&slot.mail);
-        mail.results = Some(out);
-        slot.finished.store(seen, Ordering::SeqCst);
-        if slot.waiting.load(Ordering::SeqCst) {
-            slot.done.notify_one();
+        seen = sig.posted.load(Ordering::SeqCst);
+        let round = lock(&pool.round).clone();
+        if let Some(round) = round {
+            if let Err(p) = panic::catch_unwind(AssertUnwindSafe(|| pool.drain(&round))) {
+                *lock(&sig.panic) = Some(p);
+            }
+        }
+        let _gate = lock(&sig.gate);
+        sig.finished.store(seen, Ordering::SeqCst);
+        if sig.waiting.load(Ordering::SeqCst) {
+            sig.done.notify_one();
         }
     }
 }
 
 /// N episodes stepped together (see the module docs).
 pub struct Batch {
-    /// Chunk 0 (the caller's), then one per worker, in episode order.
-    slots: Vec<Arc<Slot>>,
+    pool: Arc<Pool>,
+    signals: Vec<Arc<Signal>>,
     workers: Vec<JoinHandle<()>>,
-    len: usize,
 }
 
 impl Batch {
@@ -288,144 +303,109 @@ impl Batch {
             dialog: Some(Vec::new()),
         };
         let first = Episode::new(cfg, 0, placeholder)?;
-        let chunk = n.div_ceil(threads);
-        let mut slots = Vec::new();
-        let mut left = n;
-        while left > 0 {
-            let k = chunk.min(left);
-            slots.push(Arc::new(Slot::new(vec![first.clone(); k])));
-            left -= k;
-        }
-        let mut workers = Vec::new();
-        for (k, slot) in slots.iter().enumerate().skip(1) {
-            let s = Arc::clone(slot);
+        let pool = Arc::new(Pool {
+            episodes: (0..n).map(|_| Mutex::new(first.clone())).collect(),
+            results: (0..n).map(|_| Mutex::new(None)).collect(),
+            round: Mutex::new(None),
+            next: AtomicUsize::new(0),
+        });
+        let mut batch = Batch {
+            pool,
+            signals: Vec::new(),
+            workers: Vec::new(),
+        };
+        for k in 1..threads {
+            let (p, sig) = (Arc::clone(&batch.pool), Arc::new(Signal::new()));
+            let s = Arc::clone(&sig);
             let handle = std::thread::Builder::new()
                 .name(format!("hearth-batch-{k}"))
-                .spawn(move || worker(s))
-                .map_err(|e| EpisodeError::Threads(threads, e.to_string()));
-            match handle {
-                Ok(h) => workers.push(h),
-                Err(e) => {
-                    // Stop the workers already started before failing.
-                    drop(Batch {
-                        slots,
-                        workers,
-                        len: n,
-                    });
-                    return Err(e);
-                }
-            }
+                .spawn(move || worker(p, s))
+                // Dropping `batch` stops the workers already started.
+                .map_err(|e| EpisodeError::Threads(threads, e.to_string()))?;
+            batch.signals.push(sig);
+            batch.workers.push(handle);
         }
-        Ok(Batch {
-            slots,
-            workers,
-            len: n,
-        })
+        Ok(batch)
     }
 
     /// Number of episodes.
     pub fn len(&self) -> usize {
-        self.len
+        self.pool.episodes.len()
     }
 
     /// Whether there are none (never, once built).
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.pool.episodes.is_empty()
     }
 
     /// Threads stepping the episodes (the caller's included).
     pub fn threads(&self) -> usize {
-        self.slots.len()
+        self.workers.len() + 1
     }
 
     /// `f` of every episode, in order.
     pub fn map<R>(&self, mut f: impl FnMut(&Episode) -> R) -> Vec<R> {
-        let mut out = Vec::with_capacity(self.len);
-        for s in &self.slots {
-            out.extend(lock(&s.episodes).iter().map(&mut f));
-        }
-        out
+        self.pool.episodes.iter().map(|e| f(&lock(e))).collect()
     }
 
     /// `f` of episode `i`, `None` out of range.
     pub fn with<R>(&self, i: usize, f: impl FnOnce(&Episode) -> R) -> Option<R> {
-        let mut i = i;
-        for s in &self.slots {
-            let eps = lock(&s.episodes);
-            if i < eps.len() {
-                return Some(f(&eps[i]));
-            }
-            i -= eps.len();
-        }
-        None
+        self.pool.episodes.get(i).map(|e| f(&lock(e)))
     }
 
-    /// Runs `jobs[i]` on episode `i` (`None`: left alone), each chunk on its own
-    /// thread; results in episode order.
+    /// Runs `jobs[i]` on episode `i` (`None`: left alone): the caller and the
+    /// workers take episodes off one queue in index order until it is empty (one
+    /// long reset holds up only the thread running it); results in episode order.
     pub fn run(&mut self, jobs: &[Option<Job>], spec: &ResetSpec) -> Results {
-        assert_eq!(jobs.len(), self.len, "one job slot per episode");
-        let sizes: Vec<usize> = self.slots.iter().map(|s| lock(&s.episodes).len()).collect();
-        let mut at = sizes[0];
-        let mut posted = Vec::new();
-        for (s, &k) in self.slots.iter().zip(&sizes).skip(1) {
-            let mine = &jobs[at..at + k];
-            at += k;
-            if mine.iter().all(Option::is_none) {
-                posted.push(false);
-                continue;
+        assert_eq!(jobs.len(), self.len(), "one job slot per episode");
+        let round = Arc::new(Round {
+            jobs: jobs.to_vec(),
+            spec: spec.clone(),
+        });
+        *lock(&self.pool.round) = Some(Arc::clone(&round));
+        self.pool.next.store(0, Ordering::SeqCst);
+        let busy = jobs.iter().filter(|j| j.is_some()).count();
+        // Wake no more workers than there are jobs besides the caller's first.
+        let helpers = self.signals.len().min(busy.saturating_sub(1));
+        for sig in &self.signals[..helpers] {
+            sig.posted.fetch_add(1, Ordering::SeqCst);
+            if sig.parked.load(Ordering::SeqCst) {
+                // Taking the gate orders this wake-up after the worker's check.
+                let _gate = lock(&sig.gate);
+                sig.wake.notify_one();
             }
-            lock(&s.mail).jobs = Some((mine.to_vec(), spec.clone()));
-            s.posted.fetch_add(1, Ordering::SeqCst);
-            if s.parked.load(Ordering::SeqCst) {
-                // Taking the lock orders this wake-up after the worker's check.
-                let _mail = lock(&s.mail);
-                s.wake.notify_one();
-            }
-            posted.push(true);
         }
-        let mut out = work(&mut lock(&self.slots[0].episodes), &jobs[..sizes[0]], spec);
+        self.pool.drain(&round);
         let mut panicked = None;
-        for ((s, &k), was) in self.slots.iter().zip(&sizes).skip(1).zip(posted) {
-            if !was {
-                out.extend((0..k).map(|_| None));
-                continue;
-            }
-            let round = s.posted.load(Ordering::Acquire);
-            let ready = || s.finished.load(Ordering::SeqCst) >= round;
+        for sig in &self.signals[..helpers] {
+            let round = sig.posted.load(Ordering::SeqCst);
+            let ready = || sig.finished.load(Ordering::SeqCst) >= round;
             if !spin_until(ready) {
-                let mut mail = lock(&s.mail);
-                s.waiting.store(true, Ordering::SeqCst);
+                let mut gate = lock(&sig.gate);
+                sig.waiting.store(true, Ordering::SeqCst);
                 while !ready() {
-                    mail = s
-                        .done
-                        .wait_timeout(mail, Duration::from_millis(1))
-                        .unwrap_or_else(|e| e.into_inner())
-                        .0;
+                    gate = sig.done.wait(gate).unwrap_or_else(|e| e.into_inner());
                 }
-                s.waiting.store(false, Ordering::SeqCst);
+                sig.waiting.store(false, Ordering::SeqCst);
             }
-            match lock(&s.mail).results.take() {
-                Some(Ok(r)) => out.extend(r),
-                Some(Err(p)) => {
-                    panicked.get_or_insert(p);
-                    out.extend((0..k).map(|_| None));
-                }
-                None => out.extend((0..k).map(|_| None)),
+            if let Some(p) = lock(&sig.panic).take() {
+                panicked.get_or_insert(p);
             }
         }
+        *lock(&self.pool.round) = None;
         if let Some(p) = panicked {
             panic::resume_unwind(p);
         }
-        out
+        self.pool.results.iter().map(|r| lock(r).take()).collect()
     }
 }
 
 impl Drop for Batch {
     fn drop(&mut self) {
-        for s in self.slots.iter().skip(1) {
-            s.stop.store(true, Ordering::SeqCst);
-            let _mail = lock(&s.mail);
-            s.wake.notify_one();
+        for sig in &self.signals {
+            sig.stop.store(true, Ordering::SeqCst);
+            let _gate = lock(&sig.gate);
+            sig.wake.notify_one();
         }
         for w in self.workers.drain(..) {
             // A worker that panicked outside a round has nothing left to report.
