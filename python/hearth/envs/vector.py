@@ -5,7 +5,9 @@ Invariants: env ``i`` seeded with ``s`` gives exactly what a single env seeded
 with ``s`` gives for the same actions (each env keeps its own NumPy generator and
 draws episode seeds from it the way ``HearthEnv.reset`` does); autoreset follows
 ``metadata["autoreset_mode"]`` (``NEXT_STEP`` by default, ``SAME_STEP`` and
-``DISABLED`` on request); batched arrays are fresh each call.
+``DISABLED`` on request), on the stepping threads inside the step (a
+``family``-restricted env chooses its starts in Python, one env at a time); batched
+arrays are fresh each call.
 """
 
 from __future__ import annotations
@@ -42,8 +44,11 @@ class HearthVectorEnv(VectorEnv):
 
     Arguments are those of the single env (``width``, ``height``, ``observations``,
     ``max_steps``, ``floorplans``, ``generate_dialog``, ``target_slots``) plus ``threads``
-    (worker threads; 0 = one per core) and ``autoreset_mode``. With ``target_slots > 0``
-    the action space is the flat ``Discrete`` view (``FlatActions``) and
+    (threads stepping the envs, the caller's included; 0 = one per core; they take
+    envs off one queue per step, and the workers spin about half a millisecond between
+    steps before they park) and ``autoreset_mode``. Autoresets (``NEXT_STEP`` and
+    ``SAME_STEP``) run on those threads inside the step call. With
+    ``target_slots > 0`` the action space is the flat ``Discrete`` view (``FlatActions``) and
     :meth:`action_masks` gives the masks. ``info`` holds numeric arrays (each with its
     ``_key`` mask); :meth:`env_info` gives one env's full info (task, dialog, ...).
     """
