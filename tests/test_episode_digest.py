@@ -1,6 +1,7 @@
-"""Episodes do not change when resets, steps or the vector env get faster: a digest of
+"""Episodes do not change when resets, steps or the vector env get faster: digests of
 every byte the envs hand out (observations, rewards, flags, info with the dialog) over
-seeded episodes, recorded before the speed work, must stay the same."""
+seeded episodes, and of games the generator writes (the expert's every action and the
+dialog), recorded before the speed work, must stay the same."""
 
 from __future__ import annotations
 
@@ -75,3 +76,17 @@ def test_single_env_episodes_are_byte_identical_to_the_recorded_ones() -> None:
 @pytest.mark.parametrize("threads", [1, 2])
 def test_vector_env_episodes_are_byte_identical_to_the_recorded_ones(threads: int) -> None:
     assert vector_digest(threads) == VECTOR
+
+
+#: sha256 of the first 40 valid_unseen games of the default dataset (seed 0, human
+#: expert) as the generator wrote them before the expert's views got cheaper.
+GAMES = "f7a45ad1a73aa6a73d32aefa52f4480e4736a1f49349ab37d3eda379c5190e60"
+
+
+def test_generated_games_are_byte_identical_to_the_recorded_ones() -> None:
+    from hearth import _core
+
+    slots = _core.generate_slots("valid_unseen", 0, 0, 40, None, "human", 1)
+    games = [s["game"] for s in slots if s.get("game")]
+    assert len(games) == 40
+    assert hashlib.sha256("\n".join(games).encode()).hexdigest() == GAMES

@@ -153,12 +153,20 @@ pub fn click_order(
             (p.x as f32 - cx).powi(2) + (p.y as f32 - cy).powi(2)
         }
     };
-    let mut sorted = group.clone();
-    sorted.sort_by(|a, b| d2(a).total_cmp(&d2(b)).then((a.y, a.x).cmp(&(b.y, b.x))));
+    // Both orders below are total (ties end on the pixel's row and column, unique
+    // per pixel), so the first choice is the minimum and each spread pick the
+    // maximum whatever order `group` is in: no sort needed.
+    let first = group
+        .iter()
+        .copied()
+        .min_by(|a, b| d2(a).total_cmp(&d2(b)).then((a.y, a.x).cmp(&(b.y, b.x))));
+    let Some(first) = first else {
+        return Vec::new();
+    };
     // Farthest-point spreading for the retries after the first choice.
-    let mut out = vec![sorted[0]];
-    while out.len() < n.min(sorted.len()) {
-        let far = sorted.iter().copied().max_by(|a, b| {
+    let mut out = vec![first];
+    while out.len() < n.min(group.len()) {
+        let far = group.iter().copied().max_by(|a, b| {
             let da = out
                 .iter()
                 .map(|o| o.x.abs_diff(a.x).pow(2) + o.y.abs_diff(a.y).pow(2))
