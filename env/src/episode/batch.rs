@@ -375,8 +375,10 @@ impl Batch {
                 sig.wake.notify_one();
             }
         }
-        self.pool.drain(&round);
-        let mut panicked = None;
+        // A panic here waits for the workers like any round's end, so no worker is
+        // still on this round when the next one starts.
+        let mine = panic::catch_unwind(AssertUnwindSafe(|| self.pool.drain(&round)));
+        let mut panicked = mine.err();
         for sig in &self.signals[..helpers] {
             let round = sig.posted.load(Ordering::SeqCst);
             let ready = || sig.finished.load(Ordering::SeqCst) >= round;
