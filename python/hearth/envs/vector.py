@@ -5,7 +5,9 @@ Invariants: env ``i`` seeded with ``s`` gives exactly what a single env seeded
 with ``s`` gives for the same actions (each env keeps its own NumPy generator and
 draws episode seeds from it the way ``HearthEnv.reset`` does); autoreset follows
 ``metadata["autoreset_mode"]`` (``NEXT_STEP`` by default, ``SAME_STEP`` and
-``DISABLED`` on request); batched arrays are fresh each call.
+``DISABLED`` on request), on the stepping threads inside the step (a
+``family``-restricted env chooses its starts in Python, one env at a time); batched
+arrays are fresh each call.
 """
 
 from __future__ import annotations
@@ -42,8 +44,11 @@ class HearthVectorEnv(VectorEnv):
 
     Arguments are those of the single env (``width``, ``height``, ``observations``,
     ``max_steps``, ``floorplans``, ``generate_dialog``, ``target_slots``) plus ``threads``
-    (worker threads; 0 = one per core) and ``autoreset_mode``. With ``target_slots > 0``
-    the action space is the flat ``Discrete`` view (``FlatActions``) and
+    (threads stepping the envs, the caller's included; 0 = one per core; they take
+    envs off one queue per step, and the workers spin about half a millisecond between
+    steps before they park) and ``autoreset_mode``. Autoresets (``NEXT_STEP`` and
+    ``SAME_STEP``) run on those threads inside the step call. With
+    ``target_slots > 0`` the action space is the flat ``Discrete`` view (``FlatActions``) and
     :meth:`action_masks` gives the masks. ``info`` holds numeric arrays (each with its
     ``_key`` mask); :meth:`env_info` gives one env's full info (task, dialog, ...).
     """
@@ -106,6 +111,8 @@ class HearthVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
+        #: Seeds drawn ahead for same-step autoresets (still to be used).
+        self._next_seeds: list[int | None] = [None] * self.num_envs
         self._needs_reset = np.zeros(self.num_envs, dtype=bool)
         self._started = False
 
@@ -120,11 +127,24 @@ class HearthVectorEnv(VectorEnv):
         return int(self._core.threads)
 
     def _episode_seed(self, i: int) -> int:
+        """The next episode seed of env ``i`` (consumed)."""
+        seed = self._next_seeds[i]
+        if seed is not None:
+            self._next_seeds[i] = None
+            return seed
         rng = self._rngs[i]
         if rng is None:
             rng, _ = seeding.np_random(None)
             self._rngs[i] = rng
         return int(rng.integers(0, 2**63))
+
+    def _peek_seed(self, i: int) -> int:
+        """The next episode seed of env ``i``, left for :meth:`_episode_seed` (each env
+        draws the same sequence whether or not a step looked ahead)."""
+        seed = self._next_seeds[i]
+        if seed is None:
+            seed = self._next_seeds[i] = self._episode_seed(i)
+        return seed
 
     def _seed_list(self, seed: int | Sequence[int | None] | None) -> list[int | None]:
         if seed is None:
@@ -154,6 +174,7 @@ class HearthVectorEnv(VectorEnv):
         for i, s in enumerate(self._seed_list(seed)):
             if mask[i] and (s is not None or self._rngs[i] is None):
                 self._rngs[i], _ = seeding.np_random(s)
+                self._next_seeds[i] = None
         seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
         out = self._reset_envs(seeds, mask, opts)
         self._needs_reset[mask] = False
@@ -223,10 +244,14 @@ class HearthVectorEnv(VectorEnv):
             seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
         else:
             seeds = [0] * self.num_envs
+        # Same-step autoresets run on the workers in the same call, each with the seed
+        # its env would draw next (consumed only where the episode ended).
+        same = self._autoreset is AutoresetMode.SAME_STEP and not self._custom_autoreset()
+        ahead = [self._peek_seed(i) for i in range(self.num_envs)] if same else None
         if pts is None:
-            out = self._core.step_flat(acts, seeds, mask.tolist())
+            out = self._core.step_flat(acts, seeds, mask.tolist(), ahead)
         else:
-            out = self._core.step(acts, pts, seeds, mask.tolist())
+            out = self._core.step(acts, pts, seeds, mask.tolist(), ahead)
         if mask.any() and self._custom_autoreset():
             # The core restarted these envs with a plain start: start them again the
             # way this env chooses its starts and take their rows from that output.
@@ -239,7 +264,19 @@ class HearthVectorEnv(VectorEnv):
         terminated, truncated = out["terminated"], out["truncated"]
         info = self._info(out["info"])
         done = terminated | truncated
-        if self._autoreset is AutoresetMode.SAME_STEP and done.any():
+        if same:
+            if "final" in out:
+                final_obs = np.empty(self.num_envs, dtype=object)
+                final_info = np.empty(self.num_envs, dtype=object)
+                fobs, finfo = out["final_obs"], out["final_info"]
+                for i in np.flatnonzero(done):
+                    self._episode_seed(i)  # the seed its autoreset used
+                    final_obs[i] = {k: v[i].copy() for k, v in fobs.items()}
+                    final_info[i] = {k: finfo[k][i] for k in INFO_KEYS}
+                info["final_obs"], info["_final_obs"] = final_obs, done.copy()
+                info["final_info"], info["_final_info"] = final_info, done.copy()
+            self._needs_reset[:] = False
+        elif self._autoreset is AutoresetMode.SAME_STEP and done.any():
             final_obs = np.empty(self.num_envs, dtype=object)
             final_info = np.empty(self.num_envs, dtype=object)
             for i in np.flatnonzero(done):
