@@ -100,5 +100,16 @@ def test_cli_bench_writes_json(tmp_path: Path) -> None:
     path = tmp_path / "bench.json"
     assert main(["bench", "--seconds", "0.05", "--runs", "1", "--json", str(path)]) == 0
     report = json.loads(path.read_text())
-    for case in report["results"].values():
-        assert case["median_steps_per_s"] > 0
+    results = report["results"]
+    for group in ("random play", "vector", "reset", "step overhead"):
+        assert results[group], group
+
+    def speeds(node: dict) -> list[float]:
+        if "median_steps_per_s" in node:
+            return [node["median_steps_per_s"]]
+        return [v for sub in node.values() if isinstance(sub, dict) for v in speeds(sub)]
+
+    found = speeds(results)
+    assert len(found) >= 10 and all(v > 0 for v in found), found
+    o = results["step overhead"]
+    assert o["gym_env_step_per_s"] > 0 and o["sim_step_per_s"] > 0
