@@ -21,6 +21,7 @@
 //! mentioned before); nothing here reads the home.
 
 use crate::planner::lexicon::{instruction, mentions, word_matches, words};
+use crate::planner::recipes::{cook_in_microwave, cook_on_stove};
 use hearth_env::catalog::{Affordances, ObjectType as T};
 use hearth_env::subgoal::{Subgoal, Verb};
 
@@ -234,20 +235,9 @@ pub fn step_subgoals(sentence: &str, mentioned: &[T]) -> Vec<Subgoal> {
             .unwrap_or(T::PotatoSliced);
         out.push(sg(Verb::Pickup, x));
         if mentioned.contains(&T::Microwave) || w("microwave") {
-            out.extend([
-                sg(Verb::Open, T::Microwave),
-                sg(Verb::Place, T::Microwave),
-                sg(Verb::Close, T::Microwave),
-                sg(Verb::ToggleOn, T::Microwave),
-                sg(Verb::ToggleOff, T::Microwave),
-                sg(Verb::Open, T::Microwave),
-            ]);
+            cook_in_microwave(&mut out);
         } else {
-            out.extend([
-                sg(Verb::Place, T::StoveBurner),
-                sg(Verb::ToggleOn, T::StoveBurner),
-                sg(Verb::ToggleOff, T::StoveBurner),
-            ]);
+            cook_on_stove(&mut out);
         }
     } else if (w("slice") || w("cut")) && !w("put") && !w("place") {
         let food = m

@@ -55,6 +55,27 @@ fn wash(out: &mut Vec<Subgoal>, x: T) {
     ]);
 }
 
+/// Cooks the held object in the microwave: open, put it in, close, run it, open.
+pub(crate) fn cook_in_microwave(out: &mut Vec<Subgoal>) {
+    out.extend([
+        sg(Verb::Open, T::Microwave),
+        sg(Verb::Place, T::Microwave),
+        sg(Verb::Close, T::Microwave),
+        sg(Verb::ToggleOn, T::Microwave),
+        sg(Verb::ToggleOff, T::Microwave),
+        sg(Verb::Open, T::Microwave),
+    ]);
+}
+
+/// Cooks the held object on a stove burner: put it on, switch it on and off.
+pub(crate) fn cook_on_stove(out: &mut Vec<Subgoal>) {
+    out.extend([
+        sg(Verb::Place, T::StoveBurner),
+        sg(Verb::ToggleOn, T::StoveBurner),
+        sg(Verb::ToggleOff, T::StoveBurner),
+    ]);
+}
+
 /// Cooks the held slice `s` and picks it up again: in the microwave, unless the
 /// commander names the stove or a pan and not the microwave (a slice needs a
 /// pan on a burner, which a home may not have ready).
@@ -70,20 +91,9 @@ fn cook_held(out: &mut Vec<Subgoal>, s: T, mentioned: &[T]) {
             .iter()
             .any(|t| matches!(t, T::StoveBurner | T::StoveKnob | T::Pan))
     {
-        out.extend([
-            sg(Verb::Open, T::Microwave),
-            sg(Verb::Place, T::Microwave),
-            sg(Verb::Close, T::Microwave),
-            sg(Verb::ToggleOn, T::Microwave),
-            sg(Verb::ToggleOff, T::Microwave),
-            sg(Verb::Open, T::Microwave),
-        ]);
+        cook_in_microwave(out);
     } else {
-        out.extend([
-            sg(Verb::Place, T::StoveBurner),
-            sg(Verb::ToggleOn, T::StoveBurner),
-            sg(Verb::ToggleOff, T::StoveBurner),
-        ]);
+        cook_on_stove(out);
     }
     out.push(sg(Verb::Pickup, s));
 }
