@@ -98,7 +98,8 @@ pub fn words(text: &str) -> Vec<String> {
         .collect()
 }
 
-fn singular(w: &str) -> String {
+/// A word's singular ("knives" -> "knife", "mugs" -> "mug"); other words unchanged.
+pub(crate) fn singular(w: &str) -> String {
     match w {
         "knives" => "knife".into(),
         "shelves" => "shelf".into(),

@@ -20,6 +20,7 @@
 //! entries are the lexicon's original phrases, in their original order, so
 //! everything the original phrases read is read the same way.
 
+use super::lexicon::singular;
 use hearth_env::catalog::ObjectType as T;
 use std::collections::BTreeSet;
 use std::sync::OnceLock;
@@ -277,20 +278,6 @@ const COMMON: &[&str] = &[
     "holder", "holds", "think", "thing", "things", "sure", "great", "good", "nice", "fine", "wait",
     "sorry", "maybe", "mean", "done", "found",
 ];
-
-fn singular(w: &str) -> String {
-    match w {
-        "knives" => "knife".into(),
-        "shelves" => "shelf".into(),
-        "potatoes" => "potato".into(),
-        "tomatoes" => "tomato".into(),
-        "dishes" => "dish".into(),
-        "glasses" => "glass".into(),
-        "boxes" => "box".into(),
-        _ if w.len() > 3 && w.ends_with('s') && !w.ends_with("ss") => w[..w.len() - 1].into(),
-        _ => w.into(),
-    }
-}
 
 /// A Metaphone-like sound key: letters that sound alike share a code
 /// (c/k/q, s/z, f/v/ph, t/d, j/g before e, i, y), doubled codes collapse, and
