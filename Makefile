@@ -4,13 +4,13 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.hearth-setup-v5
+STAMP := $(VENV)/.hearth-setup-v6
 # Release build of the extension by default (benchmarks and the slow tests need it);
 # `make build PROFILE=` gives a quicker debug build while developing.
 PROFILE ?= --release
 DEMO_OUT ?= out/demo
 
-.PHONY: setup build test test-rust test-py lint fmt demo bench docs clean-venv
+.PHONY: setup build browser test test-rust test-py lint fmt demo bench docs clean-venv
 
 setup: $(STAMP)
 
@@ -22,6 +22,7 @@ $(STAMP):
 		"stable-baselines3==2.9.*" "sb3-contrib==2.9.*" "torch==2.15.*" matplotlib \
 		"onnx==1.23.*" "onnxruntime==1.31.*"
 	$(BIN)/python -m pip install --quiet "ray==2.61.*"
+	$(BIN)/python -m pip install --quiet "imageio==2.38.*" "imageio-ffmpeg==0.8.*" pillow
 	$(BIN)/python -m pip install --quiet "mkdocs==1.6.*" "mkdocs-material==9.8.*" \
 		"mkdocstrings==1.0.*" "mkdocstrings-python==2.0.*"
 	touch $(STAMP)
@@ -30,11 +31,18 @@ build: setup
 	VIRTUAL_ENV=$(abspath $(VENV)) PATH="$(abspath $(BIN)):$$PATH" \
 		$(BIN)/maturin develop --quiet $(PROFILE)
 
+# Debian's Chromium, for the test that looks at the report page as a person would.
+browser:
+	command -v chromium >/dev/null 2>&1 || { \
+		SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+		$$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+		$$SUDO apt-get install -y -qq --no-install-recommends chromium >/dev/null; }
+
 test-rust:
 	cargo test --workspace --exclude hearth-py
 
-test-py: build
-	$(BIN)/python -m pytest -q tests
+test-py: build browser
+	HEARTH_BROWSER_TESTS=required $(BIN)/python -m pytest -q tests
 
 test: setup build lint test-rust test-py
 

@@ -66,6 +66,17 @@ pub fn basis(pose: &Pose) -> ([f32; 3], [f32; 3], [f32; 3]) {
     (f, r, u)
 }
 
+/// A picture of the map ([`SemanticMap::image`]): `width` x `height` RGB pixels, row-major.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MapImage {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// `height * width * 3` bytes.
+    pub rgb: Vec<u8>,
+}
+
 /// The map. Cells are indexed `z * size + x`.
 #[derive(Clone, Debug)]
 pub struct SemanticMap {
@@ -393,6 +404,109 @@ impl SemanticMap {
         }
         out
     }
+
+    /// The map as a north-up RGB picture, one pixel per cell (map +z up, +x
+    /// right), cropped to what was explored with a margin: unexplored cells dark,
+    /// floor light, obstacles grey, the cells the agent stood on blue, collisions
+    /// red, every detected class in its catalog colour (small objects over
+    /// furniture), and `pose`, when given, as a yellow square with a tick
+    /// along its heading.
+    pub fn image(&self, pose: Option<&Pose>) -> MapImage {
+        const MARGIN: i32 = 8;
+        const MIN_SIDE: i32 = 60;
+        let s = self.size as i32;
+        let (mut x0, mut z0, mut x1, mut z1) = (s, s, -1, -1);
+        for (i, &e) in self.explored.iter().enumerate() {
+            if e {
+                let (x, z) = ((i % self.size) as i32, (i / self.size) as i32);
+                x0 = x0.min(x);
+                x1 = x1.max(x);
+                z0 = z0.min(z);
+                z1 = z1.max(z);
+            }
+        }
+        if let Some((x, z)) = pose.map(|p| self.pose_cell(p)) {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            z0 = z0.min(z);
+            z1 = z1.max(z);
+        }
+        if x1 < x0 {
+            let o = self.origin();
+            (x0, z0, x1, z1) = (o, o, o, o);
+        }
+        // Square, at least MIN_SIDE cells, centred on the explored box, inside the map.
+        let side = ((x1 - x0).max(z1 - z0) + 1 + 2 * MARGIN).clamp(MIN_SIDE, s);
+        let cx = ((x0 + x1) / 2 - side / 2).clamp(0, s - side);
+        let cz = ((z0 + z1) / 2 - side / 2).clamp(0, s - side);
+        let n = side as usize;
+        let mut rgb = vec![0u8; n * n * 3];
+        let put = |x: i32, z: i32, c: [u8; 3], rgb: &mut Vec<u8>| {
+            let (u, v) = (x - cx, cz + side - 1 - z);
+            if (0..side).contains(&u) && (0..side).contains(&v) {
+                let k = (v as usize * n + u as usize) * 3;
+                rgb[k..k + 3].copy_from_slice(&c);
+            }
+        };
+        for z in cz..cz + side {
+            for x in cx..cx + side {
+                let i = (z * s + x) as usize;
+                let c = if self.collision[i] {
+                    [220, 60, 60]
+                } else if self.visited[i] {
+                    [120, 160, 230]
+                } else if self.obstacle[i] {
+                    [96, 96, 104]
+                } else if self.floor[i] {
+                    [214, 214, 206]
+                } else if self.explored[i] {
+                    [150, 150, 146]
+                } else {
+                    [28, 28, 34]
+                };
+                put(x, z, c, &mut rgb);
+            }
+        }
+        let small = |t: &ObjectType| t.has(Affordances::PICKUPABLE);
+        let order = ObjectType::ALL
+            .iter()
+            .filter(|t| !small(t))
+            .chain(ObjectType::ALL.iter().filter(|t| small(t)));
+        for &t in order {
+            let k = t.id() as usize;
+            let Some(layer) = &self.classes[k] else {
+                continue;
+            };
+            if matches!(t, ObjectType::Floor | ObjectType::Wall) {
+                continue;
+            }
+            for z in cz..cz + side {
+                for x in cx..cx + side {
+                    let i = (z * s + x) as usize;
+                    if layer[i] > 0 && self.has_class(t, i) {
+                        put(x, z, t.info().color, &mut rgb);
+                    }
+                }
+            }
+        }
+        if let Some(p) = pose {
+            let (x, z) = self.pose_cell(p);
+            for dz in -2..=2 {
+                for dx in -2..=2 {
+                    put(x + dx, z + dz, [250, 210, 20], &mut rgb);
+                }
+            }
+            let (hx, hz) = heading_dir(p.heading);
+            for r in 3..=5 {
+                put(x + hx * r, z + hz * r, [250, 210, 20], &mut rgb);
+            }
+        }
+        MapImage {
+            width: n,
+            height: n,
+            rgb,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -458,6 +572,44 @@ mod tests {
         m2.project(&q, &d, &s, (40, 40), 1, &|_| false);
         assert!(m2.has_class(ObjectType::CounterTop, m2.idx(o + 40, o - 1).unwrap()));
         assert_eq!(m2.class_cells(&[ObjectType::Mug]), Vec::<usize>::new());
+    }
+
+    #[test]
+    fn the_picture_is_north_up_and_shows_what_was_seen() {
+        let mut m = SemanticMap::new(MAP_SIZE);
+        let p = Pose::origin(0);
+        let (d, s) = synthetic(&p);
+        m.project(&p, &d, &s, (40, 40), 1, &|_| false);
+        m.mark_visited(&p);
+        let img = m.image(Some(&p));
+        assert_eq!(img.rgb.len(), img.width * img.height * 3);
+        assert!(img.width >= 60 && img.width == img.height);
+        let px = |u: usize, v: usize| -> [u8; 3] {
+            let k = (v * img.width + u) * 3;
+            [img.rgb[k], img.rgb[k + 1], img.rgb[k + 2]]
+        };
+        // Find the agent's square and the counter's colour; the counter lies 2 m
+        // (40 rows) above the agent: north is up.
+        let yellow = [250, 210, 20];
+        let counter = ObjectType::CounterTop.info().color;
+        let rows = |c: [u8; 3]| -> Vec<usize> {
+            (0..img.height)
+                .filter(|&v| (0..img.width).any(|u| px(u, v) == c))
+                .collect()
+        };
+        let agent_rows = rows(yellow);
+        let counter_rows = rows(counter);
+        assert!(!agent_rows.is_empty() && !counter_rows.is_empty());
+        let agent_v = agent_rows[agent_rows.len() / 2] as i32;
+        let counter_v = counter_rows[0] as i32;
+        assert!(
+            (agent_v - counter_v - 40).abs() <= 3,
+            "counter at row {counter_v}, agent at row {agent_v}"
+        );
+        // An empty map still gives a picture with the agent in it.
+        let empty = SemanticMap::new(MAP_SIZE).image(Some(&p));
+        assert!(empty.rgb.chunks(3).any(|c| c == yellow));
+        assert_eq!(empty.width, 60);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 """Type stubs of the compiled core ``hearth._core`` (see python/src/)."""
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypedDict
 
@@ -240,6 +241,23 @@ def evaluate(
     perception_mode: str = "both",
     explorer: str | None = None,
 ) -> list[str]: ...
+def watch_episode(
+    benchmark: str,
+    record: str,
+    agent: str,
+    watch: Callable[[dict[str, Any]], object],
+    game: str | None = None,
+    seed: int = 0,
+    commander: str = "full",
+    ablation: str | None = None,
+    planner: str | None = None,
+    dataset_sha256: str | None = None,
+    perception: str | None = None,
+    perception_mode: str = "both",
+    explorer: str | None = None,
+    size: int = 300,
+    px_per_metre: float = 40.0,
+) -> str: ...
 def human_tfd_instances(generated: bool = False) -> list[str]: ...
 def human_dialogs_heldout() -> list[bool]: ...
 def instance_seed(id: str, seed: int = 0) -> int: ...
@@ -263,6 +281,9 @@ class EvalSession:
     def step(
         self, action: int, x: float, y: float, text: str | None = None
     ) -> tuple[dict[str, npt.NDArray[Any]], dict[str, Any], bool]: ...
+    def watch(
+        self, size: int = 300, px_per_metre: float = 40.0, subgoal: str | None = None
+    ) -> dict[str, Any]: ...
     def record(self, error: str | None = None, plan_changes: int = 0) -> str: ...
 
 def planner_quality(

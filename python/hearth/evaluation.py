@@ -203,43 +203,9 @@ def run(
         raise InvalidOptionError(
             f"unknown commander level {commander!r}: expected one of {', '.join(COMMANDER_LEVELS)}"
         )
-    planner_dir = None
-    if planner != "lexicon":
-        if agent != "jarvis":
-            raise InvalidOptionError(
-                f"agent {agent!r} has no language planner: only jarvis takes --planner"
-            )
-        if ablation in ("gt_subgoals", "gt_subgoals_oracle_success"):
-            raise InvalidOptionError(f"the {ablation} ablation reads no planner")
-        from hearth.learn import planner as lp
-
-        planner_dir = lp.resolve(planner, benchmark)
-    seeing = None
-    if perception != "oracle":
-        if agent != "jarvis" or ablation == "ideal_executor":
-            raise InvalidOptionError(
-                f"agent {agent!r}{f' ({ablation})' if ablation else ''} does not perceive: "
-                "only jarvis takes --perception"
-            )
-        from hearth.learn import perception as lperc
-
-        seeing = lperc.resolve(perception)
-    exploring = None
-    if explorer != "frontier":
-        if agent != "jarvis" or ablation in ("ideal_executor", "no_exploration"):
-            raise InvalidOptionError(
-                f"agent {agent!r}{f' ({ablation})' if ablation else ''} has no explorer to "
-                "replace: only jarvis takes --explorer"
-            )
-        from hearth.learn import goal_transformer as lg
-
-        exploring = lg.resolve(explorer)
-        if explorer == "random":
-            if ablation is not None:
-                raise InvalidOptionError(
-                    f"--explorer random is the no_exploration ablation; not with {ablation}"
-                )
-            ablation = "no_exploration"
+    planner_dir, seeing, exploring, ablation = learned_modules(
+        agent, benchmark, ablation, planner, perception, explorer
+    )
     part = data.load(split, dataset)
     if dialogs != "generated":
         raws = _core.human_tfd_instances(dialogs.endswith("-generated"))
@@ -373,6 +339,58 @@ def run(
     _atomic_write(folder / "summary.json", json.dumps(summary, indent=1, sort_keys=True) + "\n")
     _atomic_write(folder / "summary.md", render_summary(summary) + "\n")
     return summary
+
+
+def learned_modules(
+    agent: Any,
+    benchmark: str,
+    ablation: str | None,
+    planner: str = "lexicon",
+    perception: str = "oracle",
+    explorer: str = "frontier",
+) -> tuple[Path | None, tuple[Path, str] | None, Path | None, str | None]:
+    """JARVIS's learned modules as :func:`run` takes them, checked and found:
+    ``(planner folder, (perception folder, mode), explorer folder, ablation)``, each
+    None where the built-in one is used (``explorer="random"`` becomes the
+    ``no_exploration`` ablation)."""
+    planner_dir = None
+    if planner != "lexicon":
+        if agent != "jarvis":
+            raise InvalidOptionError(
+                f"agent {agent!r} has no language planner: only jarvis takes --planner"
+            )
+        if ablation in ("gt_subgoals", "gt_subgoals_oracle_success"):
+            raise InvalidOptionError(f"the {ablation} ablation reads no planner")
+        from hearth.learn import planner as lp
+
+        planner_dir = lp.resolve(planner, benchmark)
+    seeing = None
+    if perception != "oracle":
+        if agent != "jarvis" or ablation == "ideal_executor":
+            raise InvalidOptionError(
+                f"agent {agent!r}{f' ({ablation})' if ablation else ''} does not perceive: "
+                "only jarvis takes --perception"
+            )
+        from hearth.learn import perception as lperc
+
+        seeing = lperc.resolve(perception)
+    exploring = None
+    if explorer != "frontier":
+        if agent != "jarvis" or ablation in ("ideal_executor", "no_exploration"):
+            raise InvalidOptionError(
+                f"agent {agent!r}{f' ({ablation})' if ablation else ''} has no explorer to "
+                "replace: only jarvis takes --explorer"
+            )
+        from hearth.learn import goal_transformer as lg
+
+        exploring = lg.resolve(explorer)
+        if explorer == "random":
+            if ablation is not None:
+                raise InvalidOptionError(
+                    f"--explorer random is the no_exploration ablation; not with {ablation}"
+                )
+            ablation = "no_exploration"
+    return planner_dir, seeing, exploring, ablation
 
 
 def _tatc_record(
@@ -599,8 +617,13 @@ def play(
     commander: str = "full",
     name: str | None = None,
     split: str | None = None,
+    watch: Callable[[Any], None] | None = None,
 ) -> str:
-    """Plays one instance (its JSON `record`) with `policy`; returns the JSON record."""
+    """Plays one instance (its JSON `record`) with `policy`; returns the JSON record.
+
+    `watch(session)`, when given, is called after the start and after every action
+    with the :class:`hearth._core.EvalSession` (``session.watch()`` is what a person
+    watching sees; :mod:`hearth.video` uses it)."""
     keys = check_policy(policy)
     agent = name or str(getattr(policy, "name", type(policy).__name__))
     session = _core.EvalSession(
@@ -613,10 +636,14 @@ def play(
         _reset(policy, _core.instance_seed(iid, seed))
         obs, info = session.start()
         info["split"] = split
+        if watch is not None:
+            watch(session)
         while not session.done:
             a, x, y, text = _action(policy.act(obs, info))
             obs, info, _ = session.step(a, x, y, text)
             info["split"] = split
+            if watch is not None:
+                watch(session)
     except Exception:  # any policy failure is this instance's crash
         return session.record(traceback.format_exc(limit=8))
     return session.record(plan_changes=int(getattr(policy, "plan_changes", 0) or 0))

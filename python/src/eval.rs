@@ -9,8 +9,8 @@ use crate::planner::load_planner;
 use hearth_agents::eval::planning::score_by_family;
 use hearth_agents::eval::PlanFn;
 use hearth_agents::eval::{
-    evaluate_many_with, EvalRecord, EvalRun, ExpertAgent, IdealExecutor, InfoLevel, Instance,
-    JarvisAgent, Message, RandomAgent, ABLATIONS,
+    evaluate_many_with, EvalAgent, EvalRecord, EvalRun, ExpertAgent, IdealExecutor, InfoLevel,
+    Inspect, Instance, JarvisAgent, Message, RandomAgent, ABLATIONS,
 };
 use hearth_agents::eval::{human_dialogs, human_instance_with};
 use hearth_agents::jarvis::{ExplorerKind, PerceptionKind, PlannerKind};
@@ -19,6 +19,7 @@ use hearth_env::benchmark::game::Game;
 use hearth_env::benchmark::tatc::TatcInstance;
 use hearth_env::dialog::Utterance;
 use hearth_env::episode::{EnvConfig, ObsKeys};
+use hearth_env::render;
 use hearth_env::subgoal::Subgoal;
 use hearth_env::task::SplitMetrics;
 use pyo3::prelude::*;
@@ -95,6 +96,132 @@ fn id_seed(id: &str) -> u64 {
     })
 }
 
+/// An agent of `hearth eval`, checked and with its learned modules loaded; it
+/// makes a fresh agent per instance.
+struct AgentChoice {
+    agent: String,
+    ablation: Option<String>,
+    planner: PlannerKind,
+    perception: PerceptionKind,
+    explorer: Option<ExplorerKind>,
+}
+
+/// What an agent is made of: its name, ablation and learned modules' folders.
+struct AgentSpec<'a> {
+    agent: &'a str,
+    ablation: Option<&'a str>,
+    planner: Option<PathBuf>,
+    perception: Option<PathBuf>,
+    perception_mode: &'a str,
+    explorer: Option<PathBuf>,
+    dataset_sha256: Option<&'a str>,
+}
+
+impl AgentChoice {
+    fn new(spec: AgentSpec<'_>) -> PyResult<AgentChoice> {
+        let AgentSpec {
+            agent,
+            ablation,
+            planner,
+            perception,
+            perception_mode,
+            explorer,
+            dataset_sha256,
+        } = spec;
+        if explorer.is_some()
+            && (agent != "jarvis"
+                || matches!(ablation, Some("ideal_executor") | Some("no_exploration")))
+        {
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!(
+                    "agent {agent:?}{} has no explorer to replace: only jarvis takes a Goal \
+                     Transformer (and not in the ideal_executor or no_exploration ablations)",
+                    ablation.map(|a| format!(" ({a})")).unwrap_or_default()
+                ),
+            ));
+        }
+        let exploring = match explorer {
+            Some(dir) => Some(ExplorerKind::GoalTransformer(load_goal_transformer(
+                dir,
+                dataset_sha256,
+            )?)),
+            None => None,
+        };
+        if perception.is_some() && (agent != "jarvis" || ablation == Some("ideal_executor")) {
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!(
+                    "agent {agent:?}{} does not perceive: only jarvis takes a perception model",
+                    ablation.map(|a| format!(" ({a})")).unwrap_or_default()
+                ),
+            ));
+        }
+        let seeing = match perception {
+            Some(dir) => PerceptionKind::Learned(
+                load_perception(dir, dataset_sha256)?,
+                perception_learn(perception_mode)?,
+            ),
+            None => PerceptionKind::Oracle,
+        };
+        if planner.is_some() && agent != "jarvis" {
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!("agent {agent:?} has no language planner: only jarvis takes one"),
+            ));
+        }
+        let kind = match planner {
+            Some(dir) => PlannerKind::Learned(load_planner(dir, dataset_sha256)?),
+            None => PlannerKind::Lexicon,
+        };
+        if let Some(a) = ablation {
+            if agent != "jarvis" || !JARVIS_ABLATIONS.contains(&a) {
+                return Err(errors::err(
+                    Kind::InvalidOption,
+                    format!(
+                        "agent {agent:?} has no ablation {a:?}: jarvis has {JARVIS_ABLATIONS:?}"
+                    ),
+                ));
+            }
+        }
+        if !AGENTS.contains(&agent) {
+            return Err(errors::err(
+                Kind::InvalidOption,
+                format!("unknown agent {agent:?}: expected one of {AGENTS:?}"),
+            ));
+        }
+        Ok(AgentChoice {
+            agent: agent.to_string(),
+            ablation: ablation.map(str::to_string),
+            planner: kind,
+            perception: seeing,
+            explorer: exploring,
+        })
+    }
+
+    /// A fresh agent for an instance whose seed is `seed`.
+    fn make(&self, seed: u64) -> Box<dyn EvalAgent> {
+        match (self.agent.as_str(), self.ablation.as_deref()) {
+            ("expert", _) => Box::new(ExpertAgent::new()),
+            ("random", _) => Box::new(RandomAgent::new(seed)),
+            (_, Some("ideal_executor")) => {
+                let k = self.planner.clone();
+                let plan: Arc<PlanFn> =
+                    Arc::new(move |d: &[Utterance], h: &[Subgoal]| k.plan(d, h));
+                Box::new(IdealExecutor::new("jarvis (ideal_executor)", plan))
+            }
+            (_, a) => Box::new(
+                // The ablation name was checked in `new`.
+                JarvisAgent::new(a, seed)
+                    .unwrap_or_else(|| unreachable!())
+                    .with_planner(self.planner.clone())
+                    .with_perception(self.perception.clone())
+                    .with_explorer(self.explorer.clone()),
+            ),
+        }
+    }
+}
+
 /// Evaluates `agent` on instance records (JSON lines of `benchmark`); EDH
 /// instances need their games (`games`: id -> JSON). Returns JSON records in order.
 #[pyfunction]
@@ -116,97 +243,167 @@ fn evaluate(
     perception_mode: &str,
     explorer: Option<PathBuf>,
 ) -> PyResult<Vec<String>> {
-    if explorer.is_some()
-        && (agent != "jarvis"
-            || matches!(ablation, Some("ideal_executor") | Some("no_exploration")))
-    {
-        return Err(errors::err(
-            Kind::InvalidOption,
-            format!(
-                "agent {agent:?}{} has no explorer to replace: only jarvis takes a Goal \
-                 Transformer (and not in the ideal_executor or no_exploration ablations)",
-                ablation.map(|a| format!(" ({a})")).unwrap_or_default()
-            ),
-        ));
-    }
-    let exploring = match explorer {
-        Some(dir) => Some(ExplorerKind::GoalTransformer(load_goal_transformer(
-            dir,
-            dataset_sha256,
-        )?)),
-        None => None,
-    };
-    if perception.is_some() && (agent != "jarvis" || ablation == Some("ideal_executor")) {
-        return Err(errors::err(
-            Kind::InvalidOption,
-            format!(
-                "agent {agent:?}{} does not perceive: only jarvis takes a perception model",
-                ablation.map(|a| format!(" ({a})")).unwrap_or_default()
-            ),
-        ));
-    }
-    let seeing = match perception {
-        Some(dir) => PerceptionKind::Learned(
-            load_perception(dir, dataset_sha256)?,
-            perception_learn(perception_mode)?,
-        ),
-        None => PerceptionKind::Oracle,
-    };
-    if planner.is_some() && agent != "jarvis" {
-        return Err(errors::err(
-            Kind::InvalidOption,
-            format!("agent {agent:?} has no language planner: only jarvis takes one"),
-        ));
-    }
-    let kind = match planner {
-        Some(dir) => PlannerKind::Learned(load_planner(dir, dataset_sha256)?),
-        None => PlannerKind::Lexicon,
-    };
-    if let Some(a) = ablation {
-        if agent != "jarvis" || !JARVIS_ABLATIONS.contains(&a) {
-            return Err(errors::err(
-                Kind::InvalidOption,
-                format!("agent {agent:?} has no ablation {a:?}: jarvis has {JARVIS_ABLATIONS:?}"),
-            ));
-        }
-    }
+    let choice = AgentChoice::new(AgentSpec {
+        agent,
+        ablation,
+        planner,
+        perception,
+        perception_mode,
+        explorer,
+        dataset_sha256,
+    })?;
     let level = level_of(commander)?;
-    if !AGENTS.contains(&agent) {
-        return Err(errors::err(
-            Kind::InvalidOption,
-            format!("unknown agent {agent:?}: expected one of {AGENTS:?}"),
-        ));
-    }
     let inst = instances(benchmark, &records, &games.unwrap_or_default())?;
     // Per-instance seeds from the ids: a record never depends on batching.
     let seeds: Vec<u64> = inst.iter().map(|i| id_seed(i.id()) ^ seed).collect();
     let out = py.detach(|| {
-        errors::guard("evaluate", || match (agent, ablation) {
-            ("expert", _) => evaluate_many_with(&inst, workers, level, |_| ExpertAgent::new()),
-            ("random", _) => {
-                evaluate_many_with(&inst, workers, level, |k| RandomAgent::new(seeds[k]))
-            }
-            (_, Some("ideal_executor")) => {
-                let k = kind.clone();
-                let plan: Arc<PlanFn> =
-                    Arc::new(move |d: &[Utterance], h: &[Subgoal]| k.plan(d, h));
-                evaluate_many_with(&inst, workers, level, |_| {
-                    IdealExecutor::new("jarvis (ideal_executor)", plan.clone())
-                })
-            }
-            (_, a) => evaluate_many_with(&inst, workers, level, |k| {
-                // The ablation name was checked above.
-                JarvisAgent::new(a, seeds[k])
-                    .unwrap_or_else(|| unreachable!())
-                    .with_planner(kind.clone())
-                    .with_perception(seeing.clone())
-                    .with_explorer(exploring.clone())
-            }),
+        errors::guard("evaluate", || {
+            evaluate_many_with(&inst, workers, level, |k| choice.make(seeds[k]))
         })
     })?;
     out.iter()
         .map(|r| serde_json::to_string(r).map_err(|e| errors::err(Kind::Internal, e.to_string())))
         .collect()
+}
+
+/// Plays `agent` on one instance (JSON `record` of `benchmark`; EDH needs its
+/// `game`) exactly as `evaluate` does, calling `watch(moment)` after the start
+/// and after every action with a dict: `step`, `action` (name or None), `x`,
+/// `y`, `success`, `failure`, `rgb` (the egocentric view at `size` px),
+/// `top_down` (north-up at `px_per_metre`), `position` (x, z in metres),
+/// `dialog` ([(step, speaker, text)]: the instance's dialog, then what was said
+/// in the episode), `subgoal` and `map` (the agent's own, or None). Returns the
+/// record (JSON), the same as `evaluate` gives.
+#[pyfunction]
+#[pyo3(signature = (benchmark, record, agent, watch, game = None, seed = 0, commander = "full", ablation = None, planner = None, dataset_sha256 = None, perception = None, perception_mode = "both", explorer = None, size = 300, px_per_metre = 40.0))]
+#[allow(clippy::too_many_arguments)]
+fn watch_episode(
+    py: Python<'_>,
+    benchmark: &str,
+    record: &str,
+    agent: &str,
+    watch: Bound<'_, PyAny>,
+    game: Option<&str>,
+    seed: u64,
+    commander: &str,
+    ablation: Option<&str>,
+    planner: Option<PathBuf>,
+    dataset_sha256: Option<&str>,
+    perception: Option<PathBuf>,
+    perception_mode: &str,
+    explorer: Option<PathBuf>,
+    size: usize,
+    px_per_metre: f32,
+) -> PyResult<String> {
+    check_watch(size, px_per_metre)?;
+    let choice = AgentChoice::new(AgentSpec {
+        agent,
+        ablation,
+        planner,
+        perception,
+        perception_mode,
+        explorer,
+        dataset_sha256,
+    })?;
+    let level = level_of(commander)?;
+    let inst = instance_of(benchmark, record, |_| game)?;
+    let mut a = choice.make(id_seed(inst.id()) ^ seed);
+    let mut failed: Option<PyErr> = None;
+    let rec = errors::guard("watch_episode", || {
+        hearth_agents::eval::evaluate_watched(&inst, &mut a, level, &mut |m| {
+            if failed.is_some() {
+                return;
+            }
+            let seen = m.agent.inspect();
+            let r = moment(py, m.run, m.action, seen, size, px_per_metre)
+                .and_then(|d| watch.call1((d,)).map(|_| ()));
+            if let Err(e) = r {
+                failed = Some(e);
+            }
+        })
+    })?;
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    serde_json::to_string(&rec).map_err(|e| errors::err(Kind::Internal, e.to_string()))
+}
+
+fn check_watch(size: usize, px_per_metre: f32) -> PyResult<()> {
+    if !(16..=1024).contains(&size) {
+        return Err(errors::err(
+            Kind::InvalidResolution,
+            format!("invalid video frame size {size}: 16 to 1024 px"),
+        ));
+    }
+    if !(px_per_metre.is_finite() && (5.0..=200.0).contains(&px_per_metre)) {
+        return Err(errors::err(
+            Kind::InvalidResolution,
+            format!("invalid px_per_metre {px_per_metre}: 5 to 200"),
+        ));
+    }
+    Ok(())
+}
+
+/// The dict `watch_episode` gives its callback for one moment.
+fn moment<'py>(
+    py: Python<'py>,
+    run: &EvalRun,
+    action: Option<hearth_env::Action>,
+    seen: Inspect,
+    size: usize,
+    px_per_metre: f32,
+) -> PyResult<Bound<'py, PyDict>> {
+    use numpy::{ndarray::Array3, PyArray3};
+    let ep = &run.ep;
+    let sim = ep.sim();
+    let d = PyDict::new(py);
+    d.set_item("step", sim.steps())?;
+    let last = run.last.as_ref();
+    match action {
+        Some(a) => {
+            d.set_item("action", a.kind.name())?;
+            d.set_item("x", a.point[0])?;
+            d.set_item("y", a.point[1])?;
+            d.set_item("success", last.map(|r| r.success))?;
+            d.set_item(
+                "failure",
+                last.and_then(|r| r.failure).map(|f| f.to_string()),
+            )?;
+        }
+        None => {
+            for k in ["action", "x", "y", "success", "failure"] {
+                d.set_item(k, py.None())?;
+            }
+        }
+    }
+    let frame = render::render(ep.world(), &sim.camera(size, size));
+    let rgb = Array3::from_shape_vec((size, size, 3), frame.rgb.clone())
+        .map_err(|_| errors::err(Kind::Internal, "renderer returned a bad buffer"))?;
+    d.set_item("rgb", PyArray3::from_owned_array(py, rgb))?;
+    let (w, h, top) = render::top_down(ep.world(), px_per_metre);
+    let top = Array3::from_shape_vec((h, w, 3), top)
+        .map_err(|_| errors::err(Kind::Internal, "top-down renderer returned a bad buffer"))?;
+    d.set_item("top_down", PyArray3::from_owned_array(py, top))?;
+    let p = ep.world().agent.position();
+    d.set_item("position", (p.x, p.z))?;
+    let dialog = PyList::empty(py);
+    for u in run.instance().dialog() {
+        dialog.append((0, u.speaker.name(), u.text.as_str()))?;
+    }
+    for t in run.dialog() {
+        dialog.append((t.step, t.speaker.as_str(), t.text.as_str()))?;
+    }
+    d.set_item("dialog", dialog)?;
+    d.set_item("subgoal", seen.subgoal)?;
+    match seen.map {
+        Some(img) => {
+            let a = Array3::from_shape_vec((img.height, img.width, 3), img.rgb)
+                .map_err(|_| errors::err(Kind::Internal, "agent map has a bad buffer"))?;
+            d.set_item("map", PyArray3::from_owned_array(py, a))?;
+        }
+        None => d.set_item("map", py.None())?,
+    }
+    Ok(d)
 }
 
 /// Whether each hand-written dialog is held out of tuning, in fixture order.
@@ -340,6 +537,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         InfoLevel::ALL.map(|l| l.name()).to_vec(),
     )?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(watch_episode, m)?)?;
     m.add_function(wrap_pyfunction!(split_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(human_tfd_instances, m)?)?;
     m.add_function(wrap_pyfunction!(human_dialogs_heldout, m)?)?;
@@ -357,6 +555,7 @@ pub struct EvalSession {
     run: Result<EvalRun, Box<EvalRecord>>,
     heard: Vec<Message>,
     started: bool,
+    last_action: Option<hearth_env::Action>,
 }
 
 impl EvalSession {
@@ -448,6 +647,7 @@ impl EvalSession {
             run,
             heard: Vec::new(),
             started: false,
+            last_action: None,
         };
         s.commander_turn();
         Ok(s)
@@ -545,6 +745,7 @@ impl EvalSession {
             .map_err(|r| errors::err(Kind::Dataset, r.error.clone().unwrap_or_default()))?;
         py.detach(|| errors::guard("step", || run.step(a)))?
             .map_err(errors::episode_error)?;
+        self.last_action = Some(a);
         if id == 17 {
             if let Some(t) = &text {
                 run.follower_says(t);
@@ -554,6 +755,21 @@ impl EvalSession {
         let (obs, info) = self.view(py)?;
         let done = self.done();
         Ok((obs, info, done))
+    }
+
+    /// What a person watching sees now: the dict `watch_episode` gives its
+    /// callback (no agent map; `subgoal` as the policy reports it, or None).
+    #[pyo3(signature = (size = 300, px_per_metre = 40.0, subgoal = None))]
+    fn watch<'py>(
+        &self,
+        py: Python<'py>,
+        size: usize,
+        px_per_metre: f32,
+        subgoal: Option<String>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        check_watch(size, px_per_metre)?;
+        let seen = Inspect { subgoal, map: None };
+        moment(py, self.run()?, self.last_action, seen, size, px_per_metre)
     }
 
     /// The instance's record (JSON, as `evaluate` returns); `error` makes it a

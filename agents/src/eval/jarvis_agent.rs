@@ -396,4 +396,15 @@ impl EvalAgent for JarvisAgent {
     fn plan_changes(&self) -> u32 {
         self.plan_change_count()
     }
+    fn inspect(&self) -> super::Inspect {
+        let j = &self.jarvis;
+        let exec = j.executor_state();
+        super::Inspect {
+            subgoal: j
+                .plan()
+                .get(j.progress())
+                .map(|g| format!("{:?} {}", g.verb, g.class.name())),
+            map: Some(exec.map().image(Some(&exec.pose()))),
+        }
+    }
 }

@@ -108,6 +108,49 @@ pub trait EvalAgent {
     fn plan_changes(&self) -> u32 {
         0
     }
+    /// What it is doing now, for people watching (videos, traces); nothing by default.
+    fn inspect(&self) -> Inspect {
+        Inspect::default()
+    }
+}
+
+/// What an agent shows of itself to a person watching an episode.
+#[derive(Clone, Debug, Default)]
+pub struct Inspect {
+    /// The subgoal it is working on ("Pickup Mug").
+    pub subgoal: Option<String>,
+    /// Its own map of the home, when it keeps one.
+    pub map: Option<crate::semantic_map::MapImage>,
+}
+
+impl<A: EvalAgent + ?Sized> EvalAgent for Box<A> {
+    fn name(&self) -> String {
+        (**self).name()
+    }
+    fn wants_frames(&self) -> bool {
+        (**self).wants_frames()
+    }
+    fn wants_semantic(&self) -> bool {
+        (**self).wants_semantic()
+    }
+    fn start(&mut self, start: &EpisodeStart<'_>) {
+        (**self).start(start)
+    }
+    fn act(&mut self, view: &View<'_>) -> Action {
+        (**self).act(view)
+    }
+    fn hear(&mut self, message: &Message) {
+        (**self).hear(message)
+    }
+    fn utterance(&mut self) -> Option<String> {
+        (**self).utterance()
+    }
+    fn plan_changes(&self) -> u32 {
+        (**self).plan_changes()
+    }
+    fn inspect(&self) -> Inspect {
+        (**self).inspect()
+    }
 }
 
 /// How an episode ended.
@@ -258,6 +301,28 @@ pub fn evaluate(inst: &Instance, agent: &mut dyn EvalAgent) -> EvalRecord {
 
 /// Runs `agent` on one instance; a TATC instance gets a commander at `level`.
 pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLevel) -> EvalRecord {
+    evaluate_watched(inst, agent, level, &mut |_| {})
+}
+
+/// One moment of a watched episode: after the agent started (`action` is
+/// `None`) and after each of its actions.
+pub struct Moment<'a> {
+    /// The instance being played (its episode, last result and dialog).
+    pub run: &'a EvalRun,
+    /// The agent.
+    pub agent: &'a dyn EvalAgent,
+    /// The action just taken.
+    pub action: Option<Action>,
+}
+
+/// [`evaluate_with`], calling `watch` at every [`Moment`]. Watching changes
+/// nothing: the record is the one [`evaluate_with`] gives.
+pub fn evaluate_watched(
+    inst: &Instance,
+    agent: &mut dyn EvalAgent,
+    level: InfoLevel,
+    watch: &mut dyn FnMut(&Moment<'_>),
+) -> EvalRecord {
     let name = agent.name();
     let frames = agent.wants_frames() || agent.wants_semantic();
     let mut run = match EvalRun::start(inst, name, FRAME_SIZE, frames, level) {
@@ -274,6 +339,11 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
             history_subgoals: inst.history_subgoals(),
             future_subgoals: inst.future_subgoals(),
             episode: &run.ep,
+        });
+        watch(&Moment {
+            run: &run,
+            agent: &*agent,
+            action: None,
         });
         while !run.is_over() {
             if let Some(m) = run.commander_turn() {
@@ -295,6 +365,11 @@ pub fn evaluate_with(inst: &Instance, agent: &mut dyn EvalAgent, level: InfoLeve
                     run.follower_says(&text);
                 }
             }
+            watch(&Moment {
+                run: &run,
+                agent: &*agent,
+                action: Some(action),
+            });
         }
         Ok(())
     }));
@@ -411,6 +486,11 @@ impl EvalRun {
     /// Whether the episode is over (Stop, 1000 actions or 30 failures).
     pub fn is_over(&self) -> bool {
         self.ep.is_over()
+    }
+
+    /// TATC: what was said so far, each turn with its step.
+    pub fn dialog(&self) -> &[Turn] {
+        &self.dialog
     }
 
     /// TATC: the commander's turn before the follower's next action (what it
