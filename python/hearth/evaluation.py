@@ -478,9 +478,7 @@ def _rust_batches(
     explorer: Path | None = None,
 ) -> Iterator[list[str]]:
     chunk = max(4, 4 * (workers or os.cpu_count() or 1))
-    # Learned modules must have been trained on this dataset (checked in Rust).
-    learned = planner_dir is not None or perception is not None or explorer is not None
-    sha = data.manifest_sha256(root) if learned and root is not None else None
+    modules = module_args(planner_dir, perception, explorer, root)
     for k in range(0, len(todo), chunk):
         yield _core.evaluate(
             benchmark,
@@ -491,12 +489,27 @@ def _rust_batches(
             workers,
             commander=commander,
             ablation=ablation,
-            planner=None if planner_dir is None else str(planner_dir),
-            dataset_sha256=sha,
-            perception=None if perception is None else str(perception[0]),
-            perception_mode="both" if perception is None else perception[1],
-            explorer=None if explorer is None else str(explorer),
+            **modules,
         )
+
+
+def module_args(
+    planner_dir: Path | None,
+    perception: tuple[Path, str] | None,
+    explorer: Path | None,
+    root: Path | None,
+) -> dict[str, Any]:
+    """The learned modules of :func:`learned_modules` as the core's evaluators take
+    them (``planner``, ``perception``, ``perception_mode``, ``explorer`` and, when one
+    is learned, ``dataset_sha256``: the dataset at `root` it must have been trained on)."""
+    learned = planner_dir is not None or perception is not None or explorer is not None
+    return {
+        "planner": None if planner_dir is None else str(planner_dir),
+        "dataset_sha256": data.manifest_sha256(root) if learned and root is not None else None,
+        "perception": None if perception is None else str(perception[0]),
+        "perception_mode": "both" if perception is None else perception[1],
+        "explorer": None if explorer is None else str(explorer),
+    }
 
 
 # ---------------------------------------------------------------------------

@@ -369,9 +369,8 @@ def record_episode(
     planner_dir, seeing, exploring, ablation = evaluate.learned_modules(
         agent, bench, ablation, planner, perception, explorer
     )
-    sha = None
-    if planner_dir is not None or seeing is not None or exploring is not None:
-        sha = data.manifest_sha256(data.load(where or "valid_unseen", dataset).root)
+    learned = planner_dir is not None or seeing is not None or exploring is not None
+    root = data.load(where or "valid_unseen", dataset).root if learned else None
     title = f"{instance}  {bench.upper()}  {agent}" + (f" ({ablation})" if ablation else "")
     if bench == "tatc":
         title += f"  commander: {commander}"
@@ -396,16 +395,12 @@ def record_episode(
                 seed,
                 commander=commander,
                 ablation=ablation,
-                planner=None if planner_dir is None else str(planner_dir),
-                dataset_sha256=sha,
-                perception=None if seeing is None else str(seeing[0]),
-                perception_mode="both" if seeing is None else seeing[1],
-                explorer=None if exploring is None else str(exploring),
+                **evaluate.module_args(planner_dir, seeing, exploring, root),
                 size=size,
                 px_per_metre=px_per_metre,
             )
         else:
-            if ablation is not None or sha is not None:
+            if ablation is not None or learned:
                 raise InvalidOptionError(
                     "a Python policy takes no --ablation, --planner, --perception or --explorer"
                 )
