@@ -190,6 +190,8 @@ def test_eval_videos_and_the_report_page_in_a_browser(dataset, tmp_path, capsys)
     for v in index:
         assert (folder / "videos" / v["file"]).stat().st_size > 10_000
         assert f"(videos/{v['file']})" in summary, "summary.md links every video"
+        still = Image.open(folder / "videos" / v["poster"])
+        assert still.size == (video.WIDTH, video.HEIGHT)
     rep = tmp_path / "report"
     assert main(["report", str(folder), "--out", str(rep), "--plots"]) == 0
     page = rep / "index.html"
@@ -199,6 +201,7 @@ def test_eval_videos_and_the_report_page_in_a_browser(dataset, tmp_path, capsys)
     assert dom.count('data-loaded="yes"') == len(index) + 2, dom[-2000:]
     assert "error" not in [x.split('"')[0] for x in dom.split('data-loaded="')[1:]]
     assert "SR [TLW]" in dom and "Failure reasons" in dom
+    assert dom.count(' poster="') == len(index), "each MP4 shows its last frame as a still"
     shot = tmp_path / "shot.png"
     _browse(exe, page, tmp_path / "profile", "--window-size=1280,1400", f"--screenshot={shot}")
     img = np.asarray(Image.open(shot).convert("RGB")).astype(int)

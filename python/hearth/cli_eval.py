@@ -249,7 +249,11 @@ def report_html(folders: list[str], out: Path, plot_files: list[Path]) -> str:
             if str(v["file"]).endswith(".gif"):
                 media = f'<img class="video" src="{src}" alt="{e(v["id"])}">'
             else:
-                media = f'<video src="{src}" controls muted preload="auto"></video>'
+                still = ""
+                if v.get("poster") and (v["path"].parent / str(v["poster"])).is_file():
+                    rel = os.path.relpath(v["path"].parent / str(v["poster"]), out)
+                    still = f' poster="{e(Path(rel).as_posix())}"'
+                media = f'<video src="{src}"{still} controls muted preload="auto"></video>'
             parts.append(
                 f"<figure>{media}<figcaption>{e(_label(s))}: {e(v['id'])} {verdict}"
                 "</figcaption></figure>"

@@ -332,6 +332,7 @@ def record_episode(
     size: int = PANEL,
     px_per_metre: float = 40.0,
     raw: tuple[str, str | None] | None = None,
+    poster: str | os.PathLike[str] | None = None,
 ) -> dict[str, Any]:
     """Plays instance `instance` with `agent` (as ``hearth eval`` does) and writes its
     video to `out` (``.mp4`` or ``.gif``); returns the episode's record.
@@ -340,6 +341,7 @@ def record_episode(
     every n-th step (default 1 for MP4, 2 for GIF, which is also drawn at half size);
     `fps` is frames per second of the file. `raw` gives the instance's JSON record (and
     its game's, for EDH) directly, with `benchmark`, instead of looking the id up.
+    `poster`, when given, gets the episode's last frame as a PNG (a video's still).
     """
     target = Path(out)
     kind = target.suffix.lower().lstrip(".")
@@ -430,8 +432,15 @@ def record_episode(
         rec = json.loads(line)
         if rec.get("error"):
             raise DatasetError(f"{instance}: the episode crashed: {rec['error']}")
+        last = comp.last
         writer.hold(comp.result_card(rec), HOLD_S)
         writer.close()
+        if poster is not None and last is not None:
+            fd, tmp = tempfile.mkstemp(dir=Path(poster).parent, suffix=".png")
+            os.close(fd)
+            last.save(tmp, format="PNG")
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, poster)
     except BaseException:
         writer.abort()
         raise
@@ -463,8 +472,10 @@ def eval_videos(
     log: Callable[[str], None] | None = None,
 ) -> list[Path]:
     """Videos of the first `k` failures and `k` successes of a ``hearth eval`` folder,
-    into ``FOLDER/videos/ID.FMT``, each checked to replay its record exactly; also
-    ``videos/index.json`` (id, success, file). Returns the files."""
+    into ``FOLDER/videos/ID.FMT``, each checked to replay its record exactly (an MP4
+    with its last frame as ``ID.png``, the page's still); also ``videos/index.json``
+    (id, success, file, poster) and a Videos section in ``summary.md``. Returns the
+    files."""
     root = Path(folder)
     config = json.loads((root / "run.json").read_text(encoding="utf-8"))
     if config.get("dialogs", "generated") != "generated":
@@ -498,6 +509,7 @@ def eval_videos(
             explorer=config.get("explorer", "frontier"),
             dataset=dataset,
             raw=(inst.raw, games.get(inst.game) if bench == "edh" else None),
+            poster=out / f"{r['id']}.png" if fmt == "mp4" else None,
         )
         if not same_episode(got, r):
             path.unlink(missing_ok=True)
@@ -506,7 +518,10 @@ def eval_videos(
                 "(the agent is not deterministic, or the folder is from another build)"
             )
         written.append(path)
-        index.append({"id": r["id"], "success": bool(r["success"]), "file": path.name})
+        entry = {"id": r["id"], "success": bool(r["success"]), "file": path.name}
+        if fmt == "mp4":
+            entry["poster"] = f"{r['id']}.png"
+        index.append(entry)
         if log is not None:
             log(f"wrote {path} ({'success' if r['success'] else 'failure'})")
     evaluate._atomic_write(out / "index.json", json.dumps(index, indent=1) + "\n")
