@@ -80,6 +80,10 @@ def test_gif_and_the_python_follower(short_tatc, dataset, tmp_path):
     im = Image.open(out)
     assert im.format == "GIF" and im.size == (video.WIDTH // 2, video.HEIGHT // 2)
     assert im.n_frames > 2
+    # The Python JARVIS shows its map too (hearth.agents.Jarvis.inspect).
+    im.seek(im.n_frames // 2)
+    mid = np.asarray(im.convert("RGB")).astype(int)
+    assert mid[: video.PANEL // 2, (2 * video.PANEL + 3 * video.GAP) // 2 :].std() > 10
     # The same Python policy without a camera plays the same episode.
     from hearth.agents import Jarvis
 

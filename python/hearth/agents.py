@@ -117,6 +117,12 @@ class Jarvis:
         (``hearth.evaluate`` gives each instance its own, as ``hearth eval`` does)."""
         self._core.reset(seed)
 
+    def inspect(self) -> dict[str, Any]:
+        """What it shows a person watching: ``{"subgoal": "Pickup Mug" or None, "map":
+        its semantic map as an HxWx3 uint8 picture or None}`` (:mod:`hearth.video`)."""
+        subgoal, picture = self._core.inspect()
+        return {"subgoal": subgoal, "map": picture}
+
     @property
     def plan(self) -> list[tuple[str, str]]:
         """The current plan of (verb, object class) subgoals."""

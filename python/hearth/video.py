@@ -412,8 +412,13 @@ def record_episode(
                 if failed:
                     return
                 try:
-                    sub = getattr(policy, "subgoal", None)
-                    on_moment(session.watch(size, px_per_metre, None if sub is None else str(sub)))
+                    # A policy may show what it is doing (hearth.agents.Jarvis does).
+                    seen = policy.inspect() if callable(getattr(policy, "inspect", None)) else {}
+                    sub = seen.get("subgoal")
+                    m = session.watch(size, px_per_metre, None if sub is None else str(sub))
+                    if seen.get("map") is not None:
+                        m["map"] = np.asarray(seen["map"], dtype=np.uint8)
+                    on_moment(m)
                 except BaseException as e:
                     failed.append(e)
 

@@ -285,6 +285,30 @@ impl JarvisCore {
         Ok(out)
     }
 
+    /// What it shows a person watching: `(subgoal, map)`, the subgoal it works on
+    /// ("Pickup Mug") and its semantic map as an HxWx3 uint8 picture (see
+    /// `hearth.video`); both None before an episode.
+    fn inspect<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Option<String>, Option<Bound<'py, numpy::PyArray3<u8>>>)> {
+        use hearth_agents::eval::EvalAgent;
+        let Some(a) = &self.agent else {
+            return Ok((None, None));
+        };
+        let seen = a.inspect();
+        let map = match seen.map {
+            Some(img) => {
+                let arr =
+                    numpy::ndarray::Array3::from_shape_vec((img.height, img.width, 3), img.rgb)
+                        .map_err(|_| errors::err(Kind::Internal, "agent map has a bad buffer"))?;
+                Some(numpy::PyArray3::from_owned_array(py, arr))
+            }
+            None => None,
+        };
+        Ok((seen.subgoal, map))
+    }
+
     /// Settings, for `repr`.
     fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
