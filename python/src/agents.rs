@@ -23,6 +23,9 @@ use pyo3::types::{PyDict, PyList};
 /// Depth at or beyond this is "nothing" (the envs clamp infinity to 20 m).
 const FAR: f32 = 19.99;
 
+/// `JarvisCore.inspect()`: the subgoal and the map picture.
+type Inspected<'py> = (Option<String>, Option<Bound<'py, numpy::PyArray3<u8>>>);
+
 /// JARVIS for Python envs: the evaluator's own JARVIS agent, fed from arrays.
 #[pyclass(name = "JarvisCore", module = "hearth._core", unsendable)]
 pub struct JarvisCore {
@@ -288,10 +291,7 @@ impl JarvisCore {
     /// What it shows a person watching: `(subgoal, map)`, the subgoal it works on
     /// ("Pickup Mug") and its semantic map as an HxWx3 uint8 picture (see
     /// `hearth.video`); both None before an episode.
-    fn inspect<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Option<String>, Option<Bound<'py, numpy::PyArray3<u8>>>)> {
+    fn inspect<'py>(&self, py: Python<'py>) -> PyResult<Inspected<'py>> {
         use hearth_agents::eval::EvalAgent;
         let Some(a) = &self.agent else {
             return Ok((None, None));
