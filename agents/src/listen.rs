@@ -101,8 +101,11 @@ pub fn sentences(text: &str) -> Vec<String> {
     out
 }
 
+/// Whether a keyword is among the words: the word itself, or a near spelling
+/// that is not the name of an object ("bowl" is not "boil", "plate" not "place").
 fn has(ws: &[String], k: &str) -> bool {
-    ws.iter().any(|w| word_matches(w, k))
+    ws.iter()
+        .any(|w| w == k || (word_matches(w, k) && mentions(w).is_empty()))
 }
 
 fn has_exact(ws: &[String], k: &str) -> bool {
@@ -297,6 +300,17 @@ pub fn step_key(sentence: &str) -> String {
     ws[start..].join(" ")
 }
 
+/// A sentence that says where something is or how it is ("the plate is in the
+/// cabinet", "it's inside the fridge", "you'll find the mug ...", "look for the
+/// knife ..."), not an instruction.
+fn states_a_place(ws: &[String]) -> bool {
+    let w = |i: usize| ws.get(i).map_or("", String::as_str);
+    (w(0) == "the" && (has_exact(ws, "is") || has_exact(ws, "are")))
+        || matches!(w(0), "it's" | "it" | "there's")
+        || (w(0) == "you'll" && w(1) == "find")
+        || (w(0) == "look" && w(1) == "for")
+}
+
 fn is_done(ws: &[String]) -> bool {
     let stop = has_exact(ws, "stop");
     let done = has_exact(ws, "done") || has_exact(ws, "finished") || has_exact(ws, "everything");
@@ -481,7 +495,7 @@ pub fn hear(text: &str, mentioned: &[T]) -> Heard {
             step_object = step_object.or(objects(&s).first().map(|&(_, t)| t));
             continue;
         }
-        if h.steps.is_empty() {
+        if h.steps.is_empty() && !states_a_place(&ws) {
             let steps = step_subgoals(&s, mentioned);
             if !steps.is_empty() {
                 // The object of the sentence (what "it" in the location refers to).
@@ -501,6 +515,10 @@ pub fn hear(text: &str, mentioned: &[T]) -> Heard {
                 }
                 continue;
             }
+        }
+        // "The slice is not on the plate": why a step is unmet, not a place.
+        if has_exact(&ws, "not") || has_exact(&ws, "isn't") || has_exact(&ws, "needs") {
+            continue;
         }
         let w = whereabouts(&s, step_object);
         if w.is_empty() {

@@ -54,6 +54,8 @@ struct Listening {
     nexts: u32,
     nexts_total: u32,
     asked_where: Option<usize>,
+    /// The class of the last "where is" question, until the next message answers it.
+    where_pending: Option<ObjectType>,
     said: Option<String>,
     pixels: Option<(ObjectType, Vec<[f32; 2]>)>,
     mentioned: Vec<ObjectType>,
@@ -189,7 +191,14 @@ impl JarvisAgent {
             at: self.records.len() as u32,
         });
         let l = &mut self.listening;
-        let heard = listen::hear(&message.text, &l.mentioned);
+        let mut heard = listen::hear(&message.text, &l.mentioned);
+        // An answer to "where is the X?" that says only "it's inside the fridge":
+        // "it" is the X.
+        if let Some(asked) = l.where_pending.take() {
+            for loc in &mut heard.locations {
+                loc.object = loc.object.or(Some(asked));
+            }
+        }
         for (_, t) in listen::objects(&message.text) {
             if !l.mentioned.contains(&t) {
                 l.mentioned.push(t);
@@ -269,6 +278,7 @@ impl JarvisAgent {
         let at = self.jarvis.progress();
         if lost >= ASK_WHERE_AFTER && l.asked_where != Some(at) {
             l.asked_where = Some(at);
+            l.where_pending = Some(class);
             return Some(format!("Where is the {}?", names::plain(class)));
         }
         None
