@@ -516,7 +516,7 @@ impl Jarvis {
                     self.given_up.push(g);
                     self.at += 1;
                     // A pour that failed with something in hand: fill it at the sink once.
-                    if g.verb == Verb::Pour && !self.refilled {
+                    if g.verb == Verb::Pour && g.class != ObjectType::Sink && !self.refilled {
                         if let Some(h) = self.exec.held() {
                             self.refilled = true;
                             let fill = [

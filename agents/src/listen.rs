@@ -286,6 +286,25 @@ pub fn step_subgoals(sentence: &str, mentioned: &[T]) -> Vec<Subgoal> {
     out
 }
 
+/// Another way to do a step that was done and is still unmet (`attempt` 1 is
+/// the first time it is told again): a mug that stays without coffee may hold
+/// water, so it is emptied into the sink before it goes into the machine.
+pub fn retry(steps: &[Subgoal], attempt: u32) -> Vec<Subgoal> {
+    let mut out = steps.to_vec();
+    if attempt == 0 {
+        return out;
+    }
+    let coffee = out
+        .iter()
+        .position(|g| g.verb == Verb::Place && g.class == T::CoffeeMachine);
+    if let Some(k) = coffee {
+        if k == 0 || out[k - 1].verb != Verb::Pour {
+            out.insert(k, sg(Verb::Pour, T::Sink));
+        }
+    }
+    out
+}
+
 /// A step sentence without the fillers a commander puts in front ("now", "next,",
 /// "okay", "please", "remember"), so a repeated step reads as the same step.
 pub fn step_key(sentence: &str) -> String {

@@ -53,6 +53,8 @@ struct Listening {
     last_step: Option<String>,
     nexts: u32,
     nexts_total: u32,
+    /// How often the current step was told again after the follower had done it.
+    retries: u32,
     asked_where: Option<usize>,
     /// The class of the last "where is" question, until the next message answers it.
     where_pending: Option<ObjectType>,
@@ -233,9 +235,19 @@ impl JarvisAgent {
             if new || used_up {
                 if new {
                     l.nexts = 0;
+                    l.retries = 0;
+                } else {
+                    l.retries += 1;
                 }
                 l.last_step = Some(heard.step_text.clone());
-                if self.jarvis.instruct(&heard.steps) {
+                // The same step again after it was done: the way it was done did
+                // not work, so it is done another way.
+                let steps = if new {
+                    heard.steps.clone()
+                } else {
+                    listen::retry(&heard.steps, l.retries)
+                };
+                if self.jarvis.instruct(&steps) {
                     self.listening.plan_changes += 1;
                 }
             }
