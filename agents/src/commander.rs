@@ -465,6 +465,13 @@ impl Commander {
             text = format!("{text} {where_}");
             hint_out = Some(h);
         }
+        // Slicing needs a knife: where the nearest one is, unless one is in hand.
+        let knife_held = held.is_some_and(|h| sim.world().obj(h).kind.is_knife());
+        if step.failure.as_deref().is_some_and(|f| f.contains("knife")) && !knife_held {
+            if let Some((where_, _)) = self.locate_as(sim, search_object(sim, "Knife").ok(), true) {
+                text = format!("{text} {where_}");
+            }
+        }
         // A placement: where the receptacle it counts towards is, too.
         if let Some(into) = step.into_id {
             if let Some((where_, _)) = self.locate_as(sim, select_oid(sim, into).ok(), true) {
