@@ -276,6 +276,13 @@ impl Executor {
         self.told_cells.insert(class.task_class(), cell);
     }
 
+    /// Forgets where it last put something, so that the next pickup does not
+    /// go back for the object it just processed (a step told again is about
+    /// another object).
+    pub fn forget_last_place(&mut self) {
+        self.last_place = None;
+    }
+
     /// Forgets what it was told about `class` (its subgoal is done).
     pub fn forget_told(&mut self, class: T) {
         let c = class.task_class();

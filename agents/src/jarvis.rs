@@ -445,6 +445,12 @@ impl Jarvis {
         }
     }
 
+    /// A step it did is told again: the next pickup looks for another object
+    /// than the one it just processed.
+    pub fn try_another(&mut self) {
+        self.exec.forget_last_place();
+    }
+
     /// Steps spent exploring for the current subgoal's object, with its class.
     pub fn lost(&self) -> Option<(ObjectType, u32)> {
         let g = self.plan.get(self.at)?;

@@ -247,6 +247,12 @@ impl JarvisAgent {
                 } else {
                     listen::retry(&heard.steps, l.retries)
                 };
+                // Another object than the one just processed, except for coffee:
+                // the mug in the machine is the one to empty and fill.
+                let coffee = steps.iter().any(|g| g.class == ObjectType::CoffeeMachine);
+                if !new && !coffee {
+                    self.jarvis.try_another();
+                }
                 if self.jarvis.instruct(&steps) {
                     self.listening.plan_changes += 1;
                 }
