@@ -276,6 +276,12 @@ impl Executor {
         self.told_cells.insert(class.task_class(), cell);
     }
 
+    /// The interaction taken whose outcome is not known yet (it is learnt from
+    /// the next frame).
+    pub fn pending(&self) -> Option<ActionKind> {
+        self.pending.map(|p| p.kind).filter(|k| k.is_interaction())
+    }
+
     /// Forgets where it last put something, so that the next pickup does not
     /// go back for the object it just processed (a step told again is about
     /// another object).

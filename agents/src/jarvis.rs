@@ -179,6 +179,8 @@ pub struct Jarvis {
     given_up: Vec<Subgoal>,
     started: bool,
     refilled: bool,
+    /// A correction heard before the last action's outcome was known.
+    correction: Option<(ObjectType, bool)>,
 }
 
 impl Jarvis {
@@ -195,6 +197,7 @@ impl Jarvis {
             given_up: vec![],
             started: false,
             refilled: false,
+            correction: None,
         }
     }
 
@@ -255,6 +258,7 @@ impl Jarvis {
         self.given_up.clear();
         self.started = false;
         self.refilled = false;
+        self.correction = None;
     }
 
     /// Plans again from a longer dialog (TATC: the commander said something new),
@@ -418,7 +422,31 @@ impl Jarvis {
     /// again (with `not_a`, it is a false detection of that class); it is put
     /// down and an object of class `t` picked up instead.
     pub fn correct(&mut self, t: ObjectType, not_a: bool) {
+        if self.exec.pending().is_some() {
+            // The pickup being corrected has not been seen to succeed yet: the
+            // correction waits for the next frame, when the hand is known.
+            self.correction = Some((t, not_a));
+            return;
+        }
         self.exec.reject_held(not_a.then_some(t.task_class()));
+        let at = self.at.min(self.plan.len());
+        // The pickup being corrected (the current subgoal, just done) is replaced;
+        // when it was meant for another kind of object, the placement that
+        // followed it goes too.
+        let mut end = at;
+        let mut other_kind = false;
+        if let Some(g) = self.plan.get(at).filter(|g| g.verb == Verb::Pickup) {
+            end = at + 1;
+            if g.class.task_class() != t.task_class() {
+                other_kind = true;
+                while self.plan.get(end).is_some_and(|n| n.verb == Verb::Navigate) {
+                    end += 1;
+                }
+                if self.plan.get(end).is_some_and(|n| n.verb == Verb::Place) {
+                    end += 1;
+                }
+            }
+        }
         let mut fix = Vec::new();
         if self.exec.held().is_some() {
             fix.push(Subgoal {
@@ -426,20 +454,25 @@ impl Jarvis {
                 class: ObjectType::CounterTop,
             });
         }
-        fix.push(Subgoal {
-            verb: Verb::Pickup,
-            class: t,
-        });
-        let at = self.at.min(self.plan.len());
-        // The pickup being corrected already counted as done.
+        // Unless the plan picks one up next anyway.
         let next_is_same = self
             .plan
-            .get(at)
+            .get(end)
             .is_some_and(|g| g.verb == Verb::Pickup && g.class == t);
-        if next_is_same {
-            fix.pop();
+        if !next_is_same {
+            fix.push(Subgoal {
+                verb: Verb::Pickup,
+                class: t,
+            });
         }
-        self.plan.splice(at..at, fix);
+        if other_kind {
+            // What to do with it is the commander's step, not the old plan's:
+            // once it is in hand the follower asks.
+            self.plan.truncate(at);
+            self.plan.extend(fix);
+        } else {
+            self.plan.splice(at..end, fix);
+        }
         if self.started {
             self.exec.begin();
         }
@@ -504,6 +537,9 @@ impl Jarvis {
         if !self.started {
             self.started = true;
             self.exec.begin();
+        }
+        if let Some((t, not_a)) = self.correction.take() {
+            self.correct(t, not_a);
         }
         for _ in 0..self.plan.len() + 2 {
             self.skip_navigation();
