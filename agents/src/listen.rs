@@ -674,6 +674,38 @@ mod tests {
     }
 
     #[test]
+    fn object_names_are_not_verbs_and_places_are_not_steps() {
+        assert_eq!(
+            heard("Put a potato slice on the bowl. The potato slice is not on the bowl.").steps,
+            vec![sg(Verb::Pickup, T::PotatoSliced), sg(Verb::Place, T::Bowl)],
+            "bowl is not boil"
+        );
+        let b = heard("The bowl is in the cabinet 1.0 m ahead.");
+        assert!(b.steps.is_empty(), "{b:?}");
+        assert_eq!(b.locations[0].object, Some(T::Bowl));
+        assert_eq!(b.locations[0].inside, Some(T::Cabinet));
+        assert!(heard("The plate is in the cabinet 0.8 m behind you.")
+            .steps
+            .is_empty());
+        // Why a step is unmet is not where its object is.
+        let f = heard("Put a bread slice on the plate. The bread slice is not on the plate.");
+        assert!(f.locations.is_empty(), "{f:?}");
+    }
+
+    #[test]
+    fn a_step_told_again_is_done_another_way() {
+        let coffee = heard("Fill the mug with coffee").steps;
+        assert_eq!(retry(&coffee, 0), coffee);
+        let again = retry(&coffee, 1);
+        let k = again
+            .iter()
+            .position(|g| *g == sg(Verb::Place, T::CoffeeMachine))
+            .unwrap();
+        assert_eq!(again[k - 1], sg(Verb::Pour, T::Sink));
+        assert_eq!(retry(&again, 2), again, "emptied once");
+    }
+
+    #[test]
     fn a_repeated_step_reads_the_same_whatever_the_fillers() {
         let a = heard("Now toast the bread slice. The bread slice is 1.2 m behind you.");
         let b = heard("Okay, now toast the bread slice.");

@@ -38,9 +38,9 @@ pub const ABLATIONS: [&str; 4] = [
 ];
 
 /// "What next?" questions in a row without a new step before the follower stops.
-pub const MAX_NEXT: u32 = 3;
+pub const MAX_NEXT: u32 = 5;
 /// "What next?" questions in one episode before the follower stops.
-pub const MAX_NEXT_TOTAL: u32 = 12;
+pub const MAX_NEXT_TOTAL: u32 = 20;
 /// Exploring steps for one subgoal's object before the follower asks where it is.
 pub const ASK_WHERE_AFTER: u32 = 12;
 
