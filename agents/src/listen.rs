@@ -101,8 +101,11 @@ pub fn sentences(text: &str) -> Vec<String> {
     out
 }
 
+/// Whether a keyword is among the words: the word itself, or a near spelling
+/// that is not the name of an object ("bowl" is not "boil", "plate" not "place").
 fn has(ws: &[String], k: &str) -> bool {
-    ws.iter().any(|w| word_matches(w, k))
+    ws.iter()
+        .any(|w| w == k || (word_matches(w, k) && mentions(w).is_empty()))
 }
 
 fn has_exact(ws: &[String], k: &str) -> bool {
@@ -283,6 +286,25 @@ pub fn step_subgoals(sentence: &str, mentioned: &[T]) -> Vec<Subgoal> {
     out
 }
 
+/// Another way to do a step that was done and is still unmet (`attempt` 1 is
+/// the first time it is told again): a mug that stays without coffee may hold
+/// water, so it is emptied into the sink before it goes into the machine.
+pub fn retry(steps: &[Subgoal], attempt: u32) -> Vec<Subgoal> {
+    let mut out = steps.to_vec();
+    if attempt == 0 {
+        return out;
+    }
+    let coffee = out
+        .iter()
+        .position(|g| g.verb == Verb::Place && g.class == T::CoffeeMachine);
+    if let Some(k) = coffee {
+        if k == 0 || out[k - 1].verb != Verb::Pour {
+            out.insert(k, sg(Verb::Pour, T::Sink));
+        }
+    }
+    out
+}
+
 /// A step sentence without the fillers a commander puts in front ("now", "next,",
 /// "okay", "please", "remember"), so a repeated step reads as the same step.
 pub fn step_key(sentence: &str) -> String {
@@ -295,6 +317,17 @@ pub fn step_key(sentence: &str) -> String {
         .position(|w| !FILLERS.contains(&w.as_str()))
         .unwrap_or(ws.len());
     ws[start..].join(" ")
+}
+
+/// A sentence that says where something is or how it is ("the plate is in the
+/// cabinet", "it's inside the fridge", "you'll find the mug ...", "look for the
+/// knife ..."), not an instruction.
+fn states_a_place(ws: &[String]) -> bool {
+    let w = |i: usize| ws.get(i).map_or("", String::as_str);
+    (w(0) == "the" && (has_exact(ws, "is") || has_exact(ws, "are")))
+        || matches!(w(0), "it's" | "it" | "there's")
+        || (w(0) == "you'll" && w(1) == "find")
+        || (w(0) == "look" && w(1) == "for")
 }
 
 fn is_done(ws: &[String]) -> bool {
@@ -481,7 +514,7 @@ pub fn hear(text: &str, mentioned: &[T]) -> Heard {
             step_object = step_object.or(objects(&s).first().map(|&(_, t)| t));
             continue;
         }
-        if h.steps.is_empty() {
+        if h.steps.is_empty() && !states_a_place(&ws) {
             let steps = step_subgoals(&s, mentioned);
             if !steps.is_empty() {
                 // The object of the sentence (what "it" in the location refers to).
@@ -501,6 +534,10 @@ pub fn hear(text: &str, mentioned: &[T]) -> Heard {
                 }
                 continue;
             }
+        }
+        // "The slice is not on the plate": why a step is unmet, not a place.
+        if has_exact(&ws, "not") || has_exact(&ws, "isn't") || has_exact(&ws, "needs") {
+            continue;
         }
         let w = whereabouts(&s, step_object);
         if w.is_empty() {
@@ -634,6 +671,38 @@ mod tests {
         assert_eq!(b.locations[0].near, None);
         assert_eq!(b.locations[0].offset, Some((2.9, -1.9)));
         assert_eq!(b.locations[0].object, Some(T::Potato));
+    }
+
+    #[test]
+    fn object_names_are_not_verbs_and_places_are_not_steps() {
+        assert_eq!(
+            heard("Put a potato slice on the bowl. The potato slice is not on the bowl.").steps,
+            vec![sg(Verb::Pickup, T::PotatoSliced), sg(Verb::Place, T::Bowl)],
+            "bowl is not boil"
+        );
+        let b = heard("The bowl is in the cabinet 1.0 m ahead.");
+        assert!(b.steps.is_empty(), "{b:?}");
+        assert_eq!(b.locations[0].object, Some(T::Bowl));
+        assert_eq!(b.locations[0].inside, Some(T::Cabinet));
+        assert!(heard("The plate is in the cabinet 0.8 m behind you.")
+            .steps
+            .is_empty());
+        // Why a step is unmet is not where its object is.
+        let f = heard("Put a bread slice on the plate. The bread slice is not on the plate.");
+        assert!(f.locations.is_empty(), "{f:?}");
+    }
+
+    #[test]
+    fn a_step_told_again_is_done_another_way() {
+        let coffee = heard("Fill the mug with coffee").steps;
+        assert_eq!(retry(&coffee, 0), coffee);
+        let again = retry(&coffee, 1);
+        let k = again
+            .iter()
+            .position(|g| *g == sg(Verb::Place, T::CoffeeMachine))
+            .unwrap();
+        assert_eq!(again[k - 1], sg(Verb::Pour, T::Sink));
+        assert_eq!(retry(&again, 2), again, "emptied once");
     }
 
     #[test]

@@ -38,9 +38,9 @@ pub const ABLATIONS: [&str; 4] = [
 ];
 
 /// "What next?" questions in a row without a new step before the follower stops.
-pub const MAX_NEXT: u32 = 3;
+pub const MAX_NEXT: u32 = 5;
 /// "What next?" questions in one episode before the follower stops.
-pub const MAX_NEXT_TOTAL: u32 = 12;
+pub const MAX_NEXT_TOTAL: u32 = 20;
 /// Exploring steps for one subgoal's object before the follower asks where it is.
 pub const ASK_WHERE_AFTER: u32 = 12;
 
@@ -53,7 +53,11 @@ struct Listening {
     last_step: Option<String>,
     nexts: u32,
     nexts_total: u32,
+    /// How often the current step was told again after the follower had done it.
+    retries: u32,
     asked_where: Option<usize>,
+    /// The class of the last "where is" question, until the next message answers it.
+    where_pending: Option<ObjectType>,
     said: Option<String>,
     pixels: Option<(ObjectType, Vec<[f32; 2]>)>,
     mentioned: Vec<ObjectType>,
@@ -189,7 +193,14 @@ impl JarvisAgent {
             at: self.records.len() as u32,
         });
         let l = &mut self.listening;
-        let heard = listen::hear(&message.text, &l.mentioned);
+        let mut heard = listen::hear(&message.text, &l.mentioned);
+        // An answer to "where is the X?" that says only "it's inside the fridge":
+        // "it" is the X.
+        if let Some(asked) = l.where_pending.take() {
+            for loc in &mut heard.locations {
+                loc.object = loc.object.or(Some(asked));
+            }
+        }
         for (_, t) in listen::objects(&message.text) {
             if !l.mentioned.contains(&t) {
                 l.mentioned.push(t);
@@ -224,9 +235,25 @@ impl JarvisAgent {
             if new || used_up {
                 if new {
                     l.nexts = 0;
+                    l.retries = 0;
+                } else {
+                    l.retries += 1;
                 }
                 l.last_step = Some(heard.step_text.clone());
-                if self.jarvis.instruct(&heard.steps) {
+                // The same step again after it was done: the way it was done did
+                // not work, so it is done another way.
+                let steps = if new {
+                    heard.steps.clone()
+                } else {
+                    listen::retry(&heard.steps, l.retries)
+                };
+                // Another object than the one just processed, except for coffee:
+                // the mug in the machine is the one to empty and fill.
+                let coffee = steps.iter().any(|g| g.class == ObjectType::CoffeeMachine);
+                if !new && !coffee {
+                    self.jarvis.try_another();
+                }
+                if self.jarvis.instruct(&steps) {
                     self.listening.plan_changes += 1;
                 }
             }
@@ -269,6 +296,7 @@ impl JarvisAgent {
         let at = self.jarvis.progress();
         if lost >= ASK_WHERE_AFTER && l.asked_where != Some(at) {
             l.asked_where = Some(at);
+            l.where_pending = Some(class);
             return Some(format!("Where is the {}?", names::plain(class)));
         }
         None
