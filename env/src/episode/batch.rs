@@ -2,8 +2,9 @@
 //! threads (the native vector envs).
 //!
 //! A round puts the jobs on one queue; the caller and the workers it wakes take
-//! episodes off it in index order until it is empty, so a long reset holds up only
-//! the thread running it. Between rounds a worker spins for [`SPIN`] (yielding
+//! episodes off it until it is empty, resets (the long jobs) first and then the
+//! rest in index order, so a long reset holds up only the thread running it and
+//! does not start when the other threads are about to run dry. Between rounds a worker spins for [`SPIN`] (yielding
 //! after a short busy spin) before it parks, as EnvPool's workers do, so steps that
 //! follow each other closely start without a wake-up; a parked worker is woken
 //! through its condvar.
@@ -160,7 +161,31 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// The jobs of one round.
 struct Round {
     jobs: Vec<Option<Job>>,
+    /// The episodes with a job, in the order they are taken: resets first (they
+    /// are the long jobs, so the threads end the round together), then the rest
+    /// in index order.
+    order: Vec<usize>,
     spec: ResetSpec,
+}
+
+impl Round {
+    fn new(jobs: &[Option<Job>], spec: &ResetSpec) -> Round {
+        let resets = jobs.iter().map(|j| matches!(j, Some(Job::Reset(_))));
+        let (mut first, mut rest) = (Vec::new(), Vec::new());
+        for (i, (job, reset)) in jobs.iter().zip(resets).enumerate() {
+            match (job, reset) {
+                (None, _) => {}
+                (Some(_), true) => first.push(i),
+                (Some(_), false) => rest.push(i),
+            }
+        }
+        first.extend(rest);
+        Round {
+            jobs: jobs.to_vec(),
+            order: first,
+            spec: spec.clone(),
+        }
+    }
 }
 
 /// What the caller and the workers share: the episodes and the round's queue.
@@ -177,12 +202,12 @@ impl Pool {
     /// Takes episodes of the round off the queue until it is empty.
     fn drain(&self, round: &Round) {
         loop {
-            let i = self.next.fetch_add(1, Ordering::AcqRel);
-            let Some(job) = round.jobs.get(i) else {
+            let k = self.next.fetch_add(1, Ordering::AcqRel);
+            let Some(&i) = round.order.get(k) else {
                 return;
             };
-            if let Some(job) = job {
-                let r = lock(&self.episodes[i]).run(*job, &round.spec);
+            if let Some(job) = round.jobs[i] {
+                let r = lock(&self.episodes[i]).run(job, &round.spec);
                 *lock(&self.results[i]) = Some(r);
             }
         }
@@ -354,14 +379,12 @@ impl Batch {
     }
 
     /// Runs `jobs[i]` on episode `i` (`None`: left alone): the caller and the
-    /// workers take episodes off one queue in index order until it is empty (one
-    /// long reset holds up only the thread running it); results in episode order.
+    /// workers take episodes off one queue until it is empty, resets first, then
+    /// the others in index order (one long reset holds up only the thread
+    /// running it, and never starts last); results in episode order.
     pub fn run(&mut self, jobs: &[Option<Job>], spec: &ResetSpec) -> Results {
         assert_eq!(jobs.len(), self.len(), "one job slot per episode");
-        let round = Arc::new(Round {
-            jobs: jobs.to_vec(),
-            spec: spec.clone(),
-        });
+        let round = Arc::new(Round::new(jobs, spec));
         *lock(&self.pool.round) = Some(Arc::clone(&round));
         self.pool.next.store(0, Ordering::SeqCst);
         let busy = jobs.iter().filter(|j| j.is_some()).count();

@@ -425,6 +425,13 @@ fn a_batch_equals_its_episodes_stepped_alone_whatever_the_threads() {
                 .collect();
             out.push(b.run(&jobs, &spec));
         }
+        // A reset in the middle of a round of steps (it is taken first).
+        let mixed = [
+            Some(Job::Step(Action::motion(ActionKind::Forward))),
+            Some(Job::Reset(9)),
+            Some(Job::Flat(3)),
+        ];
+        out.push(b.run(&mixed, &spec));
         let obs: Vec<Vec<Option<Observation>>> = out
             .into_iter()
             .map(|r| r.into_iter().map(|o| o.map(|o| o.unwrap().obs)).collect())
@@ -436,6 +443,8 @@ fn a_batch_equals_its_episodes_stepped_alone_whatever_the_threads() {
     assert_eq!((t1, t3), (1, 3));
     assert_eq!(one, three);
     assert!(one[1].iter().filter(|o| o.is_none()).count() == 1);
+    let alone = Episode::new(cfg.clone(), 9, ResetSpec::default()).unwrap();
+    assert_eq!(one[5][1].as_ref(), Some(&alone.observe()));
     assert!(Batch::new(cfg, 0, 1).is_err());
 }
 
