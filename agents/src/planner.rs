@@ -122,21 +122,21 @@ impl Planner for Lexicon {
     }
 }
 
+/// A commander utterance at step 0 (for the planner's tests).
+#[cfg(test)]
+pub(crate) fn say(text: &str) -> Utterance {
+    Utterance {
+        speaker: Speaker::Commander,
+        text: text.to_string(),
+        at: 0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    use super::recipes::sg;
     use super::*;
     use hearth_env::catalog::ObjectType as T;
-
-    fn sg(verb: Verb, class: T) -> Subgoal {
-        Subgoal { verb, class }
-    }
-    fn say(text: &str) -> Utterance {
-        Utterance {
-            speaker: Speaker::Commander,
-            text: text.to_string(),
-            at: 0,
-        }
-    }
 
     #[test]
     fn history_prefix_is_dropped() {

@@ -114,7 +114,7 @@ class Composer:
         # 1: the egocentric view, with the clicked point of an interaction.
         ego, k = _fit(m["rgb"], PANEL)
         canvas.paste(ego, (GAP, GAP))
-        if m["action"] is not None and m["action"] not in _MOTIONS:
+        if m["x"] is not None:  # an interaction: where it clicked
             x, y = GAP + m["x"] * ego.width, GAP + m["y"] * ego.height
             ok = m["success"]
             colour = (80, 220, 120) if ok else (240, 80, 80)
@@ -183,20 +183,6 @@ class Composer:
         draw.text((24, PANEL // 2 - 38), head, font=self.fonts.big, fill=colour)
         draw.text((24, PANEL // 2 + 8), detail, font=self.fonts.head, fill=_FG)
         return np.asarray(canvas.convert("RGB"))
-
-
-_MOTIONS = {
-    "Stop",
-    "Forward",
-    "Backward",
-    "Pan Left",
-    "Pan Right",
-    "Turn Left",
-    "Turn Right",
-    "Look Up",
-    "Look Down",
-    "Text",
-}
 
 
 class _Writer:

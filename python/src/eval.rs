@@ -269,7 +269,7 @@ fn evaluate(
 /// Plays `agent` on one instance (JSON `record` of `benchmark`; EDH needs its
 /// `game`) exactly as `evaluate` does, calling `watch(moment)` after the start
 /// and after every action with a dict: `step`, `action` (name or None), `x`,
-/// `y`, `success`, `failure`, `rgb` (the egocentric view at `size` px),
+/// `y` (an interaction's image point, else None), `success`, `failure`, `rgb` (the egocentric view at `size` px),
 /// `top_down` (north-up at `px_per_metre`), `position` (x, z in metres),
 /// `dialog` ([(step, speaker, text)]: the instance's dialog, then what was said
 /// in the episode), `subgoal` and `map` (the agent's own, or None). Returns the
@@ -362,8 +362,10 @@ fn moment<'py>(
     match action {
         Some(a) => {
             d.set_item("action", a.kind.name())?;
-            d.set_item("x", a.point[0])?;
-            d.set_item("y", a.point[1])?;
+            // The image point only where it chose the target (an interaction).
+            let point = a.kind.is_interaction().then_some(a.point);
+            d.set_item("x", point.map(|p| p[0]))?;
+            d.set_item("y", point.map(|p| p[1]))?;
             d.set_item("success", last.map(|r| r.success))?;
             d.set_item(
                 "failure",

@@ -426,19 +426,9 @@ fn breakfast_items(text: &str) -> [u32; 8] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planner::recipes::expand;
-    use hearth_env::subgoal::{Subgoal, Verb};
-
-    fn sg(verb: Verb, class: T) -> Subgoal {
-        Subgoal { verb, class }
-    }
-    fn say(text: &str) -> Utterance {
-        Utterance {
-            speaker: Speaker::Commander,
-            text: text.to_string(),
-            at: 0,
-        }
-    }
+    use crate::planner::recipes::{expand, sg};
+    use crate::planner::say;
+    use hearth_env::subgoal::Verb;
 
     #[test]
     fn arguments_of_put_and_slices() {

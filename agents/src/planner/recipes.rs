@@ -11,7 +11,8 @@ use hearth_env::catalog::{classes, ObjectType as T};
 use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};
 
-fn sg(verb: Verb, class: T) -> Subgoal {
+/// A subgoal (shorthand for the recipes and the planner's tests).
+pub(crate) fn sg(verb: Verb, class: T) -> Subgoal {
     Subgoal { verb, class }
 }
 
@@ -325,14 +326,7 @@ fn plated(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn say(text: &str) -> Utterance {
-        Utterance {
-            speaker: Speaker::Commander,
-            text: text.to_string(),
-            at: 0,
-        }
-    }
+    use crate::planner::say;
 
     #[test]
     fn recipes_expand_families() {

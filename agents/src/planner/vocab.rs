@@ -544,6 +544,17 @@ mod tests {
             .cloned()
     }
 
+    /// `long_name(t)`, a phrase of `t` holding it, and where it stands there.
+    fn long_name_in_phrase(t: T) -> (String, Vec<String>, usize) {
+        let name = long_name(t).unwrap();
+        let phrase = entries()
+            .iter()
+            .find(|e| e.ty == t && e.words.contains(&name))
+            .unwrap();
+        let at = phrase.words.iter().position(|w| *w == name).unwrap();
+        (name, phrase.words.clone(), at)
+    }
+
     /// The single word naming `t` alone, if it does (a one-word phrase).
     fn reads_alone(w: &str, t: T) -> bool {
         match_at(&[w.to_string()], 0) == Some((1, t))
@@ -562,17 +573,12 @@ mod tests {
     #[test]
     fn every_type_is_reached_by_a_one_edit_misspelling() {
         for &t in T::ALL {
-            let name = long_name(t).unwrap();
-            let phrase = entries()
-                .iter()
-                .find(|e| e.ty == t && e.words.contains(&name))
-                .unwrap();
-            let at = phrase.words.iter().position(|w| *w == name).unwrap();
+            let (name, words, at) = long_name_in_phrase(t);
             // Replace the third letter by another one.
             let mut c: Vec<char> = name.chars().collect();
             c[2] = if c[2] == 'x' { 'z' } else { 'x' };
             let typo: String = c.iter().collect();
-            let mut ws = phrase.words.clone();
+            let mut ws = words.clone();
             ws[at] = typo.clone();
             assert_eq!(
                 match_at(&ws, 0).map(|m| m.1),
@@ -585,12 +591,7 @@ mod tests {
     #[test]
     fn every_type_is_reached_by_its_phonetic_key() {
         for &t in T::ALL {
-            let name = long_name(t).unwrap();
-            let phrase = entries()
-                .iter()
-                .find(|e| e.ty == t && e.words.contains(&name))
-                .unwrap();
-            let at = phrase.words.iter().position(|w| *w == name).unwrap();
+            let (name, words, at) = long_name_in_phrase(t);
             // Two edits that keep the sound: a consonant doubled and an
             // inner vowel changed (or a second consonant doubled).
             let mut c: Vec<char> = name.chars().collect();
@@ -614,7 +615,7 @@ mod tests {
             }
             let sound: String = c.iter().collect();
             assert_eq!(phonetic(&sound), phonetic(&name), "{sound} vs {name}");
-            let mut ws = phrase.words.clone();
+            let mut ws = words.clone();
             ws[at] = sound.clone();
             assert_eq!(
                 match_at(&ws, 0).map(|m| m.1),
