@@ -64,6 +64,41 @@ def test_vector_env_equals_single_envs_with_next_step_autoreset() -> None:
     assert single_obs[0]["rgb"].shape == (32, 32, 3)
 
 
+def test_starts_built_ahead_give_the_episodes_single_envs_play() -> None:
+    # Two threads: between steps the idle worker builds each env's next start
+    # (with its dialog); the episodes, dialogs included, are the single envs'.
+    import time
+
+    n = 3
+    venv = HearthVectorEnv(num_envs=n, threads=2, **KW)
+    singles = [gym.make("hearth/Household-v0", **KW) for _ in range(n)]
+    venv.reset(seed=40)
+    for i, e in enumerate(singles):
+        e.reset(seed=40 + i)
+    needs_reset, built, starts = [False] * n, 0, 0
+    for act in _actions(n, 45, 2):
+        deadline = time.monotonic() + 2.0
+        while venv._core.prepared < n and time.monotonic() < deadline:
+            time.sleep(0.001)
+        built = max(built, venv._core.prepared)
+        vobs, vrew, vterm, vtrunc, vinfo = venv.step(act)
+        for i, e in enumerate(singles):
+            if needs_reset[i]:
+                o, info = e.reset()
+                r, te, tr = 0.0, False, False
+                starts += 1
+                assert venv._core.env_info(i)["dialog"] == info["dialog"]
+                assert info["dialog_generated"] and len(info["dialog"]) > 2
+            else:
+                a = {"action": int(act["action"][i]), "point": act["point"][i]}
+                o, r, te, tr, info = e.step(a)
+            needs_reset[i] = te or tr
+            assert np.array_equal(vobs["rgb"][i], o["rgb"]), i
+            assert (float(vrew[i]), bool(vterm[i]), bool(vtrunc[i])) == (r, te, tr)
+            assert int(vinfo["seed"][i]) == info["seed"]
+    assert starts >= 3 and built == n
+
+
 def test_same_step_autoreset_reports_the_final_observation() -> None:
     venv = HearthVectorEnv(num_envs=2, autoreset_mode=AutoresetMode.SAME_STEP, **KW)
     venv.reset(seed=0)

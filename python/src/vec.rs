@@ -217,6 +217,19 @@ impl VecCore {
         self.batch.threads()
     }
 
+    /// Names the seed of each env's next plain reset (`None`: not known), so that
+    /// idle workers build those starts ahead (the episodes are the same).
+    fn prepare(&self, seeds: Vec<Option<u64>>) -> PyResult<()> {
+        self.check_len(seeds.len(), "seeds")?;
+        self.batch.prepare(&seeds);
+        Ok(())
+    }
+    /// Starts built ahead and not yet used.
+    #[getter]
+    fn prepared(&self) -> usize {
+        self.batch.prepared()
+    }
+
     /// `{key: (shape, dtype, low, high)}` of one env's observation.
     fn layout<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         obs::layout(py, &self.cfg)

@@ -20,16 +20,16 @@
 
 use super::edh::{self, EdhInstance, TfdInstance};
 use super::game::{CommanderCall, Game, Recorder, TaskSpec};
-use super::solve;
+use super::solve::{self, initial_object, verb_of};
 use super::tatc::TatcInstance;
 use crate::dialog::{self, PlanStep, Style};
-use crate::expert::{Expert, Mode, Step};
+use crate::expert::{Expert, Mode};
 use crate::scene::{self, RoomType, FLOORPLANS_PER_ROOM};
 use crate::sim::Sim;
-use crate::subgoal::{Subgoal, Verb};
+use crate::subgoal::Subgoal;
 use crate::task::families::FAMILIES;
 use crate::task::{sample_task, Task};
-use crate::world::{ObjectId, World};
+use crate::world::World;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
@@ -161,35 +161,6 @@ pub struct GeneratedGame {
     pub tfd: TfdInstance,
 }
 
-fn verb_of(step: Step) -> Verb {
-    match step {
-        Step::Goto(_) => Verb::Navigate,
-        Step::Pickup(_) => Verb::Pickup,
-        Step::Place(_) | Step::PutDown(_) => Verb::Place,
-        Step::Open(_) => Verb::Open,
-        Step::Close(_) => Verb::Close,
-        Step::ToggleOn(_) => Verb::ToggleOn,
-        Step::ToggleOff(_) => Verb::ToggleOff,
-        Step::Slice(_) => Verb::Slice,
-        Step::Pour(_) => Verb::Pour,
-    }
-}
-
-/// The initial-world object a step's target stands for: itself, or for an object
-/// created during the game (a slice) the nearest initial object that has since
-/// died (its sliced source).
-fn initial_object(initial: &World, now: &World, id: ObjectId) -> Option<ObjectId> {
-    if id.index() < initial.objects.len() {
-        return Some(id);
-    }
-    let pos = now.objects.get(id.index())?.pos;
-    initial
-        .live()
-        .filter(|o| !now.obj(o.id).alive)
-        .min_by(|a, b| a.pos.distance(pos).total_cmp(&b.pos.distance(pos)))
-        .map(|o| o.id)
-}
-
 /// A 64-bit mix (splitmix64 finaliser): derived seeds from several parts.
 pub fn mix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
@@ -296,8 +267,13 @@ pub fn play_task(
         at,
     });
     let mut game = rec.finish(&sim);
-    let mut drng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0xd1a1));
-    game.dialog = dialog::generate(&task, &initial, &plan, &mut drng, &Style::default());
+    game.dialog = dialog::generate(
+        &task,
+        &initial,
+        &plan,
+        &mut dialog_rng(seed),
+        &Style::default(),
+    );
     game.commander = calls;
     let (edh, tfd) = edh::cut(&game, &task).map_err(|e| Rejection::Cut(e.to_string()))?;
     Ok(GeneratedGame {
@@ -306,6 +282,27 @@ pub fn play_task(
         edh,
         tfd,
     })
+}
+
+/// The dialog of `task` in the world `initial` of (floorplan, `seed`), written
+/// from the shortest-path expert's solution ([`solve::plan_task_traced`]): the
+/// same generator, noise and random stream as [`play_task`]'s, so the texts
+/// are those of a game with the same steps (the utterances' `at` count the
+/// shortest run's actions). `None` when the solver cannot complete the task.
+pub fn plan_dialog(task: &Task, initial: &World, seed: u64) -> Option<Vec<dialog::Utterance>> {
+    let (_, plan) = solve::plan_task_traced(task, initial)?;
+    Some(dialog::generate(
+        task,
+        initial,
+        &plan,
+        &mut dialog_rng(seed),
+        &Style::default(),
+    ))
+}
+
+/// The random stream a game's dialog is written with.
+fn dialog_rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(mix(seed ^ 0xd1a1))
 }
 
 /// Options of [`generate_split_with`].

@@ -7,7 +7,7 @@
 //! already satisfied or infeasible there.
 
 use super::{EpisodeError, Goal};
-use crate::benchmark::generate::{mix, play_task};
+use crate::benchmark::generate::{mix, plan_dialog};
 use crate::benchmark::solve::plan_task;
 use crate::catalog::Affordances;
 use crate::dialog::{Speaker, Utterance};
@@ -139,15 +139,18 @@ fn choose_household(
         None => None,
     };
     let want_dialog = spec.dialog.is_none() && cfg.dialog;
+    // A task given with its floorplan is played there even if the expert cannot
+    // solve it: nothing is chosen, so without a dialog to write nothing is solved.
+    let fixed = task.is_some() && spec.floorplan.is_some();
     let pool = match spec.floorplan {
         Some(fp) => vec![fp],
         None => shuffled(&cfg.floorplans, rng),
     };
-    // The first feasible (scene, task) is the fallback when no expert run succeeds.
+    // The first feasible (scene, task) is the fallback when the expert solves none.
     let mut fallback: Option<(Sim, Task)> = None;
     for (n, &fp) in pool.iter().enumerate() {
         let sim = new_sim(fp, seed)?;
-        let tasks: Vec<Task> = match &task {
+        let mut candidates = match &task {
             Some(t) => {
                 if t.is_satisfied(sim.world()) {
                     if spec.floorplan.is_some() {
@@ -174,35 +177,25 @@ fn choose_household(
                     }
                     continue;
                 }
-                vec![t.clone()]
+                Candidates::Given(Some(Box::new(t.clone())))
             }
-            None => {
-                // Families in a seeded random order; the first feasible ones are
-                // uniform over the feasible families (cheaper than `families_for`).
-                let mut fams = FAMILIES.to_vec();
-                let mut picked = Vec::new();
-                while !fams.is_empty() && picked.len() < TASKS_PER_SCENE {
-                    let f = fams.swap_remove(rng.random_range(0..fams.len()));
-                    if let Some(t) = sample_task(sim.world(), f, rng) {
-                        picked.push(t);
-                    }
-                }
-                picked
-            }
+            None => Candidates::Drawn {
+                families: FAMILIES.to_vec(),
+                left: TASKS_PER_SCENE,
+            },
         };
-        for t in tasks {
-            if !want_dialog {
-                if task.is_none()
-                    || spec.floorplan.is_some()
-                    || plan_task(&t, sim.world()).is_some()
-                {
+        while let Some(t) = candidates.next(sim.world(), rng) {
+            if fixed && !want_dialog {
+                return Ok(with_dialog(sim, t, spec.dialog.clone(), false));
+            }
+            if !t.is_satisfied(sim.world()) {
+                if want_dialog {
+                    if let Some(d) = plan_dialog(&t, sim.world(), seed) {
+                        return Ok(with_dialog(sim, t, Some(d), true));
+                    }
+                } else if plan_task(&t, sim.world()).is_some() {
                     return Ok(with_dialog(sim, t, spec.dialog.clone(), false));
                 }
-                continue;
-            }
-            let mode = Mode::HumanLike { seed: mix(seed) };
-            if let Ok(g) = play_task("env", fp, seed, t.clone(), mode) {
-                return Ok(with_dialog(sim, t, Some(g.game.dialog), true));
             }
             if fallback.is_none() {
                 fallback = Some((sim.clone(), t));
@@ -214,7 +207,7 @@ fn choose_household(
     }
     match fallback {
         Some((sim, t)) if spec.floorplan.is_some() || task.is_none() => {
-            Ok(with_dialog(sim, t, None, false))
+            Ok(with_dialog(sim, t, spec.dialog.clone(), false))
         }
         _ => Err(EpisodeError::Task(match task {
             Some(t) => format!(
@@ -228,6 +221,38 @@ fn choose_household(
                 format!("no task family is feasible in floorplan(s) {pool:?} with seed {seed}")
             }
         })),
+    }
+}
+
+/// The tasks a scene offers a reset, drawn only as they are needed (the seeded
+/// stream is the same as drawing them all at once, since nothing else draws
+/// from it in between).
+enum Candidates {
+    /// The task the reset names.
+    Given(Option<Box<Task>>),
+    /// Families in a seeded random order; the first feasible ones (at most
+    /// `left` more) are uniform over the feasible families.
+    Drawn {
+        families: Vec<&'static str>,
+        left: usize,
+    },
+}
+
+impl Candidates {
+    fn next(&mut self, world: &crate::world::World, rng: &mut ChaCha8Rng) -> Option<Task> {
+        match self {
+            Candidates::Given(t) => t.take().map(|t| *t),
+            Candidates::Drawn { families, left } => {
+                while *left > 0 && !families.is_empty() {
+                    let f = families.swap_remove(rng.random_range(0..families.len()));
+                    if let Some(t) = sample_task(world, f, rng) {
+                        *left -= 1;
+                        return Some(t);
+                    }
+                }
+                None
+            }
+        }
     }
 }
 

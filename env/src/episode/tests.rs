@@ -531,3 +531,113 @@ fn cached_goal_conditions_equal_a_fresh_check_after_every_step() {
     }
     assert!(ep.success());
 }
+
+#[test]
+fn a_drawn_episode_is_solvable_and_the_same_with_or_without_the_dialog() {
+    use crate::benchmark::generate::{mix, play_task};
+    use crate::benchmark::solve::plan_task;
+    let cfg = |dialog| EnvConfig {
+        width: 16,
+        height: 16,
+        dialog,
+        ..EnvConfig::default()
+    };
+    let (mut same_text, mut played) = (0, 0);
+    for seed in 0..24 {
+        let on = Episode::new(cfg(true), seed, ResetSpec::default()).unwrap();
+        let off = Episode::new(cfg(false), seed, ResetSpec::default()).unwrap();
+        let Goal::Task(task) = on.goal() else {
+            panic!("a household episode has a task")
+        };
+        assert_eq!(on.goal(), off.goal(), "seed {seed}");
+        assert_eq!(on.world().floorplan, off.world().floorplan, "seed {seed}");
+        assert_eq!(on.sim().world(), off.sim().world(), "seed {seed}");
+        assert!(on.dialog_generated(), "seed {seed}");
+        assert!(!off.dialog_generated());
+        assert_eq!(off.dialog().len(), 1);
+        assert_eq!(off.dialog()[0].text, task.description());
+        let initial = Sim::new(on.world().floorplan, seed).unwrap();
+        assert!(plan_task(task, initial.world()).is_some(), "seed {seed}");
+        assert!(on.dialog().len() > 2, "seed {seed}");
+        // The texts are those of the human-like game of the same task whenever
+        // its commander's turns fall the same way (most seeds).
+        if let Ok(g) = play_task(
+            "x",
+            on.world().floorplan,
+            seed,
+            task.clone(),
+            Mode::HumanLike { seed: mix(seed) },
+        ) {
+            played += 1;
+            let texts = |d: &[Utterance]| {
+                d.iter()
+                    .map(|u| (u.speaker, u.text.clone()))
+                    .collect::<Vec<_>>()
+            };
+            same_text += usize::from(texts(on.dialog()) == texts(&g.game.dialog));
+        }
+    }
+    assert!(played >= 20, "{played}");
+    assert!(same_text * 10 >= played * 8, "{same_text} of {played}");
+}
+
+#[test]
+fn starts_built_ahead_are_the_starts_a_reset_makes() {
+    let cfg = EnvConfig {
+        width: 12,
+        height: 12,
+        floorplans: vec![1, 201, 301],
+        ..EnvConfig::household()
+    };
+    let stop = Action::motion(ActionKind::Stop);
+    let turn = Action::motion(ActionKind::TurnLeft);
+    let spec = ResetSpec::default();
+    // Rounds of resets, steps and same-step autoresets; with `ahead`, every round
+    // names each episode's next seed first. Returns the observations, numbers and
+    // dialogs of every round, and how many starts were found built ahead.
+    let run = |threads: usize, ahead: bool| {
+        let mut b = Batch::new(cfg.clone(), 3, threads).unwrap();
+        let next = |k: u64, round: u64| 100 * k + round;
+        let mut out = Vec::new();
+        let mut found = 0;
+        for round in 0..6u64 {
+            if ahead {
+                b.prepare(&[Some(next(0, round)), Some(next(1, round)), None]);
+                // Give the worker time to build them (the results must not depend
+                // on whether it did).
+                let t = std::time::Instant::now();
+                while threads > 1
+                    && b.prepared() < 2
+                    && t.elapsed() < std::time::Duration::from_secs(5)
+                {
+                    std::thread::sleep(std::time::Duration::from_millis(1));
+                }
+                found += b.prepared();
+            }
+            let jobs = [
+                Some(Job::Reset(next(0, round))),
+                Some(Job::StepReset(
+                    if round % 2 == 0 { stop } else { turn },
+                    next(1, round),
+                )),
+                Some(Job::Reset(next(2, round))),
+            ];
+            for r in b.run(&jobs, &spec) {
+                let o = r.expect("a job per episode").unwrap();
+                out.push((o.obs, o.numbers, o.terminated));
+            }
+            out.extend(b.map(|e| (e.observe(), Numbers::of(e), e.dialog().len() > 1)));
+        }
+        (out, found)
+    };
+    let (alone, _) = run(1, false);
+    let (one, found1) = run(1, true);
+    let (two, found2) = run(2, true);
+    assert_eq!(alone, one);
+    assert_eq!(alone, two);
+    assert_eq!(found1, 0, "one thread builds nothing ahead");
+    assert_eq!(found2, 12, "two starts built ahead per round");
+    // The first round's resets are the episodes made alone.
+    let e = Episode::new(cfg.clone(), 0, ResetSpec::default()).unwrap();
+    assert_eq!(alone[0].0, e.observe());
+}

@@ -7,8 +7,8 @@
 //! scan stops once no farther pose can be cheaper than the best found. Renders are
 //! capped at [`MAX_RENDERS`] per choice (after a pose has been found).
 
-use super::nav::{grid_pose, search};
-use super::view::{prefilter, usable_pixels, world_at, Pixel, PITCHES};
+use super::nav::{grid_pose, Search};
+use super::view::{prefilter, shows_usable, usable_pixels, world_at, Pixel, PITCHES};
 use super::{human, step, Expert, Reason};
 use crate::action::{Action, ActionKind};
 use crate::geom::Pose;
@@ -78,13 +78,14 @@ fn choose(
     forbidden: &BTreeSet<(Pose, ActionKind)>,
     bad: &BTreeSet<(Pose, i16)>,
 ) -> Option<Choice> {
-    let s = search(sim, forbidden);
+    let mut s = Search::start(sim);
     let world = sim.world();
     let cur = world.agent.pitch;
     let c = world.obj(target).center();
     let mut best: Option<(u32, Pose, i16)> = None;
     let mut renders = 0;
-    for p in &s.order {
+    while let Some(pose) = s.next(sim, forbidden) {
+        let p = &pose;
         let d = s.dist(*p);
         if best.is_some_and(|(b, _, _)| d >= b) {
             break;
@@ -118,7 +119,7 @@ fn choose(
             }
             renders += 1;
             let w = world_at(sim, *p, pitch);
-            if usable_pixels(&w, &w.agent, target).len() >= MIN_PIXELS {
+            if shows_usable(&w, &w.agent, target, MIN_PIXELS) {
                 best = Some((cost, *p, pitch));
                 break;
             }

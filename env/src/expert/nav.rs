@@ -54,18 +54,64 @@ pub fn allowed(sim: &Sim, from: Pose, m: ActionKind) -> bool {
     }
 }
 
-/// The result of a search from the agent's pose: distances and back-pointers.
+/// A breadth-first search from the agent's pose, run as far as it is read:
+/// distances and back-pointers of the states reached so far.
 pub struct Search {
     nx: i32,
-    /// Distance of each state, `u32::MAX` where unreachable.
+    /// Distance of each state, `u32::MAX` where not reached (yet).
     dist: Vec<u32>,
     /// The state and motion each state was reached from.
     prev: Vec<Option<(usize, ActionKind)>>,
-    /// Reached states in visiting order (non-decreasing distance).
+    /// States reached and not yet expanded, in order.
+    queue: VecDeque<Pose>,
+    /// Expanded states in visiting order (non-decreasing distance).
     pub order: Vec<Pose>,
 }
 
 impl Search {
+    /// A search from the agent's current pose, nothing expanded yet.
+    pub fn start(sim: &Sim) -> Search {
+        let nav = sim.nav();
+        let n = (nav.nx * nav.nz * 4).max(0) as usize;
+        let mut s = Search {
+            nx: nav.nx,
+            dist: vec![u32::MAX; n],
+            prev: vec![None; n],
+            queue: VecDeque::new(),
+            order: Vec::new(),
+        };
+        let start = grid_pose(&sim.world().agent);
+        if nav.is_free(start.gx, start.gz) {
+            let si = s.index(start);
+            s.dist[si] = 0;
+            s.queue.push_back(start);
+        }
+        s
+    }
+
+    /// Expands the next state and returns it (`None`: every reachable state
+    /// was); `sim` and `forbidden` must be those of every call.
+    pub fn next(&mut self, sim: &Sim, forbidden: &BTreeSet<(Pose, ActionKind)>) -> Option<Pose> {
+        let p = self.queue.pop_front()?;
+        self.order.push(p);
+        let nav = sim.nav();
+        let pi = self.index(p);
+        for m in MOTIONS {
+            let q = p.after(m);
+            if !nav.is_free(q.gx, q.gz) {
+                continue;
+            }
+            let qi = self.index(q);
+            if self.dist[qi] != u32::MAX || forbidden.contains(&(p, m)) || !allowed(sim, p, m) {
+                continue;
+            }
+            self.dist[qi] = self.dist[pi] + 1;
+            self.prev[qi] = Some((pi, m));
+            self.queue.push_back(q);
+        }
+        Some(p)
+    }
+
     fn index(&self, p: Pose) -> usize {
         ((p.gz * self.nx + p.gx) * 4) as usize + (p.heading / 90) as usize
     }
@@ -82,7 +128,7 @@ impl Search {
     pub fn dist(&self, p: Pose) -> u32 {
         self.dist[self.index(p)]
     }
-    /// The motions from the start to `goal` (empty if it is the start or unreachable).
+    /// The motions from the start to `goal` (empty if it is the start or not reached).
     pub fn path(&self, goal: Pose) -> Vec<ActionKind> {
         let mut out = Vec::new();
         let mut cur = self.index(goal);
@@ -100,38 +146,8 @@ impl Search {
 
 /// Breadth-first search from the agent's current pose over every reachable state.
 pub fn search(sim: &Sim, forbidden: &BTreeSet<(Pose, ActionKind)>) -> Search {
-    let nav = sim.nav();
-    let n = (nav.nx * nav.nz * 4).max(0) as usize;
-    let mut s = Search {
-        nx: nav.nx,
-        dist: vec![u32::MAX; n],
-        prev: vec![None; n],
-        order: Vec::new(),
-    };
-    let start = grid_pose(&sim.world().agent);
-    if !nav.is_free(start.gx, start.gz) {
-        return s;
-    }
-    let si = s.index(start);
-    s.dist[si] = 0;
-    let mut queue = VecDeque::from([start]);
-    while let Some(p) = queue.pop_front() {
-        s.order.push(p);
-        let pi = s.index(p);
-        for m in MOTIONS {
-            let q = p.after(m);
-            if !nav.is_free(q.gx, q.gz) {
-                continue;
-            }
-            let qi = s.index(q);
-            if s.dist[qi] != u32::MAX || forbidden.contains(&(p, m)) || !allowed(sim, p, m) {
-                continue;
-            }
-            s.dist[qi] = s.dist[pi] + 1;
-            s.prev[qi] = Some((pi, m));
-            queue.push_back(q);
-        }
-    }
+    let mut s = Search::start(sim);
+    while s.next(sim, forbidden).is_some() {}
     debug_assert!(s.order.iter().all(|p| s.pose(s.index(*p)) == *p));
     s
 }

@@ -299,3 +299,74 @@ fn nearest_view_is_where_goto_goes() {
         Step::Goto(apple)
     );
 }
+
+/// The usable pixels as first defined: the whole frame rendered, every pixel of
+/// the target tested.
+fn usable_pixels_whole_frame(world: &World, target: ObjectId) -> Vec<view::Pixel> {
+    use crate::render::{render_region, Camera};
+    use crate::sim::TARGET_RES;
+    let agent = &world.agent;
+    let cam = Camera::egocentric(agent, TARGET_RES, TARGET_RES);
+    let f = render_region(world, &cam, 0, 0, TARGET_RES, TARGET_RES);
+    let (fwd, _, _) = cam.basis();
+    let r = TARGET_RES as f32;
+    let mut out = Vec::new();
+    for (i, v) in f.instance.iter().enumerate() {
+        if *v != target.instance() {
+            continue;
+        }
+        let (x, y) = (i % TARGET_RES, i / TARGET_RES);
+        let (o, dir) = cam.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
+        let hit = o + dir * (f.depth[i] / dir.dot(fwd));
+        if agent.body().distance(hit) <= view::REACH_MARGIN {
+            out.push(view::Pixel { x, y, hit });
+        }
+    }
+    out
+}
+
+#[test]
+fn usable_pixels_render_only_the_reachable_part_and_lose_nothing() {
+    // Poses near every pickupable object of a kitchen, a living room and a
+    // bathroom, at every pitch: the same pixels, in the same order, as testing
+    // the whole frame; `shows_usable` agrees with counting them.
+    let (mut views, mut seen) = (0, 0);
+    for fp in [3, 205, 410] {
+        let sim = Sim::new(fp, 1).unwrap();
+        let s = nav::search(&sim, &Default::default());
+        let w0 = sim.world();
+        for o in w0
+            .live()
+            .filter(|o| o.kind.has(crate::catalog::Affordances::PICKUPABLE))
+        {
+            let near: Vec<_> = s
+                .order
+                .iter()
+                .filter(|q| view::prefilter(w0, **q, o.id))
+                .step_by(3)
+                .take(6)
+                .collect();
+            for q in near {
+                for p in view::PITCHES {
+                    let w = view::world_at(&sim, *q, p);
+                    let want = usable_pixels_whole_frame(&w, o.id);
+                    assert_eq!(
+                        view::usable_pixels(&w, &w.agent, o.id),
+                        want,
+                        "{fp} {:?} {q:?} {p}",
+                        o.kind
+                    );
+                    for n in [1, goto::MIN_PIXELS, 40] {
+                        assert_eq!(view::shows_usable(&w, &w.agent, o.id, n), want.len() >= n);
+                    }
+                    views += 1;
+                    seen += usize::from(!want.is_empty());
+                }
+            }
+        }
+    }
+    assert!(
+        views > 300 && seen > 30,
+        "{views} views, {seen} with usable pixels"
+    );
+}

@@ -9,9 +9,10 @@
 //! world is never edited.
 
 use crate::catalog::{Affordances, Surface};
+use crate::geom::Aabb;
 use crate::geom::Pose;
 use crate::geom::Vec3;
-use crate::render::{object_rect, render_region, Camera};
+use crate::render::{box_rect, mesh_bounds, render_region, Camera};
 use crate::sim::{Sim, TARGET_RES};
 use crate::world::{body_at, Agent, ObjectId, World, REACH};
 
@@ -43,26 +44,66 @@ impl Pixel {
 /// Only the rectangle the target can cover is rendered (its pixels there are its
 /// pixels in the full frame, bit for bit).
 pub fn usable_pixels(world: &World, agent: &Agent, target: ObjectId) -> Vec<Pixel> {
+    let mut out = Vec::new();
+    scan_usable(world, agent, target, |p| {
+        out.push(p);
+        false
+    });
+    out
+}
+
+/// Whether `target` shows at least `n` usable pixels: `usable_pixels(..).len() >= n`,
+/// stopping at the `n`-th.
+pub fn shows_usable(world: &World, agent: &Agent, target: ObjectId, n: usize) -> bool {
+    let mut found = 0;
+    n == 0
+        || scan_usable(world, agent, target, |_| {
+            found += 1;
+            found >= n
+        })
+}
+
+/// Calls `f` on the usable pixels of `target` in row-major order until it
+/// returns true; returns whether it did.
+fn scan_usable(
+    world: &World,
+    agent: &Agent,
+    target: ObjectId,
+    mut f: impl FnMut(Pixel) -> bool,
+) -> bool {
     let cam = Camera::egocentric(agent, TARGET_RES, TARGET_RES);
-    let (x0, y0, x1, y1) = object_rect(world, &cam, target);
-    let f = render_region(world, &cam, x0, y0, x1, y1);
+    let body = agent.body();
+    // Only the part of the target's box within reach can hold usable pixels
+    // (padded well beyond rounding): render just where that part projects.
+    let Some(near) = world.objects.get(target.index()).and_then(|o| {
+        let pad = REACH_MARGIN + 0.05;
+        let b = mesh_bounds(o);
+        let lo = b.min.max(body - Vec3::new(pad, pad, pad));
+        let hi = b.max.min(body + Vec3::new(pad, pad, pad));
+        (lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z).then_some(Aabb { min: lo, max: hi })
+    }) else {
+        return false;
+    };
+    let (x0, y0, x1, y1) = box_rect(&cam, &near);
+    let frame = render_region(world, &cam, x0, y0, x1, y1);
     let (fwd, _, _) = cam.basis();
     let want = target.instance();
-    let mut out = Vec::new();
-    for (i, v) in f.instance.iter().enumerate() {
-        if *v != want {
+    // A hit lies at least its planar depth from the eye, so a pixel deeper than
+    // this is out of reach whatever its direction (the slack covers rounding).
+    let deepest = REACH_MARGIN + body.distance(cam.eye) + 0.01;
+    let r = TARGET_RES as f32;
+    for (i, (v, depth)) in frame.instance.iter().zip(&frame.depth).enumerate() {
+        if *v != want || *depth > deepest {
             continue;
         }
-        let (x, y) = (x0 + i % f.width, y0 + i / f.width);
-        let r = TARGET_RES as f32;
+        let (x, y) = (x0 + i % frame.width, y0 + i / frame.width);
         let (o, dir) = cam.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
-        let t = f.depth[i] / dir.dot(fwd);
-        let hit = o + dir * t;
-        if agent.body().distance(hit) <= REACH_MARGIN {
-            out.push(Pixel { x, y, hit });
+        let hit = o + dir * (depth / dir.dot(fwd));
+        if body.distance(hit) <= REACH_MARGIN && f(Pixel { x, y, hit }) {
+            return true;
         }
     }
-    out
+    false
 }
 
 /// The world as it would be with the agent at `pose` and pitch `pitch`: the

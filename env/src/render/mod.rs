@@ -362,11 +362,17 @@ struct Run {
 /// clipping can put its outline anywhere). With [`render_region`] the pixels of
 /// `id` in this rectangle are exactly its pixels in the full frame.
 pub fn object_rect(world: &World, camera: &Camera, id: ObjectId) -> (usize, usize, usize, usize) {
+    match world.objects.get(id.index()) {
+        Some(o) => box_rect(camera, &mesh::bounds(o)),
+        None => (0, 0, camera.width, camera.height),
+    }
+}
+
+/// The smallest rectangle `[x0, x1) x [y0, y1)` holding every pixel whose centre
+/// sees a point of box `b` (widened by a pixel for vertex snapping); the whole
+/// image when the box reaches behind the near plane.
+pub fn box_rect(camera: &Camera, b: &crate::geom::Aabb) -> (usize, usize, usize, usize) {
     let full = (0, 0, camera.width, camera.height);
-    let Some(o) = world.objects.get(id.index()) else {
-        return full;
-    };
-    let b = mesh::bounds(o);
     let v = View::new(camera);
     let (mut lx, mut hx, mut ly, mut hy) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
     for k in 0..8 {
@@ -389,6 +395,11 @@ pub fn object_rect(world: &World, camera: &Camera, id: ObjectId) -> (usize, usiz
         clamp(hy + 2.0, camera.height),
     );
     (x0, y0, x1.max(x0), y1.max(y0))
+}
+
+/// The box that bounds object `o`'s drawn geometry (the box the renderer culls with).
+pub fn mesh_bounds(o: &crate::world::Object) -> crate::geom::Aabb {
+    mesh::bounds(o)
 }
 
 /// Renders the world from a camera.

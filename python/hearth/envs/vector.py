@@ -7,7 +7,10 @@ draws episode seeds from it the way ``HearthEnv.reset`` does); autoreset follows
 ``metadata["autoreset_mode"]`` (``NEXT_STEP`` by default, ``SAME_STEP`` and
 ``DISABLED`` on request), on the stepping threads inside the step (a
 ``family``-restricted env chooses its starts in Python, one env at a time); batched
-arrays are fresh each call.
+arrays are fresh each call. After every call the env names each env's next
+episode seed (peeked from its generator, consumed as before), so idle worker
+threads build those starts while the caller is away; a reset then takes the
+built start, which is the start it would have made.
 """
 
 from __future__ import annotations
@@ -102,6 +105,7 @@ class HearthVectorEnv(VectorEnv):
         )
         self.num_envs = int(num_envs)
         self._core = VecCore(self.num_envs, self.config, threads)
+        self._threads = int(self._core.threads)
         self.render_mode = None
         self.single_observation_space = _common.observation_space(self.config.layout())
         if self.target_slots > 0:
@@ -179,7 +183,15 @@ class HearthVectorEnv(VectorEnv):
         out = self._reset_envs(seeds, mask, opts)
         self._needs_reset[mask] = False
         self._started = True
+        self._prepare()
         return out["obs"], self._info(out["info"])
+
+    def _prepare(self) -> None:
+        """Names each env's next episode seed to the core, whose idle workers then
+        build those starts ahead (a plain reset with that seed takes the built start,
+        the same episode; with one thread nothing is built)."""
+        if self._threads > 1 and not self._custom_autoreset():
+            self._core.prepare([self._peek_seed(i) for i in range(self.num_envs)])
 
     def _reset_envs(
         self, seeds: list[int], mask: np.ndarray, opts: dict[str, Any]
@@ -291,6 +303,7 @@ class HearthVectorEnv(VectorEnv):
             self._needs_reset[:] = False
         else:
             self._needs_reset = done.copy()
+        self._prepare()
         return obs, reward, terminated, truncated, info
 
     def action_masks(self) -> np.ndarray:

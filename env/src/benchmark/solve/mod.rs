@@ -45,6 +45,7 @@ mod tests;
 
 use crate::benchmark::edh::{self, Change, Expectation};
 use crate::catalog::{Affordances, ObjectType};
+use crate::dialog::PlanStep;
 use crate::expert::plan::access_cost;
 use crate::expert::{
     plan_boil_microwave, plan_boil_stove, plan_clean, plan_clean_cleared, plan_clean_in,
@@ -52,6 +53,7 @@ use crate::expert::{
     plan_repack, plan_slice, plan_toast, plan_water, Expert, ExpertError, Mode, Step,
 };
 use crate::sim::{Sim, StepResult};
+use crate::subgoal::{Subgoal, Verb};
 use crate::task::check::cond_holds;
 use crate::task::{Class, Component, Count, Prop, Target, Task, TaskDef};
 use crate::world::{Liquid, ObjectId, World};
@@ -94,6 +96,23 @@ pub fn plan_task(task: &Task, world: &World) -> Option<Vec<Step>> {
     let mut s = Solver::new(&mut sim, &mut expert);
     s.top(task).ok()?;
     Some(s.steps)
+}
+
+/// [`plan_task`] that also returns the steps as a commander describes them: for
+/// each step on an object of a task class, its subgoal, the initial-world object it
+/// stands for (a slice names its source) and the action index where it starts in
+/// the shortest-path run.
+pub fn plan_task_traced(task: &Task, world: &World) -> Option<(Vec<Step>, Vec<PlanStep>)> {
+    let mut sim = Sim::from_world(world.clone());
+    let mut expert = Expert::new(Mode::Shortest);
+    let mut s = Solver::new(&mut sim, &mut expert);
+    s.trace = Some(Trace {
+        initial: world.clone(),
+        plan: Vec::new(),
+    });
+    s.top(task).ok()?;
+    let plan = s.trace.take()?.plan.into_iter().flatten().collect();
+    Some((s.steps, plan))
 }
 
 /// Same as [`solve`] (the staged runner: plan a stage, run it, re-read the world).
@@ -146,6 +165,35 @@ pub fn solve_edh(
     Err(first.unwrap_or(SolveError::Unsatisfied(sat, total)))
 }
 
+pub(crate) fn verb_of(step: Step) -> Verb {
+    match step {
+        Step::Goto(_) => Verb::Navigate,
+        Step::Pickup(_) => Verb::Pickup,
+        Step::Place(_) | Step::PutDown(_) => Verb::Place,
+        Step::Open(_) => Verb::Open,
+        Step::Close(_) => Verb::Close,
+        Step::ToggleOn(_) => Verb::ToggleOn,
+        Step::ToggleOff(_) => Verb::ToggleOff,
+        Step::Slice(_) => Verb::Slice,
+        Step::Pour(_) => Verb::Pour,
+    }
+}
+
+/// The initial-world object a step's target stands for: itself, or for an object
+/// created during the game (a slice) the nearest initial object that has since
+/// died (its sliced source).
+pub(crate) fn initial_object(initial: &World, now: &World, id: ObjectId) -> Option<ObjectId> {
+    if id.index() < initial.objects.len() {
+        return Some(id);
+    }
+    let pos = now.objects.get(id.index())?.pos;
+    initial
+        .live()
+        .filter(|o| !now.obj(o.id).alive)
+        .min_by(|a, b| a.pos.distance(pos).total_cmp(&b.pos.distance(pos)))
+        .map(|o| o.id)
+}
+
 /// The staged solver's state.
 struct Solver<'a> {
     sim: &'a mut Sim,
@@ -160,6 +208,15 @@ struct Solver<'a> {
     chosen: Vec<ObjectId>,
     /// How many objects the initial world had (later ids are slices).
     base: usize,
+    /// The commander's view of the steps run, when asked for.
+    trace: Option<Trace>,
+}
+
+/// What [`plan_task_traced`] records: one entry per step in `steps` (cut back
+/// with it when a stage is undone), `None` for a step on no initial object.
+struct Trace {
+    initial: World,
+    plan: Vec<Option<PlanStep>>,
 }
 
 fn no_plan(stage: &str, why: &str) -> SolveError {
@@ -180,6 +237,16 @@ impl<'a> Solver<'a> {
             skip: BTreeSet::new(),
             chosen: Vec::new(),
             base: 0,
+            trace: None,
+        }
+    }
+
+    /// Cuts the log, the steps and the trace back to `nlog` actions and `nsteps` steps.
+    fn truncate(&mut self, nlog: usize, nsteps: usize) {
+        self.log.truncate(nlog);
+        self.steps.truncate(nsteps);
+        if let Some(t) = &mut self.trace {
+            t.plan.truncate(nsteps);
         }
     }
     fn w(&self) -> &World {
@@ -214,8 +281,7 @@ impl<'a> Solver<'a> {
             }
             self.skip.extend(self.chosen.iter().copied());
             self.sim.restore(&snap);
-            self.log.truncate(nlog);
-            self.steps.truncate(nsteps);
+            self.truncate(nlog, nsteps);
         }
         Err(last.unwrap_or(SolveError::Unsatisfied(0, 0)))
     }
@@ -223,6 +289,9 @@ impl<'a> Solver<'a> {
     /// Runs planned steps as stage `stage`.
     fn run(&mut self, stage: &str, steps: Option<Vec<Step>>) -> Result<(), SolveError> {
         let steps = steps.ok_or_else(|| no_plan(stage, "a needed tool or fixture is missing"))?;
+        if self.trace.is_some() {
+            return self.run_traced(stage, steps);
+        }
         match self.expert.run(self.sim, &steps) {
             Ok(r) => {
                 self.log.extend(r);
@@ -240,6 +309,50 @@ impl<'a> Solver<'a> {
         }
     }
 
+    /// [`Solver::run`] one step at a time (the same actions: the expert keeps its
+    /// state between calls), tracing each step.
+    fn run_traced(&mut self, stage: &str, steps: Vec<Step>) -> Result<(), SolveError> {
+        let mut results = Vec::new();
+        for (index, &step) in steps.iter().enumerate() {
+            let class = self
+                .w()
+                .objects
+                .get(step.target().index())
+                .map(|o| o.kind.task_class());
+            let at = (self.log.len() + results.len()) as u32;
+            match self.expert.run(self.sim, &[step]) {
+                Ok(r) => results.extend(r),
+                Err(e) => {
+                    results.extend(e.results);
+                    self.log.extend(results.iter().cloned());
+                    self.steps.extend(&steps[..index]);
+                    return Err(SolveError::Step {
+                        stage: stage.to_string(),
+                        error: Box::new(ExpertError {
+                            index,
+                            results,
+                            ..e
+                        }),
+                    });
+                }
+            }
+            let t = self.trace.as_mut().expect("tracing");
+            let object = initial_object(&t.initial, self.sim.world(), step.target());
+            t.plan
+                .push(class.zip(object).map(|(class, object)| PlanStep {
+                    subgoal: Subgoal {
+                        verb: verb_of(step),
+                        class,
+                    },
+                    object,
+                    at,
+                }));
+            self.steps.push(step);
+        }
+        self.log.extend(results);
+        Ok(())
+    }
+
     /// Tries alternative plans, restoring the state between them.
     fn run_alts(&mut self, stage: &str, alts: Vec<Option<Vec<Step>>>) -> Result<(), SolveError> {
         let snap = self.sim.snapshot();
@@ -251,8 +364,7 @@ impl<'a> Solver<'a> {
                 Err(e) => last = e,
             }
             self.sim.restore(&snap);
-            self.log.truncate(nlog);
-            self.steps.truncate(nsteps);
+            self.truncate(nlog, nsteps);
         }
         Err(last)
     }
