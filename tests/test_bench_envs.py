@@ -23,9 +23,11 @@ def test_bench_reports_every_case_in_one_json(tmp_path: Path) -> None:
     results = report["results"]
     play = results["random play"]
     hearth_cases = [v for k, v in play.items() if k.startswith("Household-v0")]
-    assert sorted((c["resolution"], c["dialog"]) for c in hearth_cases) == sorted(
-        (r, d) for r in (64, 128, 300) for d in (True, False)
-    )
+    variants = [(True, True), (False, True), (False, False)]
+    assert sorted(
+        (c["resolution"], c["dialog"], c["solvable_only"]) for c in hearth_cases
+    ) == sorted((r, d, s) for r in (64, 128, 300) for d, s in variants)
+    assert len(results["reset"]) == 3
     assert all(c["median_steps_per_s"] > 0 for c in play.values())
     if importlib.util.find_spec("minigrid") is not None:
         assert play["MiniGrid-Empty-8x8-v0"]["median_steps_per_s"] > 0

@@ -55,6 +55,25 @@ def test_a_config_pickles_by_value_and_reads_back() -> None:
     assert c.layout()["depth"][0] == [16, 24]
     assert c.replace(target_slots=3).flat_n == 17 + 8 * 3
     assert c.target_slots == 0, "replace makes a copy"
+    loose = EnvConfig(solvable_only=False)
+    assert EnvConfig().solvable_only and not loose.solvable_only
+    assert pickle.loads(pickle.dumps(loose)) == loose and "solvable_only=False" in repr(loose)
+
+
+def test_a_reset_hands_out_solvable_tasks_unless_told_otherwise() -> None:
+    # Seed 3 first draws a task the expert cannot solve: by default the reset draws
+    # on (the same episode with or without the dialog); with solvable_only=False it
+    # plays that task, and its dialog is the task statement.
+    kw = {"width": 16, "height": 16}
+    task = lambda i: (i["floorplan"], i["task_family"], i["task_params"])  # noqa: E731
+    _, talk = HouseholdEnv(**kw).reset(seed=3)
+    _, quiet = HouseholdEnv(generate_dialog=False, **kw).reset(seed=3)
+    _, loose = HouseholdEnv(solvable_only=False, **kw).reset(seed=3)
+    _, loose_quiet = HouseholdEnv(solvable_only=False, generate_dialog=False, **kw).reset(seed=3)
+    assert task(talk) == task(quiet) and talk["dialog_generated"] and len(talk["dialog"]) > 2
+    assert task(loose) == task(loose_quiet) != task(talk)
+    assert not loose["dialog_generated"]
+    assert loose["dialog"] == [["Commander", loose["task_description"]]]
 
 
 def test_vector_envs_take_the_same_config() -> None:

@@ -42,7 +42,9 @@ def rate(play: Callable[[int], int], seconds: float) -> float:
         batch = max(1, min(4096, int(done / elapsed * (seconds - elapsed)) + 1))
 
 
-def household(res: int, observations: list[str], dialog: bool) -> gym.Env:
+def household(
+    res: int, observations: list[str], dialog: bool, solvable_only: bool = True
+) -> gym.Env:
     """``gym.make("hearth/Household-v0")`` at ``res`` (``dialog``: generate_dialog)."""
     return gym.make(
         "hearth/Household-v0",
@@ -50,7 +52,16 @@ def household(res: int, observations: list[str], dialog: bool) -> gym.Env:
         height=res,
         observations=observations,
         generate_dialog=dialog,
+        solvable_only=solvable_only,
     )
+
+
+#: The Household-v0 variants timed: (generate_dialog, solvable_only, label suffix).
+VARIANTS = (
+    (True, True, ""),
+    (False, True, ", generate_dialog=False"),
+    (False, False, ", generate_dialog=False, solvable_only=False"),
+)
 
 
 def random_actions(rng: np.random.Generator, n: int) -> list[dict[str, Any]]:
@@ -96,9 +107,11 @@ def minigrid_player(seed: int) -> Callable[[int], int] | None:
     return play
 
 
-def reset_times(dialog: bool, res: int, seconds: float, seed: int) -> list[float]:
+def reset_times(
+    dialog: bool, res: int, seconds: float, seed: int, solvable_only: bool = True
+) -> list[float]:
     """Milliseconds of successive ``reset()`` calls over about ``seconds``."""
-    env = household(res, ["rgb"], dialog)
+    env = household(res, ["rgb"], dialog, solvable_only)
     env.reset(seed=seed)
     out: list[float] = []
     start = time.perf_counter()
@@ -270,10 +283,16 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
     else:
         print("  (minigrid not installed: `pip install minigrid` to measure the peer)")
     for res in RESOLUTIONS:
-        for dialog in (True, False):
-            label = f"Household-v0 rgb {res}x{res}" + ("" if dialog else ", generate_dialog=False")
-            med, rs = median_of(env_player(household(res, ["rgb"], dialog), seed))
-            case = {"median_steps_per_s": med, "runs": rs, "resolution": res, "dialog": dialog}
+        for dialog, solvable, suffix in VARIANTS:
+            label = f"Household-v0 rgb {res}x{res}{suffix}"
+            med, rs = median_of(env_player(household(res, ["rgb"], dialog, solvable), seed))
+            case = {
+                "median_steps_per_s": med,
+                "runs": rs,
+                "resolution": res,
+                "dialog": dialog,
+                "solvable_only": solvable,
+            }
             note = ""
             if mg:
                 case["vs_minigrid"] = med / mg
@@ -283,9 +302,9 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
 
     print("  reset (ms):", flush=True)
     out["reset"] = {}
-    for dialog in (True, False):
-        label = "Household-v0 reset, rgb 128x128" + ("" if dialog else ", generate_dialog=False")
-        ms = [t for _ in range(runs) for t in reset_times(dialog, 128, seconds, seed)]
+    for dialog, solvable, suffix in VARIANTS:
+        label = f"Household-v0 reset, rgb 128x128{suffix}"
+        ms = [t for _ in range(runs) for t in reset_times(dialog, 128, seconds, seed, solvable)]
         med, p99 = statistics.median(ms), float(np.percentile(ms, 99))
         out["reset"][label] = {"median_ms": med, "p99_ms": p99, "resets": len(ms)}
         _row(label, f"{med:.2f} ms", f"p99 {p99:.2f} ms, {len(ms)} resets")

@@ -9,7 +9,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 /// An environment's settings: kind, resolution, observations, step limit,
-/// floorplan pool, flat-action target slots and dialog generation.
+/// floorplan pool, flat-action target slots, dialog generation and whether drawn
+/// tasks must be solvable.
 #[pyclass(frozen, eq, name = "EnvConfig", module = "hearth._core")]
 #[derive(Clone, PartialEq)]
 pub struct PyEnvConfig {
@@ -17,7 +18,7 @@ pub struct PyEnvConfig {
 }
 
 /// The constructor's arguments, in order (`__reduce__` passes them positionally).
-const ARGS: [&str; 8] = [
+const ARGS: [&str; 9] = [
     "kind",
     "width",
     "height",
@@ -26,6 +27,7 @@ const ARGS: [&str; 8] = [
     "floorplans",
     "target_slots",
     "generate_dialog",
+    "solvable_only",
 ];
 
 #[pymethods]
@@ -33,7 +35,8 @@ impl PyEnvConfig {
     /// `EnvConfig(kind="household", width=None, ...)`: `None` takes the kind's default.
     #[new]
     #[pyo3(signature = (kind = "household", width = None, height = None, observations = None,
-        max_steps = None, floorplans = None, target_slots = None, generate_dialog = None))]
+        max_steps = None, floorplans = None, target_slots = None, generate_dialog = None,
+        solvable_only = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         kind: &str,
@@ -44,6 +47,7 @@ impl PyEnvConfig {
         floorplans: Option<Vec<i64>>,
         target_slots: Option<i64>,
         generate_dialog: Option<bool>,
+        solvable_only: Option<bool>,
     ) -> PyResult<Self> {
         let mut c = EnvConfig::of_kind(EnvKind::from_name(kind).map_err(config_error)?);
         let (w, h) = (
@@ -65,6 +69,9 @@ impl PyEnvConfig {
         }
         if let Some(d) = generate_dialog {
             c.dialog = d;
+        }
+        if let Some(s) = solvable_only {
+            c.solvable_only = s;
         }
         Ok(PyEnvConfig { inner: c })
     }
@@ -133,6 +140,12 @@ impl PyEnvConfig {
     fn generate_dialog(&self) -> bool {
         self.inner.dialog
     }
+    /// Whether Household resets that draw their task hand out only tasks the
+    /// expert solves.
+    #[getter]
+    fn solvable_only(&self) -> bool {
+        self.inner.solvable_only
+    }
     /// Number of flat actions (17 + 8 * target_slots).
     #[getter]
     fn flat_n(&self) -> usize {
@@ -156,6 +169,7 @@ impl PyEnvConfig {
             c.floorplans.clone(),
             c.slots,
             c.dialog,
+            c.solvable_only,
         )
             .into_pyobject(slf.py())?;
         Ok((slf.get_type().into_any(), args))
@@ -171,14 +185,15 @@ impl PyEnvConfig {
         };
         format!(
             "EnvConfig(kind='{}', width={}, height={}, observations=[{}], max_steps={}, \
-             floorplans={pool}, target_slots={}, generate_dialog={})",
+             floorplans={pool}, target_slots={}, generate_dialog={}, solvable_only={})",
             c.kind.name(),
             c.width,
             c.height,
             names.join(", "),
             c.max_steps,
             c.slots,
-            if c.dialog { "True" } else { "False" }
+            if c.dialog { "True" } else { "False" },
+            if c.solvable_only { "True" } else { "False" }
         )
     }
 }

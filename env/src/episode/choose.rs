@@ -140,8 +140,9 @@ fn choose_household(
     };
     let want_dialog = spec.dialog.is_none() && cfg.dialog;
     // A task given with its floorplan is played there even if the expert cannot
-    // solve it: nothing is chosen, so without a dialog to write nothing is solved.
-    let fixed = task.is_some() && spec.floorplan.is_some();
+    // solve it (nothing is chosen), and so is the first drawn task when the config
+    // does not ask for solvable ones: then only a dialog to write needs a solution.
+    let must_solve = cfg.solvable_only && !(task.is_some() && spec.floorplan.is_some());
     let pool = match spec.floorplan {
         Some(fp) => vec![fp],
         None => shuffled(&cfg.floorplans, rng),
@@ -185,17 +186,16 @@ fn choose_household(
             },
         };
         while let Some(t) = candidates.next(sim.world(), rng) {
-            if fixed && !want_dialog {
+            // (Drawn and given tasks are unsatisfied here.)
+            if want_dialog {
+                if let Some(d) = plan_dialog(&t, sim.world(), seed) {
+                    return Ok(with_dialog(sim, t, Some(d), true));
+                }
+            } else if !must_solve || plan_task(&t, sim.world()).is_some() {
                 return Ok(with_dialog(sim, t, spec.dialog.clone(), false));
             }
-            if !t.is_satisfied(sim.world()) {
-                if want_dialog {
-                    if let Some(d) = plan_dialog(&t, sim.world(), seed) {
-                        return Ok(with_dialog(sim, t, Some(d), true));
-                    }
-                } else if plan_task(&t, sim.world()).is_some() {
-                    return Ok(with_dialog(sim, t, spec.dialog.clone(), false));
-                }
+            if !must_solve {
+                return Ok(with_dialog(sim, t, None, false));
             }
             if fallback.is_none() {
                 fallback = Some((sim.clone(), t));

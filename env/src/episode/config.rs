@@ -162,6 +162,11 @@ pub struct EnvConfig {
     pub slots: usize,
     /// Whether Household resets generate the dialog with an expert run.
     pub dialog: bool,
+    /// Whether a Household reset that draws its task keeps drawing until the
+    /// shortest-path solver completes one (false: the first drawn task is
+    /// played, solvable or not, and resets skip the solver unless they write a
+    /// dialog).
+    pub solvable_only: bool,
     /// Whether meeting the goal terminates the episode (Gymnasium). TEACh's
     /// evaluation sets it to false: only Stop and the limits end an episode, so an
     /// agent can undo its success before it stops.
@@ -190,6 +195,7 @@ impl EnvConfig {
             floorplans: scene::floorplan_ids(),
             slots: 0,
             dialog: true,
+            solvable_only: true,
             end_at_success: true,
         }
     }

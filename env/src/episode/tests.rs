@@ -641,3 +641,31 @@ fn starts_built_ahead_are_the_starts_a_reset_makes() {
     let e = Episode::new(cfg.clone(), 0, ResetSpec::default()).unwrap();
     assert_eq!(alone[0].0, e.observe());
 }
+
+#[test]
+fn without_solvable_only_the_first_drawn_task_is_played() {
+    use crate::benchmark::solve::plan_task;
+    let cfg = |dialog, solvable_only| EnvConfig {
+        width: 16,
+        height: 16,
+        dialog,
+        solvable_only,
+        ..EnvConfig::default()
+    };
+    // Seeds 43 and 49 draw a task first that the expert cannot solve.
+    for seed in [43, 49, 50] {
+        let loose = Episode::new(cfg(false, false), seed, ResetSpec::default()).unwrap();
+        let talk = Episode::new(cfg(true, false), seed, ResetSpec::default()).unwrap();
+        let strict = Episode::new(cfg(false, true), seed, ResetSpec::default()).unwrap();
+        assert_eq!(loose.goal(), talk.goal(), "seed {seed}");
+        let Goal::Task(task) = loose.goal() else {
+            panic!("a household episode has a task")
+        };
+        let initial = Sim::new(loose.world().floorplan, seed).unwrap();
+        let solvable = plan_task(task, initial.world()).is_some();
+        assert_eq!(solvable, seed == 50, "seed {seed}");
+        // A dialog needs a solution: without one it is the task statement.
+        assert_eq!(talk.dialog_generated(), solvable);
+        assert_eq!(loose.goal() == strict.goal(), solvable, "seed {seed}");
+    }
+}

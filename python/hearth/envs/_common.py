@@ -207,6 +207,7 @@ def env_config(
     floorplans: Sequence[int] | None = None,
     target_slots: int = 0,
     generate_dialog: bool | None = None,
+    solvable_only: bool | None = None,
 ) -> EnvConfig:
     """The one :class:`hearth.EnvConfig` of an env's constructor arguments (``None``:
     the kind's default; the core validates every value)."""
@@ -219,6 +220,7 @@ def env_config(
         floorplans=None if floorplans is None else [int(f) for f in floorplans],
         target_slots=int(target_slots),
         generate_dialog=None if generate_dialog is None else bool(generate_dialog),
+        solvable_only=None if solvable_only is None else bool(solvable_only),
     )
 
 

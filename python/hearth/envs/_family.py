@@ -10,9 +10,9 @@ scene, drawn from the episode seed:
   choice (the one a reset with no task makes: a floorplan from the seed, then a family
   feasible there, then parameters with the core's feasibility-aware sampler), restricted
   to the family by rejection: the seeds ``seed, mix(seed, 1), mix(seed, 2), ...`` are
-  tried on a dialog-free probe core until the default choice is of that family. The
-  episode is then started with that seed, floorplan and task, so it is exactly the
-  start the core chose.
+  tried on a dialog-free probe core until the first task its default choice draws is
+  of that family and (unless the env has ``solvable_only=False``) the expert solves
+  it. The episode is then started with that seed, floorplan and task.
 
 Invariant: the drawn start depends only on (family, seed, floorplan pool, floorplan
 option); the observations, resolution and dialog settings do not change it.
@@ -69,9 +69,12 @@ class FamilySampler:
     Args:
         floorplans: the env's floorplan pool (``EnvConfig.floorplans``).
         max_draws: seeds tried before a draw fails.
+        solvable_only: keep only draws the expert solves (``EnvConfig.solvable_only``).
     """
 
-    def __init__(self, floorplans: Sequence[int], max_draws: int = MAX_DRAWS) -> None:
+    def __init__(
+        self, floorplans: Sequence[int], max_draws: int = MAX_DRAWS, solvable_only: bool = True
+    ) -> None:
         self.floorplans = [int(f) for f in floorplans]
         self.max_draws = int(max_draws)
         config = EnvConfig(
@@ -81,8 +84,11 @@ class FamilySampler:
             observations=["pose"],
             floorplans=self.floorplans,
             generate_dialog=False,
+            solvable_only=False,
         )
         self._probe = EnvCore(config)
+        # Writing a dialog needs a solution: dialog_generated says whether one exists.
+        self._solver = EnvCore(config.replace(generate_dialog=True)) if solvable_only else None
 
     def draw(
         self, family: str, seed: int, floorplan: int | None = None
@@ -100,8 +106,14 @@ class FamilySampler:
         for k in range(self.max_draws):
             s = mix_seed(seed, k)
             _, info = self._probe.reset(s, floorplan=floorplan)
-            if info["task_family"] == family:
-                return s, int(info["floorplan"]), (family, list(info["task_params"]))
+            if info["task_family"] != family:
+                continue
+            start = (s, int(info["floorplan"]), (family, list(info["task_params"])))
+            if self._solver is None:
+                return start
+            _, solved = self._solver.reset(s, floorplan=start[1], task=start[2])
+            if solved["dialog_generated"]:
+                return start
         where = f"floorplan {floorplan}" if floorplan is not None else "the floorplan pool"
         raise InvalidTaskError(
             f"no task of family {family!r} was drawn in {self.max_draws} scenes of {where}: "

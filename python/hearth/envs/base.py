@@ -43,6 +43,7 @@ class HearthEnv(gym.Env):
         generate_dialog: bool | None = None,
         render_top_down: bool = False,
         target_slots: int = 0,
+        solvable_only: bool | None = None,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidOptionError(
@@ -59,6 +60,7 @@ class HearthEnv(gym.Env):
             floorplans=floorplans,
             target_slots=target_slots,
             generate_dialog=generate_dialog,
+            solvable_only=solvable_only,
         )
         self.render_top_down = bool(render_top_down)
         self._core = EnvCore(self.config)

@@ -79,7 +79,9 @@ class HouseholdEnv(HearthEnv):
     same), ``target_slots`` (the flat action view's visible-object slots, set by
     ``FlatActions``), ``family`` (restricts every reset to one of
     ``hearth.task_families()``; a reset asking for another family raises
-    ``hearth.InvalidTaskError``).
+    ``hearth.InvalidTaskError``), ``solvable_only`` (default True; False plays the first
+    task drawn whether or not the expert can solve it, about 4 % of them it cannot, and
+    without the dialog a reset then skips the solver and costs about a third).
 
     ``info`` carries: floorplan, seed, task_family, task_params, task_description, dialog,
     dialog_generated, steps, failures, goal_satisfied, goal_total, progress, success,
@@ -90,10 +92,11 @@ class HouseholdEnv(HearthEnv):
     ## Version History
 
     * v0: initial version. Changed in place while hearth is 0.x: a reset hands out only
-      tasks the expert solves, with the dialog or without it (before, ``generate_dialog=False`` skipped
-      that check, so about 4 % of its tasks could not be done and differed from the
-      dialog's), and the dialog is written from the shortest-path solution rather than
-      a second, human-like run: the same texts for about 98.5 % of seeds.
+      tasks the expert solves, with the dialog or without it (before,
+      ``generate_dialog=False`` skipped that check, so about 4 % of its tasks could not
+      be done and differed from the dialog's; ``solvable_only=False`` keeps that draw),
+      and the dialog is written from the shortest-path solution rather than a second,
+      human-like run: the same texts for about 98.5 % of seeds.
     """
 
     _kind: ClassVar[str] = "household"
@@ -111,6 +114,7 @@ class HouseholdEnv(HearthEnv):
         render_top_down: bool = False,
         target_slots: int = 0,
         family: str | None = None,
+        solvable_only: bool | None = None,
     ) -> None:
         self.family = None if family is None else _family.check_family(family)
         super().__init__(
@@ -123,6 +127,7 @@ class HouseholdEnv(HearthEnv):
             generate_dialog=generate_dialog,
             render_top_down=render_top_down,
             target_slots=target_slots,
+            solvable_only=solvable_only,
         )
         self._sampler: _family.FamilySampler | None = None
 
@@ -132,7 +137,9 @@ class HouseholdEnv(HearthEnv):
         draw, opts = _family.family_request(opts, self.family)
         if draw is not None:
             if self._sampler is None:
-                self._sampler = _family.FamilySampler(self.config.floorplans)
+                self._sampler = _family.FamilySampler(
+                    self.config.floorplans, solvable_only=self.config.solvable_only
+                )
             seed, floorplan, task = self._sampler.draw(draw, seed, opts.get("floorplan"))
             opts = {**opts, "floorplan": floorplan, "task": task}
         return self._core.reset(seed, **opts)

@@ -46,10 +46,11 @@ class HearthVectorEnv(VectorEnv):
     """N hearth envs of one kind, stepped together in Rust.
 
     Arguments are those of the single env (``width``, ``height``, ``observations``,
-    ``max_steps``, ``floorplans``, ``generate_dialog``, ``target_slots``) plus ``threads``
-    (threads stepping the envs, the caller's included; 0 = one per core; they take
-    envs off one queue per step, and the workers spin about half a millisecond between
-    steps before they park) and ``autoreset_mode``. Autoresets (``NEXT_STEP`` and
+    ``max_steps``, ``floorplans``, ``generate_dialog``, ``target_slots``,
+    ``solvable_only``) plus ``threads`` (threads stepping the envs, the caller's
+    included; 0 = one per core; they take envs off one queue per step, build each env's
+    next start between steps, and spin about half a millisecond before they park) and
+    ``autoreset_mode``. Autoresets (``NEXT_STEP`` and
     ``SAME_STEP``) run on those threads inside the step call. With
     ``target_slots > 0`` the action space is the flat ``Discrete`` view (``FlatActions``) and
     :meth:`action_masks` gives the masks. ``info`` holds numeric arrays (each with its
@@ -80,6 +81,7 @@ class HearthVectorEnv(VectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         render_mode: str | None = None,
         max_episode_steps: int | None = None,
+        solvable_only: bool | None = None,
     ) -> None:
         if render_mode is not None:
             raise InvalidOptionError("the hearth vector envs do not render; use render_mode=None")
@@ -102,6 +104,7 @@ class HearthVectorEnv(VectorEnv):
             floorplans=floorplans,
             target_slots=target_slots,
             generate_dialog=generate_dialog,
+            solvable_only=solvable_only,
         )
         self.num_envs = int(num_envs)
         self._core = VecCore(self.num_envs, self.config, threads)
@@ -349,7 +352,9 @@ class HouseholdVectorEnv(HearthVectorEnv):
         if draw is None:
             return self._core.reset(seeds, mask.tolist(), **opts)
         if self._sampler is None:
-            self._sampler = _family.FamilySampler(self.config.floorplans)
+            self._sampler = _family.FamilySampler(
+                self.config.floorplans, solvable_only=self.config.solvable_only
+            )
         which = np.flatnonzero(mask).tolist()
         if not which:
             return self._core.reset(seeds, mask.tolist())
