@@ -20,7 +20,7 @@
 
 use super::edh::{self, EdhInstance, TfdInstance};
 use super::game::{CommanderCall, Game, Recorder, TaskSpec};
-use super::solve::{self, initial_object, verb_of};
+use super::solve::{self, initial_object, target_class, verb_of};
 use super::tatc::TatcInstance;
 use crate::dialog::{self, PlanStep, Style};
 use crate::expert::{Expert, Mode};
@@ -215,11 +215,7 @@ pub fn play_task(
     }];
     let (mut at, mut interactions) = (0u32, 0usize);
     for (i, &step) in steps.iter().enumerate() {
-        let class = sim
-            .world()
-            .objects
-            .get(step.target().index())
-            .map(|o| o.kind.task_class());
+        let class = target_class(sim.world(), step);
         let results = match expert.run(&mut sim, &[step]) {
             Ok(r) => r,
             Err(e) => {

@@ -179,6 +179,14 @@ pub(crate) fn verb_of(step: Step) -> Verb {
     }
 }
 
+/// The task class of the object a step acts on in `world`, if it exists.
+pub(crate) fn target_class(world: &World, step: Step) -> Option<ObjectType> {
+    world
+        .objects
+        .get(step.target().index())
+        .map(|o| o.kind.task_class())
+}
+
 /// The initial-world object a step's target stands for: itself, or for an object
 /// created during the game (a slice) the nearest initial object that has since
 /// died (its sliced source).
@@ -314,11 +322,7 @@ impl<'a> Solver<'a> {
     fn run_traced(&mut self, stage: &str, steps: Vec<Step>) -> Result<(), SolveError> {
         let mut results = Vec::new();
         for (index, &step) in steps.iter().enumerate() {
-            let class = self
-                .w()
-                .objects
-                .get(step.target().index())
-                .map(|o| o.kind.task_class());
+            let class = target_class(self.w(), step);
             let at = (self.log.len() + results.len()) as u32;
             match self.expert.run(self.sim, &[step]) {
                 Ok(r) => results.extend(r),
