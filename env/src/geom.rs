@@ -157,6 +157,11 @@ impl Aabb {
             max: self.max.max(o.max),
         }
     }
+    /// The box both hold, if they meet (touching counts).
+    pub fn intersection(&self, o: &Aabb) -> Option<Aabb> {
+        let (min, max) = (self.min.max(o.min), self.max.min(o.max));
+        (min.x <= max.x && min.y <= max.y && min.z <= max.z).then_some(Aabb { min, max })
+    }
 }
 
 /// The heading of the agent, in quarter turns clockwise from `+z`.

@@ -20,13 +20,12 @@
 
 use super::edh::{self, EdhInstance, TfdInstance};
 use super::game::{CommanderCall, Game, Recorder, TaskSpec};
-use super::solve::{self, initial_object, target_class, verb_of};
+use super::solve::{self, target_class};
 use super::tatc::TatcInstance;
-use crate::dialog::{self, PlanStep, Style};
+use crate::dialog::{self, Style};
 use crate::expert::{Expert, Mode};
 use crate::scene::{self, RoomType, FLOORPLANS_PER_ROOM};
 use crate::sim::Sim;
-use crate::subgoal::Subgoal;
 use crate::task::families::FAMILIES;
 use crate::task::{sample_task, Task};
 use crate::world::World;
@@ -227,18 +226,7 @@ pub fn play_task(
         for r in &results {
             rec.push(r);
         }
-        if let (Some(class), Some(object)) =
-            (class, initial_object(&initial, sim.world(), step.target()))
-        {
-            plan.push(PlanStep {
-                subgoal: Subgoal {
-                    verb: verb_of(step),
-                    class,
-                },
-                object,
-                at,
-            });
-        }
+        plan.extend(solve::plan_step(&initial, class, sim.world(), step, at));
         at += results.len() as u32;
         if step.action().is_some() {
             interactions += 1;

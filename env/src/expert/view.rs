@@ -75,13 +75,13 @@ fn scan_usable(
     let body = agent.body();
     // Only the part of the target's box within reach can hold usable pixels
     // (padded well beyond rounding): render just where that part projects.
-    let Some(near) = world.objects.get(target.index()).and_then(|o| {
-        let pad = REACH_MARGIN + 0.05;
-        let b = mesh_bounds(o);
-        let lo = b.min.max(body - Vec3::new(pad, pad, pad));
-        let hi = b.max.min(body + Vec3::new(pad, pad, pad));
-        (lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z).then_some(Aabb { min: lo, max: hi })
-    }) else {
+    let pad = REACH_MARGIN + 0.05;
+    let reach = Aabb::from_center(body, Vec3::new(pad, pad, pad));
+    let Some(near) = world
+        .objects
+        .get(target.index())
+        .and_then(|o| mesh_bounds(o).intersection(&reach))
+    else {
         return false;
     };
     let (x0, y0, x1, y1) = box_rect(&cam, &near);

@@ -91,11 +91,7 @@ pub enum SolveError {
 /// returning the steps it executed. Replaying them from `world` repeats the
 /// same run (slices get the same ids since the simulator is deterministic).
 pub fn plan_task(task: &Task, world: &World) -> Option<Vec<Step>> {
-    let mut sim = Sim::from_world(world.clone());
-    let mut expert = Expert::new(Mode::Shortest);
-    let mut s = Solver::new(&mut sim, &mut expert);
-    s.top(task).ok()?;
-    Some(s.steps)
+    plan(task, world, false).map(|(steps, _)| steps)
 }
 
 /// [`plan_task`] that also returns the steps as a commander describes them: for
@@ -103,15 +99,23 @@ pub fn plan_task(task: &Task, world: &World) -> Option<Vec<Step>> {
 /// stands for (a slice names its source) and the action index where it starts in
 /// the shortest-path run.
 pub fn plan_task_traced(task: &Task, world: &World) -> Option<(Vec<Step>, Vec<PlanStep>)> {
+    plan(task, world, true)
+}
+
+/// The shortest-path solution of `task` from `world`, traced when `trace`.
+fn plan(task: &Task, world: &World, trace: bool) -> Option<(Vec<Step>, Vec<PlanStep>)> {
     let mut sim = Sim::from_world(world.clone());
     let mut expert = Expert::new(Mode::Shortest);
     let mut s = Solver::new(&mut sim, &mut expert);
-    s.trace = Some(Trace {
+    s.trace = trace.then(|| Trace {
         initial: world.clone(),
         plan: Vec::new(),
     });
     s.top(task).ok()?;
-    let plan = s.trace.take()?.plan.into_iter().flatten().collect();
+    let plan = s
+        .trace
+        .take()
+        .map_or_else(Vec::new, |t| t.plan.into_iter().flatten().collect());
     Some((s.steps, plan))
 }
 
@@ -165,7 +169,7 @@ pub fn solve_edh(
     Err(first.unwrap_or(SolveError::Unsatisfied(sat, total)))
 }
 
-pub(crate) fn verb_of(step: Step) -> Verb {
+fn verb_of(step: Step) -> Verb {
     match step {
         Step::Goto(_) => Verb::Navigate,
         Step::Pickup(_) => Verb::Pickup,
@@ -187,10 +191,32 @@ pub(crate) fn target_class(world: &World, step: Step) -> Option<ObjectType> {
         .map(|o| o.kind.task_class())
 }
 
+/// A step as a commander describes it, once it has run (`now`): its subgoal on
+/// the target's task `class` (looked up before it ran), the initial-world object
+/// it stands for and the action index `at` where it started; `None` for a step on
+/// no object of a task class.
+pub(crate) fn plan_step(
+    initial: &World,
+    class: Option<ObjectType>,
+    now: &World,
+    step: Step,
+    at: u32,
+) -> Option<PlanStep> {
+    let object = initial_object(initial, now, step.target())?;
+    Some(PlanStep {
+        subgoal: Subgoal {
+            verb: verb_of(step),
+            class: class?,
+        },
+        object,
+        at,
+    })
+}
+
 /// The initial-world object a step's target stands for: itself, or for an object
 /// created during the game (a slice) the nearest initial object that has since
 /// died (its sliced source).
-pub(crate) fn initial_object(initial: &World, now: &World, id: ObjectId) -> Option<ObjectId> {
+fn initial_object(initial: &World, now: &World, id: ObjectId) -> Option<ObjectId> {
     if id.index() < initial.objects.len() {
         return Some(id);
     }
@@ -341,16 +367,8 @@ impl<'a> Solver<'a> {
                 }
             }
             let t = self.trace.as_mut().expect("tracing");
-            let object = initial_object(&t.initial, self.sim.world(), step.target());
             t.plan
-                .push(class.zip(object).map(|(class, object)| PlanStep {
-                    subgoal: Subgoal {
-                        verb: verb_of(step),
-                        class,
-                    },
-                    object,
-                    at,
-                }));
+                .push(plan_step(&t.initial, class, self.sim.world(), step, at));
             self.steps.push(step);
         }
         self.log.extend(results);
