@@ -23,10 +23,10 @@ def test_bench_reports_every_case_in_one_json(tmp_path: Path) -> None:
     results = report["results"]
     play = results["random play"]
     hearth_cases = [v for k, v in play.items() if k.startswith("Household-v0")]
-    variants = [(True, True), (False, True), (False, False)]
+    variants = [(True, True, True), (True, True, False), (False, True, True), (False, False, True)]
     assert sorted(
-        (c["resolution"], c["dialog"], c["solvable_only"]) for c in hearth_cases
-    ) == sorted((r, d, s) for r in (64, 128, 300) for d, s in variants)
+        (c["resolution"], c["dialog"], c["solvable_only"], c["build_ahead"]) for c in hearth_cases
+    ) == sorted((r, *v) for r in (64, 128, 300) for v in variants)
     assert len(results["reset"]) == 3
     assert all(c["median_steps_per_s"] > 0 for c in play.values())
     if importlib.util.find_spec("minigrid") is not None:

@@ -142,6 +142,96 @@ def test_reset_without_seed_continues_the_rng_and_seed_is_reproducible() -> None
     assert i1["seed"] != i2["seed"]
 
 
+def _episode_texts(info: dict) -> tuple:
+    return (
+        info["seed"],
+        info["floorplan"],
+        info["task_family"],
+        info["task_params"],
+        info["dialog"],
+    )
+
+
+@pytest.mark.parametrize("env_id", ["hearth/Household-v0", "hearth/Pickup-v0"])
+def test_starts_built_ahead_are_the_episodes_a_reset_makes(env_id: str) -> None:
+    # A plain reset draws the next two episode seeds; a background thread builds
+    # their starts, and the next seedless resets take them. The episodes, dialogs
+    # included, are those of an env that builds nothing ahead.
+    import time
+
+    kw = {"width": 24, "height": 24, "floorplans": [1, 2, 201, 301]}
+    ahead = gym.make(env_id, **kw)
+    alone = gym.make(env_id, build_ahead=False, **kw)
+    stop = {"action": 0, "point": np.array([0.5, 0.5], np.float32)}
+    turn = {"action": 3, "point": np.array([0.5, 0.5], np.float32)}
+    a, b = ahead.reset(seed=11), alone.reset(seed=11)
+    assert alone.unwrapped.core.prepared() == []
+    for k in range(6):
+        prepared = ahead.unwrapped.core.prepared()
+        assert len(prepared) == 2 and prepared == ahead.unwrapped._peeked[1]
+        if k % 2:  # let the worker finish (it must not matter)
+            deadline = time.monotonic() + 5.0
+            while time.monotonic() < deadline and a[1]["seed"] in prepared:
+                time.sleep(0.001)
+        assert np.array_equal(a[0]["rgb"], b[0]["rgb"])
+        assert _episode_texts(a[1]) == _episode_texts(b[1])
+        for act in (turn, stop):
+            sa, sb = ahead.step(act), alone.step(act)
+            assert np.array_equal(sa[0]["rgb"], sb[0]["rgb"]) and sa[1:4] == sb[1:4]
+        a, b = ahead.reset(), alone.reset()
+        assert a[1]["seed"] == prepared[0]
+
+
+def test_resets_with_their_own_seeds_or_options_build_nothing_ahead() -> None:
+    env = HouseholdEnv(width=16, height=16, floorplans=[1, 201])
+    env.reset(seed=1)
+    assert len(env.core.prepared()) == 2
+    # A new seed wastes what was built for the old stream once, and then the env
+    # builds nothing while resets keep passing seeds.
+    _, i2 = env.reset(seed=2)
+    assert env.core.prepared() == []
+    env.reset(seed=3)
+    assert env.core.prepared() == []
+    # A seedless reset starts it again; options consume the stream but are built
+    # where they are asked for.
+    _, i4 = env.reset()
+    assert len(env.core.prepared()) == 2
+    env.reset(options={"floorplan": 201})
+    assert env.core.prepared() == [env._peeked[1][0]]
+    # The seed stream is the same as without building ahead.
+    ref = HouseholdEnv(width=16, height=16, floorplans=[1, 201], build_ahead=False)
+    ref.reset(seed=1)
+    assert ref.reset(seed=2)[1]["seed"] == i2["seed"]
+    ref.reset(seed=3)
+    assert ref.reset()[1]["seed"] == i4["seed"]
+    ref.reset(options={"floorplan": 201})
+    assert ref.reset()[1]["seed"] == env.reset()[1]["seed"]
+
+
+def test_a_forked_child_plays_the_starts_its_parent_prepared() -> None:
+    # The child has no copy of the parent's background thread: it builds the
+    # start itself (no hang) and gets the same episode.
+    import multiprocessing as mp
+
+    env = HouseholdEnv(width=16, height=16, floorplans=[1, 201, 301])
+    env.reset(seed=5)
+    assert len(env.core.prepared()) == 2
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+
+    def child() -> None:
+        _, info = env.reset()
+        q.put(_episode_texts(info))
+
+    p = ctx.Process(target=child)
+    p.start()
+    got = q.get(timeout=60)
+    p.join(timeout=60)
+    assert p.exitcode == 0
+    _, info = env.reset()
+    assert got == _episode_texts(info)
+
+
 @pytest.mark.parametrize("env_id", HEARTH_IDS)
 def test_pickle_mid_episode_continues_identically(env_id: str) -> None:
     env = gym.make(env_id, width=40, height=40, observations=["rgb", "pose"])

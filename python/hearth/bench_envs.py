@@ -6,8 +6,11 @@ vector env at 1, 2 and N envs on 1 and 2 threads, and a long-run memory check.
 Random actions are uniform over the 17 action ids (Stop included, so random episodes
 are short and resets weigh as they do for a new user) with uniform points; MiniGrid's
 are uniform over its actions. Every rate is env steps per second of wall time with
-the resets counted; the reset case times resets alone. Medians over runs, measured
-one after the other in one process, so compare ratios within one report.
+the resets counted. A single env builds its next starts on a background thread while
+an episode runs (``build_ahead``, on by default, so random play uses a second core for
+that); the ``build_ahead=False`` case plays on one thread, and the reset case times
+resets back to back with nothing built ahead (the reset's own cost). Medians over runs,
+measured one after the other in one process, so compare ratios within one report.
 """
 
 from __future__ import annotations
@@ -43,7 +46,11 @@ def rate(play: Callable[[int], int], seconds: float) -> float:
 
 
 def household(
-    res: int, observations: list[str], dialog: bool, solvable_only: bool = True
+    res: int,
+    observations: list[str],
+    dialog: bool,
+    solvable_only: bool = True,
+    build_ahead: bool = True,
 ) -> gym.Env:
     """``gym.make("hearth/Household-v0")`` at ``res`` (``dialog``: generate_dialog)."""
     return gym.make(
@@ -53,15 +60,20 @@ def household(
         observations=observations,
         generate_dialog=dialog,
         solvable_only=solvable_only,
+        build_ahead=build_ahead,
     )
 
 
-#: The Household-v0 variants timed: (generate_dialog, solvable_only, label suffix).
+#: The Household-v0 variants of random play: (generate_dialog, solvable_only,
+#: build_ahead, label suffix).
 VARIANTS = (
-    (True, True, ""),
-    (False, True, ", generate_dialog=False"),
-    (False, False, ", generate_dialog=False, solvable_only=False"),
+    (True, True, True, ""),
+    (True, True, False, ", build_ahead=False"),
+    (False, True, True, ", generate_dialog=False"),
+    (False, False, True, ", generate_dialog=False, solvable_only=False"),
 )
+#: The reset variants (resets back to back, nothing built ahead: the reset's own cost).
+RESET_VARIANTS = tuple((d, s, x) for d, s, a, x in VARIANTS if a)
 
 
 def random_actions(rng: np.random.Generator, n: int) -> list[dict[str, Any]]:
@@ -110,8 +122,9 @@ def minigrid_player(seed: int) -> Callable[[int], int] | None:
 def reset_times(
     dialog: bool, res: int, seconds: float, seed: int, solvable_only: bool = True
 ) -> list[float]:
-    """Milliseconds of successive ``reset()`` calls over about ``seconds``."""
-    env = household(res, ["rgb"], dialog, solvable_only)
+    """Milliseconds of successive ``reset()`` calls over about ``seconds`` (nothing
+    built ahead: each reset builds its start)."""
+    env = household(res, ["rgb"], dialog, solvable_only, build_ahead=False)
     env.reset(seed=seed)
     out: list[float] = []
     start = time.perf_counter()
@@ -283,15 +296,17 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
     else:
         print("  (minigrid not installed: `pip install minigrid` to measure the peer)")
     for res in RESOLUTIONS:
-        for dialog, solvable, suffix in VARIANTS:
+        for dialog, solvable, ahead, suffix in VARIANTS:
             label = f"Household-v0 rgb {res}x{res}{suffix}"
-            med, rs = median_of(env_player(household(res, ["rgb"], dialog, solvable), seed))
+            env = household(res, ["rgb"], dialog, solvable, ahead)
+            med, rs = median_of(env_player(env, seed))
             case = {
                 "median_steps_per_s": med,
                 "runs": rs,
                 "resolution": res,
                 "dialog": dialog,
                 "solvable_only": solvable,
+                "build_ahead": ahead,
             }
             note = ""
             if mg:
@@ -300,9 +315,9 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
             out["random play"][label] = case
             _row(label, f"{med:,.0f}", note)
 
-    print("  reset (ms):", flush=True)
+    print("  reset (ms), back to back with nothing built ahead:", flush=True)
     out["reset"] = {}
-    for dialog, solvable, suffix in VARIANTS:
+    for dialog, solvable, suffix in RESET_VARIANTS:
         label = f"Household-v0 reset, rgb 128x128{suffix}"
         ms = [t for _ in range(runs) for t in reset_times(dialog, 128, seconds, seed, solvable)]
         med, p99 = statistics.median(ms), float(np.percentile(ms, 99))

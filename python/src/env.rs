@@ -13,7 +13,7 @@ use crate::eval::instance_of;
 use crate::obs;
 use crate::sim::{coord_arg, int_arg};
 use hearth_env::dialog::{Speaker, Utterance};
-use hearth_env::episode::{EnvConfig, Episode, History, ResetSpec, State, StepOut};
+use hearth_env::episode::{Ahead, EnvConfig, Episode, History, ResetSpec, State, StepOut};
 use hearth_env::{render, Action, Sim};
 use numpy::ndarray::{Array1, Array3};
 use numpy::{PyArray1, PyArray3};
@@ -223,6 +223,8 @@ pub struct EnvCore {
     ep: Option<Episode>,
     /// The running episode's fixed info texts (made on the first info of an episode).
     texts: Option<Texts>,
+    /// The next plain starts, built on a background thread.
+    ahead: Ahead,
 }
 
 impl EnvCore {
@@ -290,8 +292,10 @@ impl EnvCore {
     /// `EnvCore(config)`: an environment with no episode yet.
     #[new]
     fn new(config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let cfg = config_arg(config)?;
         Ok(EnvCore {
-            cfg: config_arg(config)?,
+            ahead: Ahead::new(cfg.clone()),
+            cfg,
             ep: None,
             texts: None,
         })
@@ -329,18 +333,39 @@ impl EnvCore {
     ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyDict>)> {
         let spec = spec(floorplan, task, dialog)?;
         let cfg = self.cfg.clone();
+        let ahead = &mut self.ahead;
         let (ep, o) = py
             .detach(|| {
                 guard("reset", || {
-                    Episode::new(cfg, seed, spec).map(|ep| {
-                        let o = ep.observe();
-                        (ep, o)
-                    })
+                    let built = if spec == ResetSpec::default() {
+                        ahead.take(seed)
+                    } else {
+                        None
+                    };
+                    built
+                        .unwrap_or_else(|| Episode::new(cfg, seed, spec))
+                        .map(|ep| {
+                            let o = ep.observe();
+                            (ep, o)
+                        })
                 })
             })?
             .map_err(episode_error)?;
         self.start(ep);
         Ok((obs::single(py, &self.cfg, o)?, self.info_now(py)?))
+    }
+
+    /// Names the seeds of the next plain resets (soonest first): a background
+    /// thread builds those starts while the caller plays, and a plain reset with
+    /// one of them takes it (the same episode). Starts prepared for other seeds
+    /// are given up.
+    fn prepare(&mut self, seeds: Vec<u64>) {
+        self.ahead.prepare(&seeds);
+    }
+
+    /// The seeds prepared and not yet taken, in order.
+    fn prepared(&self) -> Vec<u64> {
+        self.ahead.prepared()
     }
 
     /// Starts the episode of a benchmark instance: `benchmark` ("edh", "tfd",

@@ -7,8 +7,7 @@
 //! already satisfied or infeasible there.
 
 use super::{EpisodeError, Goal};
-use crate::benchmark::generate::{mix, plan_dialog};
-use crate::benchmark::solve::plan_task;
+use crate::benchmark::generate::mix;
 use crate::catalog::Affordances;
 use crate::dialog::{Speaker, Utterance};
 use crate::expert::{Expert, Mode, Step};
@@ -188,10 +187,10 @@ fn choose_household(
         while let Some(t) = candidates.next(sim.world(), rng) {
             // (Drawn and given tasks are unsatisfied here.)
             if want_dialog {
-                if let Some(d) = plan_dialog(&t, sim.world(), seed) {
+                if let Some(d) = solved::dialog(&t, sim.world(), seed) {
                     return Ok(with_dialog(sim, t, Some(d), true));
                 }
-            } else if !must_solve || plan_task(&t, sim.world()).is_some() {
+            } else if !must_solve || solved::solvable(&t, sim.world(), seed) {
                 return Ok(with_dialog(sim, t, spec.dialog.clone(), false));
             }
             if !must_solve {
@@ -292,4 +291,90 @@ fn pickup_start(fp: u32, seed: u64, rng: &mut ChaCha8Rng) -> Option<(Sim, Object
         }
     }
     None
+}
+
+/// The solver's recent verdicts per start, so that a start solved once (a family
+/// draw's probe, a reset repeated with the same seed and task) is not solved again.
+/// A start is a pure function of (floorplan, seed, task), so a verdict kept here is
+/// the verdict the solver would give again: caching changes nothing but the time.
+mod solved {
+    use crate::benchmark::generate::plan_dialog;
+    use crate::benchmark::solve::plan_task;
+    use crate::dialog::Utterance;
+    use crate::task::Task;
+    use crate::world::World;
+    use std::collections::VecDeque;
+    use std::sync::Mutex;
+
+    /// Verdicts kept (the oldest is dropped first).
+    const KEPT: usize = 32;
+
+    /// (floorplan, seed, family, params).
+    type Key = (u32, u64, &'static str, Vec<String>);
+
+    /// Whether the solver completes the task; with the dialog written from its
+    /// solution once one was asked for.
+    #[derive(Clone)]
+    enum Verdict {
+        Unsolvable,
+        Solvable(Option<Vec<Utterance>>),
+    }
+
+    static KEEP: Mutex<VecDeque<(Key, Verdict)>> = Mutex::new(VecDeque::new());
+
+    fn key(task: &Task, world: &World, seed: u64) -> Key {
+        debug_assert_eq!(world.seed, seed, "the world of the start's own seed");
+        (world.floorplan, seed, task.family(), task.params().to_vec())
+    }
+
+    fn recall(k: &Key) -> Option<Verdict> {
+        let keep = KEEP.lock().unwrap_or_else(|e| e.into_inner());
+        keep.iter().find(|(q, _)| q == k).map(|(_, v)| v.clone())
+    }
+
+    fn store(k: Key, v: Verdict) {
+        let mut keep = KEEP.lock().unwrap_or_else(|e| e.into_inner());
+        keep.retain(|(q, _)| *q != k);
+        if keep.len() >= KEPT {
+            keep.pop_front();
+        }
+        keep.push_back((k, v));
+    }
+
+    /// [`plan_dialog`] of `task` in `world` (the world of its floorplan and `seed`).
+    pub(super) fn dialog(task: &Task, world: &World, seed: u64) -> Option<Vec<Utterance>> {
+        let k = key(task, world, seed);
+        match recall(&k) {
+            Some(Verdict::Unsolvable) => return None,
+            Some(Verdict::Solvable(Some(d))) => return Some(d),
+            _ => {}
+        }
+        let d = plan_dialog(task, world, seed);
+        store(
+            k,
+            match &d {
+                Some(d) => Verdict::Solvable(Some(d.clone())),
+                None => Verdict::Unsolvable,
+            },
+        );
+        d
+    }
+
+    /// Whether [`plan_task`] completes `task` in `world` (of its floorplan and `seed`).
+    pub(super) fn solvable(task: &Task, world: &World, seed: u64) -> bool {
+        let k = key(task, world, seed);
+        if let Some(v) = recall(&k) {
+            return matches!(v, Verdict::Solvable(_));
+        }
+        let ok = plan_task(task, world).is_some();
+        store(
+            k,
+            if ok {
+                Verdict::Solvable(None)
+            } else {
+                Verdict::Unsolvable
+            },
+        );
+        ok
+    }
 }

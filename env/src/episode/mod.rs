@@ -23,6 +23,7 @@
 //! - Flat slots: recomputed after every start and step when `slots > 0`, from one
 //!   render at the targeting resolution (see `flat.rs`).
 
+mod ahead;
 mod batch;
 mod choose;
 mod config;
@@ -32,6 +33,7 @@ mod instance;
 #[cfg(test)]
 mod tests;
 
+pub use ahead::Ahead;
 pub use batch::{Batch, Job, Numbers, Outcome, SPIN};
 pub use choose::ResetSpec;
 use choose::Start;

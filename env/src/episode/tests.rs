@@ -1,3 +1,4 @@
+use super::ahead::Ahead;
 use super::*;
 use crate::benchmark::generate::{generate_game, GeneratedGame};
 use crate::benchmark::tatc::TatcInstance;
@@ -667,5 +668,99 @@ fn without_solvable_only_the_first_drawn_task_is_played() {
         // A dialog needs a solution: without one it is the task statement.
         assert_eq!(talk.dialog_generated(), solvable);
         assert_eq!(loose.goal() == strict.goal(), solvable, "seed {seed}");
+    }
+}
+
+#[test]
+fn a_single_env_takes_the_starts_built_ahead_for_its_seeds() {
+    let cfg = EnvConfig {
+        width: 12,
+        height: 12,
+        floorplans: vec![1, 201, 301],
+        ..EnvConfig::household()
+    };
+    let made = |e: &Episode| (e.observe(), Numbers::of(e), e.dialog().to_vec());
+    let alone = |seed: u64| made(&Episode::new(cfg.clone(), seed, ResetSpec::default()).unwrap());
+    let wait_built = |a: &Ahead, seeds: &[u64]| {
+        let t = std::time::Instant::now();
+        while !seeds.iter().all(|s| a.built().contains(s))
+            && t.elapsed() < std::time::Duration::from_secs(20)
+        {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        seeds.iter().all(|s| a.built().contains(s))
+    };
+    let mut a = Ahead::new(cfg.clone());
+    assert!(a.take(7).is_none(), "nothing was prepared");
+    a.prepare(&[10, 11, 12]);
+    assert_eq!(a.prepared(), vec![10, 11, 12]);
+    assert!(wait_built(&a, &[10, 11]), "the worker builds in order");
+    let e = a.take(10).expect("built").unwrap();
+    assert_eq!(made(&e), alone(10));
+    // Naming other seeds gives up the starts not named again.
+    a.prepare(&[12, 13]);
+    assert_eq!(a.prepared(), vec![12, 13]);
+    assert!(wait_built(&a, &[12, 13]));
+    // Taking a later seed gives up the earlier ones.
+    let e = a.take(13).expect("built").unwrap();
+    assert_eq!(made(&e), alone(13));
+    assert!(a.prepared().is_empty());
+    // Taken at once: built by the caller when not begun, or waited for while the
+    // worker builds it (the caller building the next queued start meanwhile);
+    // either way what is handed out is the start a reset makes.
+    for round in 0..4u64 {
+        let seeds = [100 + 3 * round, 101 + 3 * round, 102 + 3 * round];
+        a.prepare(&seeds);
+        if round % 2 == 1 {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        for s in seeds {
+            let e = a.take(s).expect("prepared").unwrap();
+            assert_eq!(made(&e), alone(s), "seed {s}");
+        }
+    }
+    assert!(a.take(100).is_none(), "taken once");
+    // Options of other kinds work the same (a Pickup start).
+    let pickup = EnvConfig {
+        width: 12,
+        height: 12,
+        ..EnvConfig::pickup()
+    };
+    let mut p = Ahead::new(pickup.clone());
+    p.prepare(&[5]);
+    let e = p.take(5).expect("prepared").unwrap();
+    let want = Episode::new(pickup, 5, ResetSpec::default()).unwrap();
+    assert_eq!(made(&e), made(&want));
+}
+
+#[test]
+fn a_start_solved_before_is_the_start_solved_afresh() {
+    // The solver's verdicts are kept per (floorplan, seed, task): a reset repeated,
+    // or made after a dialog-free one, is the start the solver gives afresh.
+    let cfg = EnvConfig {
+        width: 12,
+        height: 12,
+        floorplans: vec![1, 2, 201],
+        ..EnvConfig::household()
+    };
+    let quiet = EnvConfig {
+        dialog: false,
+        ..cfg.clone()
+    };
+    for seed in 300..306u64 {
+        let q = Episode::new(quiet.clone(), seed, ResetSpec::default()).unwrap();
+        let a = Episode::new(cfg.clone(), seed, ResetSpec::default()).unwrap();
+        let b = Episode::new(cfg.clone(), seed, ResetSpec::default()).unwrap();
+        assert_eq!(q.goal(), a.goal());
+        assert_eq!(
+            (a.goal(), a.dialog(), a.observe()),
+            (b.goal(), b.dialog(), b.observe())
+        );
+        let Goal::Task(t) = a.goal() else {
+            panic!("a Household goal is a task")
+        };
+        let initial = Sim::new(a.world().floorplan, seed).unwrap();
+        let fresh = crate::benchmark::generate::plan_dialog(t, initial.world(), seed);
+        assert_eq!(fresh.as_deref(), Some(a.dialog()), "seed {seed}");
     }
 }

@@ -327,18 +327,22 @@ fn usable_pixels_whole_frame(world: &World, target: ObjectId) -> Vec<view::Pixel
 
 #[test]
 fn usable_pixels_render_only_the_reachable_part_and_lose_nothing() {
-    // Poses near every pickupable object of a kitchen, a living room and a
-    // bathroom, at every pitch: the same pixels, in the same order, as testing
-    // the whole frame; `shows_usable` agrees with counting them.
+    // Poses near every pickupable, openable or toggleable object and receptacle of
+    // a kitchen, a living room and a bathroom, at every pitch (large targets
+    // partly hidden by what stands on them included): the same pixels, in the same
+    // order, as testing the whole frame; `shows_usable` agrees with counting them.
     let (mut views, mut seen) = (0, 0);
     for fp in [3, 205, 410] {
         let sim = Sim::new(fp, 1).unwrap();
         let s = nav::search(&sim, &Default::default());
         let w0 = sim.world();
-        for o in w0
-            .live()
-            .filter(|o| o.kind.has(crate::catalog::Affordances::PICKUPABLE))
-        {
+        use crate::catalog::Affordances as A;
+        let acted_on = |k: crate::catalog::ObjectType| {
+            [A::PICKUPABLE, A::RECEPTACLE, A::OPENABLE, A::TOGGLEABLE]
+                .iter()
+                .any(|a| k.has(*a))
+        };
+        for o in w0.live().filter(|o| acted_on(o.kind)) {
             let near: Vec<_> = s
                 .order
                 .iter()
@@ -366,7 +370,7 @@ fn usable_pixels_render_only_the_reachable_part_and_lose_nothing() {
         }
     }
     assert!(
-        views > 300 && seen > 30,
+        views > 600 && seen > 60,
         "{views} views, {seen} with usable pixels"
     );
 }

@@ -44,6 +44,7 @@ class HearthEnv(gym.Env):
         render_top_down: bool = False,
         target_slots: int = 0,
         solvable_only: bool | None = None,
+        build_ahead: bool = True,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidOptionError(
@@ -68,6 +69,11 @@ class HearthEnv(gym.Env):
         self.action_space = _common.action_space()
         self._started = False
         self._ended = False
+        self.build_ahead = bool(build_ahead)
+        # Episode seeds drawn ahead of their resets, with the generator they came from.
+        self._peeked: tuple[np.random.Generator, list[int]] | None = None
+        # Whether the resets so far have used what was built ahead (see _prepare).
+        self._ahead_used = True
 
     @property
     def target_slots(self) -> int:
@@ -92,10 +98,59 @@ class HearthEnv(gym.Env):
         """Starts an episode; see the class docstring for the options."""
         super().reset(seed=seed)
         opts = _common.parse_options(options, draw_params=self._draws_params)
-        episode_seed = int(self.np_random.integers(0, 2**63))
+        plain = self._plain(opts)
+        episode_seed = self._episode_seed(plain)
         obs, info = self._start(episode_seed, opts)
         self._started, self._ended = True, False
+        if plain:
+            if seed is None:
+                self._ahead_used = True
+            self._prepare()
         return obs, info
+
+    #: How many next plain starts a single env has built ahead.
+    AHEAD: ClassVar[int] = 2
+
+    def _plain(self, opts: dict[str, Any]) -> bool:
+        """Whether a reset with these parsed options is the core's plain start of its
+        seed (the start that can be built ahead)."""
+        return not opts and type(self)._start is HearthEnv._start
+
+    def _episode_seed(self, plain: bool) -> int:
+        """The next draw of the episode seed stream: a seed drawn ahead (when the
+        generator is still the one it came from) or a fresh draw. A reset that does
+        not use the start built for its seed (a new seed, options) stops the building
+        ahead until the next seedless plain reset."""
+        gen = self.np_random
+        peeked = self._peeked
+        if peeked is not None and peeked[0] is gen and peeked[1]:
+            seed = peeked[1].pop(0)
+            self._ahead_used = plain
+            if not plain:  # its start, built for no options, is not this one
+                self._core.prepare(peeked[1])
+            return seed
+        if peeked is not None and peeked[1]:
+            # A new generator: the starts built for the old one's seeds are wasted.
+            self._ahead_used = False
+            self._core.prepare([])
+        self._peeked = None
+        return int(gen.integers(0, 2**63))
+
+    def _prepare(self) -> None:
+        """Draws the next episode seeds ahead and has the core build their starts on
+        a background thread while this episode runs (a seedless plain reset then
+        takes its built start: the same episode, sooner). Off with
+        ``build_ahead=False``, and while resets pass their own seeds or options, so
+        that nothing is built for nothing."""
+        if not (self.build_ahead and self._ahead_used):
+            return
+        gen = self.np_random
+        if self._peeked is None or self._peeked[0] is not gen:
+            self._peeked = (gen, [])
+        seeds = self._peeked[1]
+        while len(seeds) < self.AHEAD:
+            seeds.append(int(gen.integers(0, 2**63)))
+        self._core.prepare(seeds)
 
     def _start(
         self, seed: int, opts: dict[str, Any]

@@ -81,7 +81,12 @@ class HouseholdEnv(HearthEnv):
     ``hearth.task_families()``; a reset asking for another family raises
     ``hearth.InvalidTaskError``), ``solvable_only`` (default True; False plays the first
     task drawn whether or not the expert can solve it, about 4 % of them it cannot, and
-    without the dialog a reset then skips the solver and costs about a third).
+    without the dialog a reset then skips the solver and costs about a third),
+    ``build_ahead`` (default True: after a plain reset the env draws the next two episode
+    seeds of its stream and a background thread builds their starts while the episode
+    runs, so that the next seedless plain reset takes its start ready-made; the episodes
+    are the same either way, and nothing is built while resets pass their own seeds or
+    options; False keeps the env on one thread).
 
     ``info`` carries: floorplan, seed, task_family, task_params, task_description, dialog,
     dialog_generated, steps, failures, goal_satisfied, goal_total, progress, success,
@@ -115,6 +120,7 @@ class HouseholdEnv(HearthEnv):
         target_slots: int = 0,
         family: str | None = None,
         solvable_only: bool | None = None,
+        build_ahead: bool = True,
     ) -> None:
         self.family = None if family is None else _family.check_family(family)
         super().__init__(
@@ -128,6 +134,7 @@ class HouseholdEnv(HearthEnv):
             render_top_down=render_top_down,
             target_slots=target_slots,
             solvable_only=solvable_only,
+            build_ahead=build_ahead,
         )
         self._sampler: _family.FamilySampler | None = None
 
@@ -143,6 +150,9 @@ class HouseholdEnv(HearthEnv):
             seed, floorplan, task = self._sampler.draw(draw, seed, opts.get("floorplan"))
             opts = {**opts, "floorplan": floorplan, "task": task}
         return self._core.reset(seed, **opts)
+
+    def _plain(self, opts: dict[str, Any]) -> bool:
+        return not opts and self.family is None
 
     def __getstate__(self) -> dict[str, Any]:
         d = super().__getstate__()
