@@ -136,7 +136,7 @@ def test_hand_written_dialogs_and_planner_quality(dataset: Path, tmp_path: Path)
                      dialogs="human")  # fmt: skip
     q = evaluate.planner_quality("valid_seen", dataset)
     assert q["edh"]["all"]["n"] == len(hearth.data.load("valid_seen", dataset).instances("edh"))
-    assert q["tfd"]["all"]["n"] == 12 and q["human"]["all"]["n"] == 96
+    assert q["tfd"]["all"]["n"] == 12 and q["human"]["all"]["n"] == 144
     assert q["human_heldout"]["all"]["n"] == 36
     # The control: the same instances (ids, homes, tasks) with the generator's dialogs.
     human = [json.loads(r) for r in _core.human_tfd_instances()]

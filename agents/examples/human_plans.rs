@@ -2,7 +2,8 @@
 //! task it detects beside the fixture's, and its plan.
 //! `cargo run --release -p hearth-agents --example human_plans [k]` (dialog
 //! `k` only; `ALL=1` prints every plan, `GEN=1` also the plan of the same
-//! instance's generated dialog). Held-out dialogs are skipped: they are kept
+//! instance's generated dialog; `DIALOGS=FILE` reads a JSON list of dialogs in
+//! the fixture's format instead). Held-out dialogs are skipped: they are kept
 //! out of any tuning.
 
 use hearth_agents::eval::human_dialogs;
@@ -11,7 +12,11 @@ use hearth_env::dialog::{Speaker, Utterance};
 
 fn main() {
     let only: Option<usize> = std::env::args().nth(1).and_then(|a| a.parse().ok());
-    let ds = human_dialogs().expect("fixture");
+    let ds: Vec<hearth_agents::eval::HumanDialog> = match std::env::var("DIALOGS") {
+        Ok(path) => serde_json::from_str(&std::fs::read_to_string(&path).expect("DIALOGS file"))
+            .expect("a JSON list of dialogs"),
+        Err(_) => human_dialogs().expect("fixture"),
+    };
     let mut right = 0;
     let mut n = 0;
     for (k, d) in ds.iter().enumerate() {

@@ -179,6 +179,8 @@ pub struct Jarvis {
     given_up: Vec<Subgoal>,
     started: bool,
     refilled: bool,
+    /// Water vessels given up for another one (see [`Jarvis::swap_vessel`]).
+    swapped: Vec<ObjectType>,
     /// A correction heard before the last action's outcome was known.
     correction: Option<(ObjectType, bool)>,
 }
@@ -197,6 +199,7 @@ impl Jarvis {
             given_up: vec![],
             started: false,
             refilled: false,
+            swapped: vec![],
             correction: None,
         }
     }
@@ -258,6 +261,7 @@ impl Jarvis {
         self.given_up.clear();
         self.started = false;
         self.refilled = false;
+        self.swapped.clear();
         self.correction = None;
     }
 
@@ -275,6 +279,7 @@ impl Jarvis {
         self.at = 0;
         self.given_up.clear();
         self.refilled = false;
+        self.swapped.clear();
         if self.started {
             self.exec.begin();
         }
@@ -516,6 +521,51 @@ impl Jarvis {
         }
     }
 
+    /// When the pickup of the water vessel of a plant's watering (`g`) is given
+    /// up, as a person who finds no cup would take any other container that
+    /// holds water: the rest of the plan uses the next vessel type, one already
+    /// in the map first, each type tried once. Whether it did.
+    fn swap_vessel(&mut self, g: Subgoal) -> bool {
+        use ObjectType as O;
+        const VESSELS: [ObjectType; 8] = [
+            O::Mug,
+            O::Cup,
+            O::Bowl,
+            O::Pot,
+            O::WateringCan,
+            O::Bottle,
+            O::Kettle,
+            O::WineBottle,
+        ];
+        let rest = &self.plan[self.at..];
+        let waters = rest
+            .iter()
+            .any(|s| s.verb == Verb::Pour && s.class == O::HousePlant);
+        if g.verb != Verb::Pickup || !VESSELS.contains(&g.class) || !waters {
+            return false;
+        }
+        self.swapped.push(g.class);
+        let left: Vec<ObjectType> = VESSELS
+            .into_iter()
+            .filter(|v| !self.swapped.contains(v))
+            .collect();
+        let map = self.exec.map();
+        let Some(next) = left
+            .iter()
+            .find(|v| !map.class_cells(&[**v]).is_empty())
+            .or(left.first())
+            .copied()
+        else {
+            return false;
+        };
+        for s in &mut self.plan[self.at..] {
+            if s.class == g.class {
+                s.class = next;
+            }
+        }
+        true
+    }
+
     /// One step: the action and its image point.
     pub fn act(&mut self, obs: &Observation<'_>) -> (ActionKind, f32, f32) {
         let mut p = self.perception.perceive(obs);
@@ -556,6 +606,10 @@ impl Jarvis {
                 }
                 Decision::GiveUp => {
                     self.given_up.push(g);
+                    if self.swap_vessel(g) {
+                        self.exec.begin();
+                        continue;
+                    }
                     self.at += 1;
                     // A pour that failed with something in hand: fill it at the sink once.
                     if g.verb == Verb::Pour && g.class != ObjectType::Sink && !self.refilled {
@@ -621,6 +675,7 @@ impl Policy for Jarvis {
         self.exec = Jarvis::executor(&self.cfg, 30, None);
         self.tracker = Tracker::new();
         self.started = false;
+        self.swapped.clear();
     }
 }
 
@@ -630,6 +685,47 @@ mod tests {
 
     fn sg(verb: Verb, class: ObjectType) -> Subgoal {
         Subgoal { verb, class }
+    }
+
+    #[test]
+    fn a_watering_vessel_not_found_is_swapped_for_another() {
+        use ObjectType as O;
+        let water = vec![
+            sg(Verb::Pickup, O::Cup),
+            sg(Verb::Place, O::Sink),
+            sg(Verb::ToggleOn, O::Faucet),
+            sg(Verb::ToggleOff, O::Faucet),
+            sg(Verb::Pickup, O::Cup),
+            sg(Verb::Pour, O::HousePlant),
+        ];
+        let mut j = Jarvis::new(JarvisConfig {
+            planner: PlannerKind::GroundTruth(water.clone()),
+            ..JarvisConfig::default()
+        });
+        j.reset(&[], &[]);
+        assert_eq!(j.plan(), water.as_slice());
+        // Nothing in the map yet: the first vessel not tried, every use of the cup.
+        assert!(j.swap_vessel(water[0]));
+        let uses = |j: &Jarvis, t| j.plan().iter().filter(|s| s.class == t).count();
+        assert_eq!((uses(&j, O::Cup), uses(&j, O::Mug)), (0, 2));
+        assert!(j.swap_vessel(sg(Verb::Pickup, O::Mug)));
+        assert_eq!(uses(&j, O::Bowl), 2);
+        // Each type once, then nothing is left.
+        for _ in 0..5 {
+            let next = j.plan()[0];
+            assert!(j.swap_vessel(next));
+        }
+        let last = j.plan()[0];
+        assert!(!j.swap_vessel(last));
+        // Only the vessel of a watering: not a coffee mug, not a place.
+        let coffee = vec![sg(Verb::Pickup, O::Mug), sg(Verb::Place, O::CoffeeMachine)];
+        let mut k = Jarvis::new(JarvisConfig {
+            planner: PlannerKind::GroundTruth(coffee.clone()),
+            ..JarvisConfig::default()
+        });
+        k.reset(&[], &[]);
+        assert!(!k.swap_vessel(coffee[0]));
+        assert!(!j.swap_vessel(sg(Verb::Place, O::Sink)));
     }
 
     #[test]

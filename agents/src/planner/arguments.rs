@@ -29,12 +29,17 @@ fn class_word(ws: &[String], m: &[(usize, T)], i: usize) -> Option<String> {
 fn xy(text: &str) -> (Option<String>, String, Option<String>) {
     let ws = words(text);
     let m = corrected_mentions(text);
-    let prep_at = ws.iter().position(|w| {
-        matches!(
-            w.as_str(),
-            "in" | "on" | "into" | "onto" | "inside" | "atop"
-        )
-    });
+    // "to" ("move all the keys to the end table") only when no other
+    // preposition says where ("go to the fridge and put them on the table").
+    let prep_at = ws
+        .iter()
+        .position(|w| {
+            matches!(
+                w.as_str(),
+                "in" | "on" | "into" | "onto" | "inside" | "atop"
+            )
+        })
+        .or_else(|| ws.iter().position(|w| w == "to"));
     let prep = prep_at.map_or("on", |i| {
         if matches!(ws[i].as_str(), "on" | "onto" | "atop") {
             "on"
@@ -61,6 +66,21 @@ fn xy(text: &str) -> (Option<String>, String, Option<String>) {
             x = Some(name);
         }
     }
+    let prep = match prep_at.map(|i| ws[i].as_str()) {
+        Some("to") => {
+            use hearth_env::catalog::Surface;
+            let inside = y
+                .as_deref()
+                .and_then(T::from_name)
+                .is_some_and(|t| matches!(t.info().surface, Surface::Inside | Surface::Basin));
+            if inside {
+                "in"
+            } else {
+                "on"
+            }
+        }
+        _ => prep,
+    };
     (x, prep.to_string(), y)
 }
 
@@ -162,31 +182,38 @@ fn from_statement(dialog: &[Utterance], text: &str) -> String {
 fn food_counts(text: &str, foods: &[&str]) -> Vec<Option<u32>> {
     let lower = text.to_lowercase();
     let mut out: Vec<Option<u32>> = vec![None; foods.len()];
+    // Counts read from "a"/"an" or from no count word at all ("a lettuce
+    // sandwich"): a later explicit count of the same food ("2 slices of
+    // lettuce") replaces them.
+    let mut vague = vec![false; foods.len()];
     for sentence in lower.split(['.', ';', '!', '?', ':']) {
         let mut each: Option<u32> = None;
         for part in sentence.split(',').flat_map(|p| p.split(" and ")) {
             let ws = words(part);
-            let first_count = ws.iter().find_map(|w| count_word(w));
+            let first_count = ws.iter().find(|w| count_word(w).is_some());
             let none = ws
                 .iter()
                 .any(|w| matches!(w.as_str(), "no" | "without" | "not" | "skip"));
             if ws.iter().any(|w| w == "each") {
-                each = first_count;
+                each = first_count.and_then(|w| count_word(w));
             }
             for (k, f) in foods.iter().enumerate() {
-                if out[k].is_some_and(|n| n > 0) && !none {
-                    continue;
-                }
                 let Some(at) = ws.iter().position(|w| super::lexicon::word_matches(w, f)) else {
                     continue;
                 };
                 // The count nearest before the food, else the part's count.
-                let count = ws[..at]
+                let word = ws[..at]
                     .iter()
                     .rev()
-                    .find_map(|w| count_word(w))
+                    .find(|w| count_word(w).is_some())
                     .or(first_count);
-                out[k] = Some(if none { 0 } else { count.or(each).unwrap_or(1) });
+                let count = word.and_then(|w| count_word(w)).or(each);
+                let loose = each.is_none() && word.is_none_or(|w| w == "a" || w == "an");
+                if out[k].is_some_and(|n| n > 0) && !none && (!vague[k] || loose) {
+                    continue;
+                }
+                out[k] = Some(if none { 0 } else { count.unwrap_or(1) });
+                vague[k] = loose && !none;
             }
         }
     }
@@ -212,7 +239,15 @@ pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Opti
                     .find(|t| t.has(A::DIRTYABLE) && t.has(A::PICKUPABLE))
                     .map(|t| t.name().to_string())
             };
-            vec![x.or_else(dirty).unwrap_or_else(|| "Dishware".into())]
+            // The object washed, not where ("clean em all under the faucet").
+            let washable = |n: &String| {
+                n == "Dishware"
+                    || T::from_name(n).is_some_and(|t| t.has(A::DIRTYABLE) && t.has(A::PICKUPABLE))
+            };
+            vec![x
+                .filter(washable)
+                .or_else(dirty)
+                .unwrap_or_else(|| "Dishware".into())]
         }
         "Put All X On Y" | "Put All X In One Y" => {
             let (x, prep, y) = xy(text);

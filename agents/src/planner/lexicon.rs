@@ -108,6 +108,13 @@ pub(crate) fn singular(w: &str) -> String {
         "dishes" => "dish".into(),
         "glasses" => "glass".into(),
         "boxes" => "box".into(),
+        _ if w.len() > 4
+            && ["ches", "shes", "xes", "sses"]
+                .iter()
+                .any(|e| w.ends_with(e)) =>
+        {
+            w[..w.len() - 2].into()
+        }
         _ if w.len() > 3 && w.ends_with('s') && !w.ends_with("ss") => w[..w.len() - 1].into(),
         _ => w.into(),
     }
@@ -240,6 +247,14 @@ pub fn count_word(w: &str) -> Option<u32> {
     if w == "a" || w == "an" {
         return Some(1);
     }
+    if let Some(p) = N.iter().position(|n| *n == w) {
+        return Some(p as u32);
+    }
+    // A near spelling ("thre", "fuor"), unless it is an ordinary word ("fine",
+    // "tree", "won" are not numbers).
+    if super::vocab::is_common_word(w) {
+        return None;
+    }
     N.iter()
         .position(|n| word_matches(w, n) && w.len() >= 3)
         .map(|p| p as u32)
@@ -318,6 +333,16 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
                 .get(i + 1)
                 .is_some_and(|n| matches!(n.as_str(), "table" | "machine" | "maker" | "pot"))
     });
+    // Coffee by another name ("a caffeine fix", "a cup of joe", "an espresso").
+    let drink = drink
+        || ws.iter().enumerate().any(|(i, w)| {
+            w.starts_with("caffein")
+                || matches!(
+                    w.as_str(),
+                    "espresso" | "latte" | "cappuccino" | "americano" | "brew"
+                )
+                || w == "joe" && i >= 2 && ws[i - 1] == "of" && ws[i - 2] == "cup"
+        });
     let coffee = drink && !m.iter().any(|(_, t)| *t == T::CoffeeTable);
     let toast = has(&ws, "toast") || has(&ws, "tost");
     let meals = [
@@ -330,7 +355,10 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
     let thirsty = has(&ws, "water")
         || has(&ws, "dry")
         || ws.iter().any(|w| {
-            w.starts_with("thirst")
+            w.starts_with("drying")
+                || w.starts_with("dried")
+                || w.starts_with("hydrat")
+                || w.starts_with("thirst")
                 || w.starts_with("drink")
                 || w.starts_with("wilt")
                 || w.starts_with("watr")
@@ -368,9 +396,14 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
             "Coffee"
         } else if plant && thirsty {
             "Water Plant"
-        } else if (stem(&ws, "clean") || stem(&ws, "rinse") || stem(&ws, "wash")) && all {
+        } else if (stem(&ws, "clean")
+            || stem(&ws, "rinse")
+            || stem(&ws, "wash")
+            || stem(&ws, "scrub"))
+            && all
+        {
             "Clean All X"
-        } else if all && (has(&ws, "one") || has(&ws, "single") || has(&ws, "same")) {
+        } else if all && (one_receptacle(&ws) || has(&ws, "single") || has(&ws, "same")) {
             "Put All X In One Y"
         } else if all && m.len() >= 2 || moving && plural_x && m.len() >= 2 {
             "Put All X On Y"
@@ -378,6 +411,16 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
             return None;
         },
     )
+}
+
+/// Whether "one" says the objects go together ("all in one box"), not that each
+/// of them does ("every one of them", "each one", "one by one").
+fn one_receptacle(ws: &[String]) -> bool {
+    ws.iter().enumerate().any(|(i, w)| {
+        word_matches(w, "one")
+            && !(i > 0 && matches!(ws[i - 1].as_str(), "every" | "each" | "by" | "no"))
+            && ws.get(i + 1).is_none_or(|n| n != "of" && n != "by")
+    })
 }
 
 /// The first commander utterance that names a family (the task statement).
@@ -600,6 +643,30 @@ pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
     out
 }
 
+/// `dialog` with each follower question the commander answers with a yes
+/// ("coffee?" / "yep, in a clean mug") read as part of that answer: "coffee?
+/// yep, in a clean mug" is what the commander asked for.
+pub fn with_confirmed_guesses(dialog: &[Utterance]) -> Vec<Utterance> {
+    const YES: [&str; 11] = [
+        "yes", "yep", "yeah", "yea", "yup", "ya", "right", "correct", "exactly", "indeed", "sure",
+    ];
+    let mut out: Vec<Utterance> = dialog.to_vec();
+    for j in 1..dialog.len() {
+        let (q, a) = (&dialog[j - 1], &dialog[j]);
+        let yes = words(&a.text)
+            .first()
+            .is_some_and(|w| YES.contains(&w.as_str()));
+        if q.speaker == Speaker::Follower
+            && a.speaker == Speaker::Commander
+            && q.text.contains('?')
+            && yes
+        {
+            out[j].text = format!("{} {}", q.text.trim(), a.text);
+        }
+    }
+    out
+}
+
 /// The task a dialog describes: family from the statement, arguments from it (and
 /// from later instructions where the statement is vague).
 ///
@@ -607,6 +674,7 @@ pub fn all_mentions(dialog: &[Utterance]) -> Vec<T> {
 /// none does, two consecutive commander utterances read together ("the mugs
 /// are all dirty" / "could you wash every one of them"), then all of them.
 pub fn detect(dialog: &[Utterance]) -> Option<Task> {
+    let dialog = &with_confirmed_guesses(dialog);
     if let Some((family, text)) = statement(dialog) {
         return super::recipes::arguments(family, text, dialog);
     }

@@ -259,3 +259,110 @@ fn tasks_read_across_messages() {
         Some(("Put All X In One Y", p(&["CreditCard", "on", "Shelf"])))
     );
 }
+
+#[test]
+fn other_names_for_the_task_and_its_objects() {
+    let task = |d: &[Utterance]| detect(d).map(|t| (t.family, t.params));
+    let p = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    // A plant by its kind, thirst by another word, coffee by another name.
+    assert_eq!(
+        family_cue("ugh my poor fern is drying out"),
+        Some("Water Plant")
+    );
+    assert_eq!(
+        family_cue("Please hydrate the potted plant."),
+        Some("Water Plant")
+    );
+    assert_eq!(
+        family_cue("i could really use a caffeine fix"),
+        Some("Coffee")
+    );
+    assert_eq!(family_cue("a cup of joe in a clean mug"), Some("Coffee"));
+    assert_eq!(family_cue("hi. i need my morning brew"), Some("Coffee"));
+    assert_eq!(family_cue("a cup of tea"), None);
+    // Scrubbing every one is cleaning, not putting each in one place.
+    let d = [
+        c("all the frying pans are greasy"),
+        c("scrub em in the sink please. every single one"),
+    ];
+    assert_eq!(task(&d), Some(("Clean All X", p(&["Pan"]))));
+    // The object washed, not the fixture it is washed under.
+    let d = [
+        c("every bowl in this kitchen is filthy"),
+        c("clean em all under the faucet pls"),
+    ];
+    assert_eq!(task(&d), Some(("Clean All X", p(&["Bowl"]))));
+    // "every one of them" is all of them, each where it goes.
+    let d = [
+        c("i can never find the tv remotes"),
+        c("put every one of them on the armchair"),
+    ];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X On Y", p(&["RemoteControl", "on", "ArmChair"])))
+    );
+    // "to" says where when nothing else does.
+    let d = [c("Move all the keys to the end table, please.")];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X On Y", p(&["KeyChain", "on", "SideTable"])))
+    );
+    // Plurals in -ches, -shes and -xes.
+    let d = [
+        c("i keep losing my watches"),
+        c("could you put them all in one box for me?"),
+    ];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X In One Y", p(&["Watch", "in", "Box"])))
+    );
+}
+
+#[test]
+fn counts_read_as_people_give_them() {
+    let task = |d: &[Utterance]| detect(d).map(|t| (t.family, t.params));
+    let p = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    // Ordinary words are not near spellings of numbers; typos of numbers are.
+    assert_eq!(count_word("fine"), None);
+    assert_eq!(count_word("thre"), Some(3));
+    let d = [
+        c("make me a cooked potato slice please"),
+        f("ok, then?"),
+        c("put it on a plate when it's done. microwave is fine"),
+    ];
+    assert_eq!(
+        task(&d),
+        Some((
+            "N Cooked Slices Of X In Y",
+            p(&["1", "PotatoSliced", "on", "Plate"])
+        ))
+    );
+    // "a lettuce sandwich" names the kind; the later count is the count.
+    let d = [
+        c("make a lettuce sandwich"),
+        c("toast 2 slices of bread and add 2 slices of lettuce"),
+        f("tomato?"),
+        c("no tomato. put it all on a plate"),
+    ];
+    assert_eq!(task(&d), Some(("Sandwich", p(&["2", "0"]))));
+}
+
+#[test]
+fn a_follower_guess_the_commander_confirms_is_the_commanders() {
+    let d = [
+        c("hi. i'm so hungry"),
+        f("a sandwich?"),
+        c("yes please, on a plate"),
+    ];
+    assert_eq!(detect(&d).map(|t| t.family), Some("Sandwich"));
+    // Not confirmed: the commander's own words count.
+    let d = [
+        c("hi. i'm so hungry"),
+        f("a sandwich?"),
+        c("no, toast on a plate"),
+    ];
+    assert_eq!(detect(&d).map(|t| t.family), Some("Plate Of Toast"));
+    let w = with_confirmed_guesses(&[f("coffee?"), c("yep, in a clean mug")]);
+    assert_eq!(w[1].text, "coffee? yep, in a clean mug");
+    assert_eq!(w[0].text, "coffee?");
+}
