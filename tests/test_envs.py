@@ -206,6 +206,10 @@ def test_resets_with_their_own_seeds_or_options_build_nothing_ahead() -> None:
     assert ref.reset()[1]["seed"] == i4["seed"]
     ref.reset(options={"floorplan": 201})
     assert ref.reset()[1]["seed"] == env.reset()[1]["seed"]
+    # Closing gives up what is queued.
+    assert len(env.core.prepared()) == 2
+    env.close()
+    assert env.core.prepared() == []
 
 
 def test_a_forked_child_plays_the_starts_its_parent_prepared() -> None:

@@ -234,7 +234,11 @@ class HearthEnv(gym.Env):
         return np.concatenate([ego, top], axis=1)
 
     def close(self) -> None:
-        """Nothing to release (the core is freed with the env)."""
+        """Gives up the starts queued to be built ahead (the core and its thread are
+        freed with the env)."""
+        core = getattr(self, "_core", None)
+        if core is not None:
+            core.prepare([])
 
     def __getstate__(self) -> dict[str, Any]:
         d = self.__dict__.copy()
