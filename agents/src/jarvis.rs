@@ -526,17 +526,8 @@ impl Jarvis {
     /// holds water: the rest of the plan uses the next vessel type, one already
     /// in the map first, each type tried once. Whether it did.
     fn swap_vessel(&mut self, g: Subgoal) -> bool {
+        use crate::planner::recipes::WATER_VESSELS as VESSELS;
         use ObjectType as O;
-        const VESSELS: [ObjectType; 8] = [
-            O::Mug,
-            O::Cup,
-            O::Bowl,
-            O::Pot,
-            O::WateringCan,
-            O::Bottle,
-            O::Kettle,
-            O::WineBottle,
-        ];
         let rest = &self.plan[self.at..];
         let waters = rest
             .iter()

@@ -20,6 +20,19 @@ pub(crate) fn sg(verb: Verb, class: T) -> Subgoal {
 pub const ALL_REPEAT: usize = 3;
 
 /// The first of `options` the commander mentions, else `default`.
+/// The containers a plant is watered with, in the order a follower tries them
+/// when the one asked for is not to be had.
+pub const WATER_VESSELS: [T; 8] = [
+    T::Mug,
+    T::Cup,
+    T::Bowl,
+    T::Pot,
+    T::WateringCan,
+    T::Bottle,
+    T::Kettle,
+    T::WineBottle,
+];
+
 fn choose(mentioned: &[T], options: &[T], default: T) -> T {
     mentioned
         .iter()
@@ -131,17 +144,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
         });
     match task.family {
         "Water Plant" => {
-            let fillable = [
-                T::WateringCan,
-                T::Pot,
-                T::Kettle,
-                T::Bowl,
-                T::Cup,
-                T::Mug,
-                T::Bottle,
-                T::WineBottle,
-            ];
-            let c = choose(&mentioned, &fillable, T::Cup);
+            let c = choose(&mentioned, &WATER_VESSELS, T::Cup);
             out.push(sg(Verb::Pickup, c));
             // Filled at the sink whether or not the commander says so: the
             // container found may be empty, and filling a full one is harmless.

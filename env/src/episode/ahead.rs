@@ -46,6 +46,14 @@ impl Cell {
         self.state.lock().unwrap_or_else(|e| e.into_inner())
     }
 
+    /// Gives up a start nobody has begun (one being built is left to finish).
+    fn give_up(&self) {
+        let mut s = self.lock();
+        if matches!(*s, State::Queued) {
+            *s = State::Dropped;
+        }
+    }
+
     /// Claims a queued start for the calling thread.
     fn claim(&self) -> bool {
         let mut s = self.lock();
@@ -116,15 +124,26 @@ impl Ahead {
             .collect()
     }
 
+    /// In a forked child, lets go of the parent's worker and cells without
+    /// touching them (the thread does not exist here, and the channel and cells
+    /// may have been copied mid-use); whether it did.
+    fn leave_forked(&mut self) -> bool {
+        if self
+            .worker
+            .as_ref()
+            .is_none_or(|w| w.pid == std::process::id())
+        {
+            return false;
+        }
+        std::mem::forget(self.worker.take());
+        std::mem::forget(std::mem::take(&mut self.pending));
+        true
+    }
+
     /// The worker of this process, started if need be.
     fn worker(&mut self) -> &Worker {
         let pid = std::process::id();
-        if self.worker.as_ref().is_some_and(|w| w.pid != pid) {
-            // A forked child: the parent's thread does not exist here, and its
-            // channel and cells may have been copied mid-use, so leave them alone.
-            std::mem::forget(self.worker.take());
-            std::mem::forget(std::mem::take(&mut self.pending));
-        }
+        self.leave_forked();
         self.worker.get_or_insert_with(|| {
             let (tx, rx) = mpsc::channel::<(u64, Arc<Cell>)>();
             let cfg = self.cfg.clone();
@@ -152,10 +171,7 @@ impl Ahead {
             if seeds.contains(&s) && !keep.iter().any(|(k, _)| *k == s) {
                 keep.push((s, cell));
             } else {
-                let mut st = cell.lock();
-                if matches!(*st, State::Queued) {
-                    *st = State::Dropped;
-                }
+                cell.give_up();
             }
         }
         for &s in seeds {
@@ -183,20 +199,12 @@ impl Ahead {
     /// meanwhile); `None` when `seed` was not prepared or its build panicked. The
     /// starts prepared before `seed` are given up.
     pub fn take(&mut self, seed: u64) -> Option<Result<Episode, EpisodeError>> {
-        if self
-            .worker
-            .as_ref()
-            .is_some_and(|w| w.pid != std::process::id())
-        {
-            self.worker();
+        if self.leave_forked() {
             return None;
         }
         let at = self.pending.iter().position(|(s, _)| *s == seed)?;
         for (_, cell) in self.pending.drain(..at) {
-            let mut st = cell.lock();
-            if matches!(*st, State::Queued) {
-                *st = State::Dropped;
-            }
+            cell.give_up();
         }
         let (_, cell) = self.pending.pop_front()?;
         if cell.claim() {
@@ -225,20 +233,11 @@ impl Ahead {
 
 impl Drop for Ahead {
     fn drop(&mut self) {
-        if self
-            .worker
-            .as_ref()
-            .is_some_and(|w| w.pid != std::process::id())
-        {
-            std::mem::forget(self.worker.take());
-            std::mem::forget(std::mem::take(&mut self.pending));
-        }
-        // Otherwise dropping the sender ends the worker once its current build is
-        // done; queued cells are skipped (nobody holds them but the channel).
-        for (_, cell) in &self.pending {
-            let mut st = cell.lock();
-            if matches!(*st, State::Queued) {
-                *st = State::Dropped;
+        // Dropping the sender ends the worker once its current build is done;
+        // the queued starts are given up so that it skips them.
+        if !self.leave_forked() {
+            for (_, cell) in &self.pending {
+                cell.give_up();
             }
         }
     }
