@@ -154,7 +154,7 @@ def _episode_texts(info: dict) -> tuple:
 
 @pytest.mark.parametrize("env_id", ["hearth/Household-v0", "hearth/Pickup-v0"])
 def test_starts_built_ahead_are_the_episodes_a_reset_makes(env_id: str) -> None:
-    # A plain reset draws the next two episode seeds; a background thread builds
+    # A plain reset draws the next AHEAD episode seeds; a background thread builds
     # their starts, and the next seedless resets take them. The episodes, dialogs
     # included, are those of an env that builds nothing ahead.
     import time
@@ -168,7 +168,7 @@ def test_starts_built_ahead_are_the_episodes_a_reset_makes(env_id: str) -> None:
     assert alone.unwrapped.core.prepared() == []
     for k in range(6):
         prepared = ahead.unwrapped.core.prepared()
-        assert len(prepared) == 2 and prepared == ahead.unwrapped._peeked[1]
+        assert len(prepared) == ahead.unwrapped.AHEAD and prepared == ahead.unwrapped._peeked[1]
         if k % 2:  # let the worker finish (it must not matter)
             deadline = time.monotonic() + 5.0
             while time.monotonic() < deadline and a[1]["seed"] in prepared:
@@ -185,7 +185,7 @@ def test_starts_built_ahead_are_the_episodes_a_reset_makes(env_id: str) -> None:
 def test_resets_with_their_own_seeds_or_options_build_nothing_ahead() -> None:
     env = HouseholdEnv(width=16, height=16, floorplans=[1, 201])
     env.reset(seed=1)
-    assert len(env.core.prepared()) == 2
+    assert len(env.core.prepared()) == env.AHEAD
     # A new seed wastes what was built for the old stream once, and then the env
     # builds nothing while resets keep passing seeds.
     _, i2 = env.reset(seed=2)
@@ -195,9 +195,9 @@ def test_resets_with_their_own_seeds_or_options_build_nothing_ahead() -> None:
     # A seedless reset starts it again; options consume the stream but are built
     # where they are asked for.
     _, i4 = env.reset()
-    assert len(env.core.prepared()) == 2
+    assert len(env.core.prepared()) == env.AHEAD
     env.reset(options={"floorplan": 201})
-    assert env.core.prepared() == [env._peeked[1][0]]
+    assert env.core.prepared() == env._peeked[1] and len(env._peeked[1]) == env.AHEAD - 1
     # The seed stream is the same as without building ahead.
     ref = HouseholdEnv(width=16, height=16, floorplans=[1, 201], build_ahead=False)
     ref.reset(seed=1)
@@ -207,7 +207,7 @@ def test_resets_with_their_own_seeds_or_options_build_nothing_ahead() -> None:
     ref.reset(options={"floorplan": 201})
     assert ref.reset()[1]["seed"] == env.reset()[1]["seed"]
     # Closing gives up what is queued.
-    assert len(env.core.prepared()) == 2
+    assert len(env.core.prepared()) == env.AHEAD
     env.close()
     assert env.core.prepared() == []
 
@@ -219,7 +219,7 @@ def test_a_forked_child_plays_the_starts_its_parent_prepared() -> None:
 
     env = HouseholdEnv(width=16, height=16, floorplans=[1, 201, 301])
     env.reset(seed=5)
-    assert len(env.core.prepared()) == 2
+    assert len(env.core.prepared()) == env.AHEAD
     ctx = mp.get_context("fork")
     q = ctx.Queue()
 

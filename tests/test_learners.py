@@ -18,7 +18,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 import hearth
 from hearth import text
 from hearth.envs.vector import HearthVectorEnv
-from hearth.sb3 import HearthVecEnv
+from hearth.sb3 import HearthVecEnv, quiet_logger
 from hearth.wrappers import FlatActions, learner_env
 
 
@@ -99,6 +99,7 @@ def test_maskable_ppo_smoke_run() -> None:
     model = MaskablePPO(
         "MultiInputPolicy", venv, n_steps=32, batch_size=32, n_epochs=1, seed=0, device="cpu"
     )
+    model.set_logger(quiet_logger())
     model.learn(total_timesteps=128)
     obs = venv.reset()
     masks = get_action_masks(venv)

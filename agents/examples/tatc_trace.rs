@@ -47,7 +47,7 @@ fn main() {
             .as_ref()
             .map(|f| render::semantic_image(run.ep.world(), &f.instance));
         let action = agent.act(&View {
-            frame: frame.as_ref(),
+            frame: frame.as_deref(),
             semantic: sem.as_deref(),
             last: run.last.as_ref(),
         });

@@ -19,6 +19,7 @@ use crate::rules::{self, Event};
 use crate::scene::{self, SceneError};
 use crate::world::{ObjectId, World};
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 /// TEACh's limit on predicted actions per episode.
@@ -85,6 +86,16 @@ pub struct Sim {
     steps: u32,
     failures: u32,
     done: bool,
+    /// The world's generation (see [`Sim::generation`]).
+    generation: u64,
+}
+
+/// The source of world generations: each new or changed world takes the next
+/// number, so no two different world states share one in a process.
+static GENERATIONS: AtomicU64 = AtomicU64::new(1);
+
+fn next_generation() -> u64 {
+    GENERATIONS.fetch_add(1, Ordering::Relaxed)
 }
 
 /// The navigation grid depends only on a floorplan's fixed furniture, so it is
@@ -102,6 +113,16 @@ fn cached_nav(floorplan: u32, compute: impl FnOnce() -> NavGrid) -> Arc<NavGrid>
         c.insert(floorplan, nav.clone());
     }
     nav
+}
+
+/// The navigation grid of `world`: its floorplan's shared grid for a generated
+/// home, computed afresh for a hand-built one (floorplan 0).
+fn nav_of(physics: &Physics, world: &World) -> Arc<NavGrid> {
+    if world.floorplan == 0 {
+        Arc::new(physics.nav_grid(world))
+    } else {
+        cached_nav(world.floorplan, || physics.nav_grid(world))
+    }
 }
 
 /// Resolution of an image point to an object.
@@ -128,13 +149,16 @@ impl Sim {
             steps: 0,
             failures: 0,
             done: false,
+            generation: next_generation(),
         })
     }
 
-    /// An episode starting from an arbitrary world (tests, restored games).
+    /// An episode starting from an arbitrary world (tests, restored games, the
+    /// solver's copies). A world of a generated home (floorplan id > 0) shares its
+    /// floorplan's navigation grid.
     pub fn from_world(world: World) -> Sim {
         let physics = Physics::new(&world);
-        let nav = Arc::new(physics.nav_grid(&world));
+        let nav = nav_of(&physics, &world);
         Sim {
             world,
             physics,
@@ -142,6 +166,7 @@ impl Sim {
             steps: 0,
             failures: 0,
             done: false,
+            generation: next_generation(),
         }
     }
 
@@ -156,6 +181,14 @@ impl Sim {
     /// The navigation grid of this home.
     pub fn nav(&self) -> &NavGrid {
         &self.nav
+    }
+    /// The generation of the world: it changes whenever the world may have
+    /// changed (a successful action other than Stop and Text, an edit, a
+    /// restore), and only then, so equal generations of one `Sim` and its clones
+    /// mean equal worlds. A failed action leaves the world as it was. Caches of
+    /// what depends only on the world (the rendered view) key on it.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
     /// Steps taken so far.
     pub fn steps(&self) -> u32 {
@@ -184,6 +217,7 @@ impl Sim {
     pub fn edit(&mut self, f: impl FnOnce(&mut World)) {
         f(&mut self.world);
         self.physics.sync(&self.world);
+        self.generation = next_generation();
     }
 
     /// Saves the episode state.
@@ -199,11 +233,7 @@ impl Sim {
     pub fn from_snapshot(s: &Snapshot) -> Sim {
         let world = s.world.clone();
         let physics = Physics::new(&world);
-        let nav = if world.floorplan == 0 {
-            Arc::new(physics.nav_grid(&world))
-        } else {
-            cached_nav(world.floorplan, || physics.nav_grid(&world))
-        };
+        let nav = nav_of(&physics, &world);
         Sim {
             world,
             physics,
@@ -211,6 +241,7 @@ impl Sim {
             steps: s.steps,
             failures: s.failures,
             done: s.done,
+            generation: next_generation(),
         }
     }
 
@@ -222,14 +253,10 @@ impl Sim {
         self.steps = s.steps;
         self.failures = s.failures;
         self.done = s.done;
+        self.generation = next_generation();
         self.physics = Physics::new(&self.world);
         if !same_home {
-            let (physics, world) = (&self.physics, &self.world);
-            self.nav = if world.floorplan == 0 {
-                Arc::new(physics.nav_grid(world))
-            } else {
-                cached_nav(world.floorplan, || physics.nav_grid(world))
-            };
+            self.nav = nav_of(&self.physics, &self.world);
         }
     }
 
@@ -291,6 +318,9 @@ impl Sim {
             self.steps += 1;
             self.dispatch(action, &mut events)
         };
+        if outcome.is_ok() && !matches!(action.kind, ActionKind::Stop | ActionKind::Text) {
+            self.generation = next_generation();
+        }
         if !self.done {
             if outcome.is_err() {
                 self.failures += 1;
@@ -594,7 +624,11 @@ impl Sim {
         if !self.world.agent.reaches(hit) {
             return Err(Failure::TooFar);
         }
-        crate::interact::apply(&mut self.world, &self.physics, kind, target, hit, events)
+        let r = crate::interact::apply(&mut self.world, &self.physics, kind, target, hit, events);
+        if r.is_ok() {
+            self.generation = next_generation();
+        }
+        r
     }
 
     fn no_target_failure(&self, kind: ActionKind, under: Option<ObjectId>) -> Failure {

@@ -9,8 +9,11 @@ are uniform over its actions. Every rate is env steps per second of wall time wi
 the resets counted. A single env builds its next starts on a background thread while
 an episode runs (``build_ahead``, on by default, so random play uses a second core for
 that); the ``build_ahead=False`` case plays on one thread, and the reset case times
-resets back to back with nothing built ahead (the reset's own cost). Medians over runs,
-measured one after the other in one process, so compare ratios within one report.
+resets back to back with nothing built ahead (the reset's own cost). Medians over runs
+in one process. A shared machine's speed drifts within seconds, so each run of a
+random-play case is paired with a MiniGrid run just before it, and the ratio to
+MiniGrid is the median of those pairs' ratios (a single env's worker may finish the
+few starts queued for it while MiniGrid runs: at most ``AHEAD`` resets' work per pair).
 """
 
 from __future__ import annotations
@@ -273,8 +276,9 @@ def _row(label: str, value: str, note: str = "") -> None:
 def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[str, Any]:
     """The env cases (a table printed as they finish); returns them for the JSON report.
 
-    Keys: ``random play`` (per case: median steps/s, runs, resolution, dialog, and the
-    ratio to MiniGrid when it is installed), ``reset`` (median and p99 ms, count),
+    Keys: ``random play`` (per case: median steps/s, runs, resolution, dialog, and, when
+    MiniGrid is installed, its paired runs and the median of the pairs' ratios),
+    ``reset`` (median and p99 ms, count),
     ``step overhead`` (Gymnasium ``env.step`` and ``Sim.step`` steps/s and their ratio),
     ``vector`` (per (envs, threads): median env steps/s, cpu/wall) and
     ``vector scaling`` (2 threads over 1 at N envs, with and without dialogs).
@@ -288,18 +292,21 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
 
     print("  random actions, resets included (steps/s):", flush=True)
     mg_play = minigrid_player(seed)
-    mg = None
-    if mg_play is not None:
-        mg, rs = median_of(mg_play)
-        out["random play"]["MiniGrid-Empty-8x8-v0"] = {"median_steps_per_s": mg, "runs": rs}
-        _row("MiniGrid-Empty-8x8-v0 (gym.make)", f"{mg:,.0f}")
-    else:
+    if mg_play is None:
         print("  (minigrid not installed: `pip install minigrid` to measure the peer)")
+    mg_all: list[float] = []
     for res in RESOLUTIONS:
         for dialog, solvable, ahead, suffix in VARIANTS:
             label = f"Household-v0 rgb {res}x{res}{suffix}"
             env = household(res, ["rgb"], dialog, solvable, ahead)
-            med, rs = median_of(env_player(env, seed))
+            play = env_player(env, seed)
+            rs, mgs = [], []
+            for _ in range(runs):
+                if mg_play is not None:
+                    mgs.append(rate(mg_play, seconds))
+                rs.append(rate(play, seconds))
+            env.close()
+            med = statistics.median(rs)
             case = {
                 "median_steps_per_s": med,
                 "runs": rs,
@@ -309,11 +316,18 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
                 "build_ahead": ahead,
             }
             note = ""
-            if mg:
-                case["vs_minigrid"] = med / mg
-                note = f"{med / mg:.2f}x MiniGrid"
+            if mgs:
+                ratio = statistics.median(r / m for r, m in zip(rs, mgs, strict=True))
+                case["vs_minigrid"] = ratio
+                case["minigrid_runs"] = mgs
+                mg_all += mgs
+                note = f"{ratio:.2f}x MiniGrid (paired)"
             out["random play"][label] = case
             _row(label, f"{med:,.0f}", note)
+    if mg_all:
+        mg = statistics.median(mg_all)
+        out["random play"]["MiniGrid-Empty-8x8-v0"] = {"median_steps_per_s": mg, "runs": mg_all}
+        _row("MiniGrid-Empty-8x8-v0 (gym.make), all paired runs", f"{mg:,.0f}")
 
     print("  reset (ms), back to back with nothing built ahead:", flush=True)
     out["reset"] = {}

@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
+from stable_baselines3.common.logger import Logger
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from hearth._core import InvalidOptionError
@@ -154,3 +155,10 @@ class HearthVecEnv(VecEnv):
     def env_is_wrapped(self, wrapper_class: type, indices: VecEnvIndices = None) -> list[bool]:
         """No per-env Gymnasium wrappers exist."""
         return [False for _ in self._indices(indices)]
+
+
+def quiet_logger() -> Logger:
+    """An SB3 logger that writes nothing anywhere. SB3's default logger of a
+    ``verbose=0`` model still makes an empty ``SB3-<date>`` folder in the temp
+    directory on every ``learn()``; ``model.set_logger(quiet_logger())`` makes none."""
+    return Logger(folder=None, output_formats=[])

@@ -247,10 +247,13 @@ impl EnvCore {
             .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before step()"))
     }
     fn do_step<'py>(&mut self, py: Python<'py>, a: Action) -> PyResult<StepTuple<'py>> {
+        let frame = self.cfg.obs.needs_frame();
         let ep = self.ep_mut()?;
-        let (s, o): (StepOut, _) = py
-            .detach(|| guard("step", || ep.step(a).map(|s| (s, ep.observe()))))?
-            .map_err(episode_error)?;
+        let mut run = || guard("step", || ep.step(a).map(|s| (s, ep.observe())));
+        // A step without a frame takes microseconds, less than letting go of the
+        // GIL and taking it back; one that renders lets other Python threads run.
+        let (s, o): (StepOut, _) =
+            if frame { py.detach(run) } else { run() }?.map_err(episode_error)?;
         Ok((
             obs::single(py, &self.cfg, o)?,
             s.reward,

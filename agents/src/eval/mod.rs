@@ -355,7 +355,7 @@ pub fn evaluate_watched(
                 _ => None,
             };
             let action = agent.act(&View {
-                frame: frame.as_ref(),
+                frame: frame.as_deref(),
                 semantic: semantic.as_deref(),
                 last: run.last.as_ref(),
             });

@@ -30,12 +30,19 @@ pub struct Slot {
 }
 
 impl Episode {
-    /// Recomputes the target slots (no-op without slots).
+    /// Recomputes the target slots (no-op without slots, or when the world is
+    /// the one they were computed for).
     pub(super) fn refresh_slots(&mut self) {
-        self.slots.clear();
         if self.cfg.slots == 0 {
+            self.slots.clear();
             return;
         }
+        let generation = self.sim.generation();
+        if self.slots_of == Some(generation) {
+            return;
+        }
+        self.slots_of = Some(generation);
+        self.slots.clear();
         let cam = self.sim.camera(TARGET_RES, TARGET_RES);
         let f = render::render(self.sim.world(), &cam);
         let n = self.sim.world().objects.len();

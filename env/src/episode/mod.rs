@@ -50,6 +50,7 @@ use crate::sim::{Sim, SimError, Snapshot, StepResult, MAX_FAILURES, MAX_STEPS};
 use crate::task::InstanceResult;
 use crate::world::World;
 use serde::{Deserialize, Serialize};
+use std::sync::{Arc, Mutex};
 
 /// Depth values are clamped to this many metres (the renderer's "nothing" is infinity).
 pub const MAX_DEPTH: f32 = 20.0;
@@ -182,6 +183,43 @@ pub struct Episode {
     truncated: bool,
     last: Option<StepResult>,
     slots: Vec<Slot>,
+    /// The world generation the slots were computed for.
+    slots_of: Option<u64>,
+    /// The last frame at the configured resolution.
+    view: ViewCache,
+}
+
+/// The last frame rendered at an episode's resolution and the world generation
+/// it shows: a step that leaves the world as it was (a failed action, Stop)
+/// reuses it, the same pixels without a second render.
+#[derive(Default)]
+struct ViewCache(Mutex<Option<(u64, Arc<Frame>)>>);
+
+impl ViewCache {
+    fn get(&self, generation: u64) -> Option<Arc<Frame>> {
+        let c = self.0.lock().ok()?;
+        c.as_ref()
+            .filter(|(g, _)| *g == generation)
+            .map(|(_, f)| f.clone())
+    }
+    fn put(&self, generation: u64, f: Arc<Frame>) {
+        if let Ok(mut c) = self.0.lock() {
+            *c = Some((generation, f));
+        }
+    }
+}
+
+impl Clone for ViewCache {
+    fn clone(&self) -> ViewCache {
+        ViewCache(Mutex::new(self.0.lock().ok().and_then(|c| c.clone())))
+    }
+}
+
+impl std::fmt::Debug for ViewCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let g = self.0.lock().ok().and_then(|c| c.as_ref().map(|(g, _)| *g));
+        f.debug_tuple("ViewCache").field(&g).finish()
+    }
 }
 
 impl Episode {
@@ -226,6 +264,8 @@ impl Episode {
             truncated: false,
             last: None,
             slots: Vec::new(),
+            slots_of: None,
+            view: ViewCache::default(),
         };
         ep.refresh_slots();
         ep
@@ -296,13 +336,21 @@ impl Episode {
         Ok(out)
     }
 
-    /// The frame at the configured resolution (`None` without an image key).
-    pub fn frame(&self) -> Option<Frame> {
+    /// The frame at the configured resolution (`None` without an image key):
+    /// rendered once per world state (a step that changes nothing shows the
+    /// same frame).
+    pub fn frame(&self) -> Option<Arc<Frame>> {
         if !self.cfg.obs.needs_frame() {
             return None;
         }
+        let generation = self.sim.generation();
+        if let Some(f) = self.view.get(generation) {
+            return Some(f);
+        }
         let cam = self.sim.camera(self.cfg.width, self.cfg.height);
-        Some(render::render(self.sim.world(), &cam))
+        let f = Arc::new(render::render(self.sim.world(), &cam));
+        self.view.put(generation, f.clone());
+        Some(f)
     }
 
     /// The observation now (renders once if an image key is on).
@@ -326,7 +374,7 @@ impl Episode {
                 o.instance = f.instance.iter().map(|v| *v as i32).collect();
             }
             if k.rgb {
-                o.rgb = f.rgb;
+                o.rgb = f.rgb.clone();
             }
         }
         o

@@ -764,3 +764,93 @@ fn a_start_solved_before_is_the_start_solved_afresh() {
         assert_eq!(fresh.as_deref(), Some(a.dialog()), "seed {seed}");
     }
 }
+
+/// Random actions (ids 0..=16 and Text, points spread over the image) from a
+/// small xorshift stream.
+fn random_actions(seed: u64, n: usize) -> Vec<Action> {
+    let mut s = seed | 1;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        s
+    };
+    (0..n)
+        .map(|_| {
+            let id = (next() % 18) as i64;
+            let (x, y) = (
+                (next() % 1000) as f32 / 999.0,
+                (next() % 1000) as f32 / 999.0,
+            );
+            Sim::decode_action(id, x, y).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn a_step_that_fails_or_stops_leaves_the_world_and_its_generation_as_they_were() {
+    // The frame cache relies on it: the generation changes exactly when an action
+    // other than Stop and Text succeeds, and a failed action changes nothing.
+    let cfg = EnvConfig {
+        width: 16,
+        height: 16,
+        ..EnvConfig::household()
+    };
+    let (mut failed, mut changed) = (0, 0);
+    for seed in 0..6u64 {
+        let mut ep = Episode::new(cfg.clone(), seed, ResetSpec::default()).unwrap();
+        for a in random_actions(seed + 1, 400) {
+            if ep.is_over() {
+                ep = Episode::new(cfg.clone(), seed + 100, ResetSpec::default()).unwrap();
+            }
+            let (before, g) = (ep.world().clone(), ep.sim().generation());
+            let r = ep.step(a).unwrap().result;
+            let quiet = matches!(a.kind, ActionKind::Stop | ActionKind::Text);
+            if !r.success || quiet {
+                assert_eq!(ep.world(), &before, "{a:?} changed the world: {r:?}");
+                assert_eq!(ep.sim().generation(), g, "{a:?}");
+                failed += usize::from(!r.success && a.kind.is_interaction());
+            } else {
+                assert_ne!(ep.sim().generation(), g, "{a:?}");
+                changed += 1;
+            }
+        }
+    }
+    assert!(
+        failed > 300 && changed > 300,
+        "{failed} failed interactions, {changed} changes"
+    );
+}
+
+#[test]
+fn the_observation_and_slots_of_a_step_are_those_rendered_afresh() {
+    // Frames and slots are computed once per world state; whatever the steps did,
+    // what a step returns is what a fresh render and a fresh episode give.
+    let cfg = EnvConfig {
+        width: 40,
+        height: 30,
+        obs: ObsKeys::from_names(&["rgb", "depth", "instance", "semantic"]).unwrap(),
+        slots: 3,
+        ..EnvConfig::household()
+    };
+    let mut reused = 0;
+    for seed in 0..3u64 {
+        let mut ep = Episode::new(cfg.clone(), seed, ResetSpec::default()).unwrap();
+        let mut last = ep.frame().unwrap();
+        for a in random_actions(seed + 7, 150) {
+            if ep.is_over() {
+                break;
+            }
+            ep.step(a).unwrap();
+            let f = ep.frame().unwrap();
+            reused += usize::from(std::sync::Arc::ptr_eq(&f, &last));
+            let fresh = render::render(ep.world(), &ep.sim().camera(40, 30));
+            assert_eq!(*f, fresh, "seed {seed}, after {a:?}");
+            let again = Episode::from_state(cfg.clone(), ep.state()).unwrap();
+            assert_eq!(ep.slots(), again.slots(), "seed {seed}, after {a:?}");
+            assert_eq!(ep.observe(), again.observe());
+            last = f;
+        }
+    }
+    assert!(reused > 50, "only {reused} frames reused");
+}

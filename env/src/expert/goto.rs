@@ -8,7 +8,7 @@
 //! capped at [`MAX_RENDERS`] per choice (after a pose has been found).
 
 use super::nav::{grid_pose, Search};
-use super::view::{prefilter, shows_usable, usable_pixels, world_at, Pixel, PITCHES};
+use super::view::{prefilter, shows_usable_at, usable_pixels, Pixel, PITCHES};
 use super::{human, step, Expert, Reason};
 use crate::action::{Action, ActionKind};
 use crate::geom::Pose;
@@ -118,8 +118,7 @@ fn choose(
                 continue;
             }
             renders += 1;
-            let w = world_at(sim, *p, pitch);
-            if shows_usable(&w, &w.agent, target, MIN_PIXELS) {
+            if shows_usable_at(sim, *p, pitch, target, MIN_PIXELS) {
                 best = Some((cost, *p, pitch));
                 break;
             }

@@ -12,7 +12,7 @@ use crate::catalog::{Affordances, Surface};
 use crate::geom::Aabb;
 use crate::geom::Pose;
 use crate::geom::Vec3;
-use crate::render::{box_rect, mesh_bounds, render_region, Camera};
+use crate::render::{box_rect, mesh_bounds, render_region_within, Camera};
 use crate::sim::{Sim, TARGET_RES};
 use crate::world::{body_at, Agent, ObjectId, World, REACH};
 
@@ -63,6 +63,20 @@ pub fn shows_usable(world: &World, agent: &Agent, target: ObjectId, n: usize) ->
         })
 }
 
+/// [`shows_usable`] with the agent at `pose` and pitch `pitch` ([`world_at`]):
+/// the world is copied only when the agent carries something (the renderer
+/// never reads where the agent stands, only the camera does).
+pub fn shows_usable_at(sim: &Sim, pose: Pose, pitch: i16, target: ObjectId, n: usize) -> bool {
+    let world = sim.world();
+    if world.agent.held.is_some() {
+        let w = world_at(sim, pose, pitch);
+        return shows_usable(&w, &w.agent, target, n);
+    }
+    let mut a = world.agent.moved_to(pose);
+    a.pitch = pitch;
+    shows_usable(world, &a, target, n)
+}
+
 /// Calls `f` on the usable pixels of `target` in row-major order until it
 /// returns true; returns whether it did.
 fn scan_usable(
@@ -85,12 +99,13 @@ fn scan_usable(
         return false;
     };
     let (x0, y0, x1, y1) = box_rect(&cam, &near);
-    let frame = render_region(world, &cam, x0, y0, x1, y1);
+    // A hit lies at least its planar depth from the eye, so a pixel deeper than
+    // this is out of reach whatever its direction (the slack covers rounding);
+    // what lies wholly beyond it cannot change the nearer pixels.
+    let deepest = REACH_MARGIN + body.distance(cam.eye) + 0.01;
+    let frame = render_region_within(world, &cam, (x0, y0, x1, y1), deepest);
     let (fwd, _, _) = cam.basis();
     let want = target.instance();
-    // A hit lies at least its planar depth from the eye, so a pixel deeper than
-    // this is out of reach whatever its direction (the slack covers rounding).
-    let deepest = REACH_MARGIN + body.distance(cam.eye) + 0.01;
     let r = TARGET_RES as f32;
     for (i, (v, depth)) in frame.instance.iter().zip(&frame.depth).enumerate() {
         if *v != want || *depth > deepest {

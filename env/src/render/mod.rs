@@ -205,7 +205,9 @@ const VOID: [u8; 3] = [34, 36, 44];
 /// Ceiling colour.
 const CEILING: [f32; 3] = [200.0, 198.0, 192.0];
 
-/// Rasterizes rectangle [x0, x1) x [y0, y1) into a frame of its size.
+/// Rasterizes rectangle [x0, x1) x [y0, y1) into a frame of its size, leaving
+/// out objects whose boxes lie wholly beyond planar depth `far`.
+#[allow(clippy::too_many_arguments)]
 fn draw(
     world: &World,
     camera: &Camera,
@@ -214,6 +216,7 @@ fn draw(
     x1: usize,
     y1: usize,
     rgb: bool,
+    far: f32,
 ) -> Frame {
     let (x1, y1) = (x1.min(camera.width), y1.min(camera.height));
     let (w, h) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
@@ -242,9 +245,18 @@ fn draw(
             id: &mut frame.instance,
             mats: &mut mats,
         };
+        let beyond = |b: &crate::geom::Aabb| {
+            far.is_finite() && {
+                let (c, h, f) = (b.center(), b.half(), view.fwd);
+                (c - view.eye).dot(f) - (f.x.abs() * h.x + f.y.abs() * h.y + f.z.abs() * h.z) > far
+            }
+        };
         for o in &world.objects {
-            if o.alive && frustum.sees(&mesh::bounds(o)) && !world.is_hidden(o.id) {
-                mesh::draw(&mut t, o, world.room.kind);
+            if o.alive {
+                let b = mesh::bounds(o);
+                if frustum.sees(&b) && !beyond(&b) && !world.is_hidden(o.id) {
+                    mesh::draw(&mut t, o, world.room.kind);
+                }
             }
         }
         let r = &world.room;
@@ -252,7 +264,7 @@ fn draw(
             min: Vec3::new(0.0, r.height, 0.0),
             max: Vec3::new(r.width, r.height + 0.01, r.depth),
         };
-        if frustum.sees(&ceiling) {
+        if frustum.sees(&ceiling) && !beyond(&ceiling) {
             mesh::cuboid(
                 &mut t,
                 &mesh::Look::unlit(CEILING, 0),
@@ -404,7 +416,16 @@ pub fn mesh_bounds(o: &crate::world::Object) -> crate::geom::Aabb {
 
 /// Renders the world from a camera.
 pub fn render(world: &World, camera: &Camera) -> Frame {
-    draw(world, camera, 0, 0, camera.width, camera.height, true)
+    draw(
+        world,
+        camera,
+        0,
+        0,
+        camera.width,
+        camera.height,
+        true,
+        f32::INFINITY,
+    )
 }
 
 /// Renders only the pixels of rectangle [x0, x1) x [y0, y1) of the camera's image
@@ -419,5 +440,23 @@ pub fn render_region(
     x1: usize,
     y1: usize,
 ) -> Frame {
-    draw(world, camera, x0, y0, x1, y1, false)
+    draw(world, camera, x0, y0, x1, y1, false, f32::INFINITY)
 }
+
+/// [`render_region`] for the pixels nearer than `depth` (planar, metres): every
+/// pixel whose depth in the full image is at most `depth` holds the same depth
+/// and instance id here, bit for bit; pixels deeper than that may differ. Objects
+/// that lie wholly beyond `depth` (with a margin far above rounding) are not
+/// drawn: they can neither win nor tie such a pixel, nor change which of the
+/// others does.
+pub fn render_region_within(
+    world: &World,
+    camera: &Camera,
+    (x0, y0, x1, y1): (usize, usize, usize, usize),
+    depth: f32,
+) -> Frame {
+    draw(world, camera, x0, y0, x1, y1, false, depth + DEPTH_MARGIN)
+}
+
+/// The slack of [`render_region_within`]'s depth cut (metres).
+const DEPTH_MARGIN: f32 = 0.05;

@@ -272,16 +272,57 @@ impl Target<'_> {
             let (a, b) = ((lo - ci0) as usize, (hi - ci0) as usize + 1);
             let zrow = &mut self.w[row + a..row + b];
             let irow = &mut self.id[row + a..row + b];
-            // Column indices are exact integers in f32 (< 2^24), so stepping
-            // `fi` equals converting each column: depth stays start-independent.
-            let mut fi = lo as f32;
-            for (z, id) in zrow.iter_mut().zip(irow.iter_mut()) {
-                let w = wrow + wa32 * fi;
-                let win = w > *z;
-                *z = if win { w } else { *z };
-                *id = if win { mat } else { *id };
-                fi += 1.0;
+            depth_test(zrow, irow, wrow, wa32, lo as f32, mat);
+        }
+    }
+}
+
+/// The depth test of one span: pixel `k` takes `1 / z = wrow + wa * (lo + k)` and
+/// `mat` where that is nearer than what it holds. Column indices are exact
+/// integers in f32 (< 2^24), so `lo + k` is the column itself and the depth stays
+/// start-independent; four pixels at a time with SSE2 (every x86-64 has it), the
+/// same IEEE operations in the same order as one at a time, so the same bits.
+#[inline]
+fn depth_test(z: &mut [f32], id: &mut [u32], wrow: f32, wa: f32, lo: f32, mat: u32) {
+    let n = z.len().min(id.len());
+    #[allow(unused_mut)]
+    let mut done = 0;
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline; every load and store below
+        // stays inside `z[..n]` and `id[..n]` (k + 4 <= n).
+        unsafe {
+            let (vw, va, vm) = (
+                _mm_set1_ps(wrow),
+                _mm_set1_ps(wa),
+                _mm_set1_epi32(mat as i32),
+            );
+            let mut col = _mm_add_ps(_mm_set1_ps(lo), _mm_setr_ps(0.0, 1.0, 2.0, 3.0));
+            let four = _mm_set1_ps(4.0);
+            while done + 4 <= n {
+                let zp = z.as_mut_ptr().add(done);
+                let ip = id.as_mut_ptr().add(done) as *mut __m128i;
+                let w = _mm_add_ps(vw, _mm_mul_ps(va, col));
+                let old = _mm_loadu_ps(zp);
+                let win = _mm_cmpgt_ps(w, old);
+                _mm_storeu_ps(zp, _mm_or_ps(_mm_and_ps(win, w), _mm_andnot_ps(win, old)));
+                let wi = _mm_castps_si128(win);
+                let oi = _mm_loadu_si128(ip);
+                _mm_storeu_si128(
+                    ip,
+                    _mm_or_si128(_mm_and_si128(wi, vm), _mm_andnot_si128(wi, oi)),
+                );
+                col = _mm_add_ps(col, four);
+                done += 4;
             }
+        }
+    }
+    for k in done..n {
+        let w = wrow + wa * (lo + k as f32);
+        if w > z[k] {
+            z[k] = w;
+            id[k] = mat;
         }
     }
 }

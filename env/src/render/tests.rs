@@ -317,6 +317,44 @@ fn regions_equal_the_same_rectangle_of_the_full_frame() {
 }
 
 #[test]
+fn a_region_within_a_depth_equals_the_full_frame_up_to_that_depth() {
+    let w = sample_room();
+    let mut cut_any = false;
+    for (eye, yaw, pitch) in [
+        (v(2.0, 1.5, 1.0), 0.0, 30.0),
+        (v(2.0, 1.5, 1.0), 90.0, 0.0),
+        (v(1.0, 1.5, 1.75), 0.0, 60.0),
+        (v(3.0, 1.5, 2.0), 270.0, -30.0),
+    ] {
+        let c = cam(eye, yaw, pitch, 120, 120);
+        let full = render(&w, &c);
+        for depth in [0.3f32, 0.8, 1.5, 2.5, 6.0] {
+            for rect in [(0, 0, 120, 120), (30, 50, 90, 110)] {
+                let r = render_region_within(&w, &c, rect, depth);
+                let (x0, y0, x1, y1) = rect;
+                for y in y0..y1 {
+                    for x in x0..x1 {
+                        let (fi, fd) = at(&full, x, y);
+                        let (ri, rd) = at(&r, x - x0, y - y0);
+                        if fd <= depth {
+                            assert_eq!(fi, ri, "instance at {x},{y} within {depth}");
+                            assert_eq!(fd.to_bits(), rd.to_bits(), "depth at {x},{y}");
+                        } else {
+                            // Beyond the cut a pixel shows what the full frame shows
+                            // there or something farther, never something nearer.
+                            assert!(rd >= fd, "{x},{y}: {rd} nearer than {fd}");
+                            cut_any |= ri != fi;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // The objects wholly beyond the cut were left out somewhere.
+    assert!(cut_any);
+}
+
+#[test]
 fn rendering_is_deterministic() {
     let w = sample_room();
     let c = Camera::egocentric(&w.agent, 300, 300);

@@ -109,7 +109,7 @@ class HearthEnv(gym.Env):
         return obs, info
 
     #: How many next plain starts a single env has built ahead.
-    AHEAD: ClassVar[int] = 2
+    AHEAD: ClassVar[int] = 4
 
     def _plain(self, opts: dict[str, Any]) -> bool:
         """Whether a reset with these parsed options is the core's plain start of its

@@ -82,7 +82,7 @@ class HouseholdEnv(HearthEnv):
     ``hearth.InvalidTaskError``), ``solvable_only`` (default True; False plays the first
     task drawn whether or not the expert can solve it, about 4 % of them it cannot, and
     without the dialog a reset then skips the solver and costs about a third),
-    ``build_ahead`` (default True: after a plain reset the env draws the next two episode
+    ``build_ahead`` (default True: after a plain reset the env draws the next four episode
     seeds of its stream and a background thread builds their starts while the episode
     runs, so that the next seedless plain reset takes its start ready-made; the episodes
     are the same either way, and nothing is built while resets pass their own seeds or

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from hearth.sb3 import HearthVecEnv
+from hearth.sb3 import HearthVecEnv, quiet_logger
 
 EVAL_SEED = 1_000_000
 
@@ -96,6 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         device="cpu",
         verbose=0,
     )
+    model.set_logger(quiet_logger())
 
     def trained(obs: dict[str, np.ndarray], masks: np.ndarray) -> np.ndarray:
         action, _ = model.predict(obs, action_masks=masks, deterministic=True)

@@ -292,6 +292,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     from sb3_contrib import MaskablePPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecMonitor
 
+    from hearth.sb3 import quiet_logger
+
     torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -330,6 +332,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         device="cpu",
         verbose=0,
     )
+    model.set_logger(quiet_logger())
 
     def trained(obs: np.ndarray, masks: np.ndarray) -> np.ndarray:
         action, _ = model.predict(obs, action_masks=masks, deterministic=args.deterministic_eval)
