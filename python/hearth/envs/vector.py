@@ -40,6 +40,8 @@ INFO_KEYS = (
     "action",
     "action_success",
 )
+# Each info key with the key of its Gymnasium presence mask.
+_INFO_MASK_KEYS = tuple((k, "_" + k) for k in INFO_KEYS)
 
 
 class HearthVectorEnv(VectorEnv):
@@ -194,7 +196,11 @@ class HearthVectorEnv(VectorEnv):
         build those starts ahead (a plain reset with that seed takes the built start,
         the same episode; with one thread nothing is built)."""
         if self._threads > 1 and not self._custom_autoreset():
-            self._core.prepare([self._peek_seed(i) for i in range(self.num_envs)])
+            nxt = self._next_seeds
+            if None in nxt:
+                for i in range(self.num_envs):
+                    self._peek_seed(i)
+            self._core.prepare(list(nxt))
 
     def _reset_envs(
         self, seeds: list[int], mask: np.ndarray, opts: dict[str, Any]
@@ -210,9 +216,10 @@ class HearthVectorEnv(VectorEnv):
 
     def _info(self, raw: dict[str, np.ndarray]) -> dict[str, Any]:
         info: dict[str, Any] = {}
-        for k in INFO_KEYS:
+        every = np.ones(self.num_envs, dtype=bool)
+        for k, mask_key in _INFO_MASK_KEYS:
             info[k] = raw[k]
-            info["_" + k] = np.ones(self.num_envs, dtype=bool)
+            info[mask_key] = every.copy()
         return info
 
     def _actions(self, actions: Any) -> tuple[np.ndarray, np.ndarray | None]:
