@@ -30,6 +30,9 @@ def rllib_tatc() -> ModuleType:
     return _example("rllib_tatc")
 
 
+# PettingZoo's parallel_api_test checks that reset takes options by passing
+# {"options": 1}, which the TATC env rightly warns it ignores.
+@pytest.mark.filterwarnings(r"ignore:ignoring unknown reset options \['options'\]")
 def test_simple_tatc_keeps_the_parallel_api(rllib_tatc: ModuleType, dataset: Path) -> None:
     env = rllib_tatc.SimpleTatc(size=16, max_cycles=20, data=str(dataset))
     parallel_api_test(env, num_cycles=40)
