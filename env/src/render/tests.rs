@@ -283,15 +283,20 @@ fn an_open_drawer_slides_out_of_its_front() {
     assert!(near(&open) < near(&closed) - 0.2);
 }
 
-#[test]
-fn regions_equal_the_same_rectangle_of_the_full_frame() {
-    let w = sample_room();
-    for (eye, yaw, pitch) in [
+/// Camera poses (eye, yaw, pitch) over `sample_room` for the region tests.
+fn region_views() -> [(Vec3, f32, f32); 4] {
+    [
         (v(2.0, 1.5, 1.0), 0.0, 30.0),
         (v(2.0, 1.5, 1.0), 90.0, 0.0),
         (v(1.0, 1.5, 1.75), 0.0, 60.0),
         (v(3.0, 1.5, 2.0), 270.0, -30.0),
-    ] {
+    ]
+}
+
+#[test]
+fn regions_equal_the_same_rectangle_of_the_full_frame() {
+    let w = sample_room();
+    for (eye, yaw, pitch) in region_views() {
         let c = cam(eye, yaw, pitch, 300, 300);
         let full = render(&w, &c);
         for (x0, y0, x1, y1) in [
@@ -320,12 +325,7 @@ fn regions_equal_the_same_rectangle_of_the_full_frame() {
 fn a_region_within_a_depth_equals_the_full_frame_up_to_that_depth() {
     let w = sample_room();
     let mut cut_any = false;
-    for (eye, yaw, pitch) in [
-        (v(2.0, 1.5, 1.0), 0.0, 30.0),
-        (v(2.0, 1.5, 1.0), 90.0, 0.0),
-        (v(1.0, 1.5, 1.75), 0.0, 60.0),
-        (v(3.0, 1.5, 2.0), 270.0, -30.0),
-    ] {
+    for (eye, yaw, pitch) in region_views() {
         let c = cam(eye, yaw, pitch, 120, 120);
         let full = render(&w, &c);
         for depth in [0.3f32, 0.8, 1.5, 2.5, 6.0] {
