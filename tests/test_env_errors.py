@@ -46,6 +46,14 @@ P = np.array([0.5, 0.5], np.float32)
         ({"action": 9, "point": [-0.1, 0.5]}, hearth.InvalidPointError, "[0, 1]"),
         ({"action": 9, "point": [0.5]}, hearth.InvalidPointError, "shape (2,)"),
         ({"action": 9, "point": "middle"}, hearth.InvalidPointError, "two numbers"),
+        # The shape the action space samples, which the core reads in one call.
+        ({"action": np.int64(17), "point": P}, hearth.InvalidActionError, "0-16"),
+        (
+            {"action": 9, "point": np.array([0.5, 1.5], np.float32)},
+            hearth.InvalidPointError,
+            "[0, 1]",
+        ),
+        ({"action": 9, "point": np.array([math.nan, 0.5])}, hearth.InvalidPointError, "[0, 1]"),
     ],
 )
 def test_bad_actions(env: HouseholdEnv, action: object, error: type, words: str) -> None:
@@ -120,5 +128,35 @@ def test_step_before_reset_and_after_the_end() -> None:
     assert terminated
     with pytest.raises(hearth.EpisodeFinishedError, match="over"):
         raw.step({"action": 1, "point": P})
+    with pytest.raises(hearth.EpisodeFinishedError, match="over"):
+        raw.step({"action": 1, "point": [0.5, 0.5]})  # the parsed path says the same
     raw.reset()
     raw.step({"action": 3, "point": P})  # usable again
+
+
+def test_every_action_shape_steps_alike() -> None:
+    """The sampled shape (read by the core in one call) and the shapes parsed in Python
+    (lists, tuples, other integer and float types) take the same steps."""
+    rng = np.random.default_rng(3)
+    ids = rng.integers(0, 17, 60)
+    points = rng.random((60, 2))
+    shapes = [
+        lambda a, p: {"action": np.int64(a), "point": p.astype(np.float32)},
+        lambda a, p: {"action": int(a), "point": p},
+        lambda a, p: {"action": np.int32(a), "point": [float(v) for v in p.astype(np.float32)]},
+        lambda a, p: {"point": tuple(p.astype(np.float32).tolist()), "action": a},
+    ]
+    runs = []
+    for shape in shapes:
+        env = HouseholdEnv(width=32, height=32, generate_dialog=False, build_ahead=False)
+        env.reset(seed=5)
+        steps = []
+        for a, p in zip(ids, points, strict=True):
+            obs, r, term, trunc, info = env.step(shape(a, p))
+            steps.append((obs["rgb"].tobytes(), r, term, trunc, info["action"], info["target"]))
+            if term or trunc:
+                env.reset()
+        runs.append(steps)
+    assert all(r == runs[0] for r in runs[1:])
+    assert len({s[4] for s in runs[0]}) > 5
+    assert len({s[5] for s in runs[0]}) > 5  # the points pick different targets

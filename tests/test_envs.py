@@ -245,8 +245,8 @@ def test_pickle_mid_episode_continues_identically(env_id: str) -> None:
         if any(env.step(a)[2:4]):
             env.reset()
     copy = pickle.loads(pickle.dumps(env))
-    rest_a = [env.step(a) if not env.unwrapped._ended else env.reset() for a in actions[10:]]
-    rest_b = [copy.step(a) if not copy.unwrapped._ended else copy.reset() for a in actions[10:]]
+    rest_a = [env.step(a) if not env.unwrapped.core.ended else env.reset() for a in actions[10:]]
+    rest_b = [copy.step(a) if not copy.unwrapped.core.ended else copy.reset() for a in actions[10:]]
     assert _same(rest_a, rest_b)
 
 

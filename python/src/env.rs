@@ -16,12 +16,49 @@ use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::episode::{Ahead, EnvConfig, Episode, History, ResetSpec, State, StepOut};
 use hearth_env::{render, Action, Sim};
 use numpy::ndarray::{Array1, Array3};
-use numpy::{PyArray1, PyArray3};
+use numpy::{PyArray1, PyArray3, PyArrayMethods};
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyBytes, PyDict, PyInt, PyList, PyString, PyType};
 
 /// What `step` returns: `(obs, reward, terminated, truncated, info)`.
+/// `(id, x, y)` of a Dict action of the plain shape (see `EnvCore::step_dict`), or None.
+fn plain_action(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Option<(i64, f32, f32)>> {
+    static INT64: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+    let Ok(d) = obj.cast_exact::<PyDict>() else {
+        return Ok(None);
+    };
+    if d.len() != 2 {
+        return Ok(None);
+    }
+    let (Some(a), Some(p)) = (
+        d.get_item(intern!(py, "action"))?,
+        d.get_item(intern!(py, "point"))?,
+    ) else {
+        return Ok(None);
+    };
+    let int =
+        a.is_exact_instance_of::<PyInt>() || a.get_type().is(INT64.import(py, "numpy", "int64")?);
+    let Some(id) = int.then(|| a.extract::<i64>().ok()).flatten() else {
+        return Ok(None);
+    };
+    let xy = if let Ok(p) = p.cast::<PyArray1<f32>>() {
+        p.try_readonly().ok().and_then(|r| match r.as_slice() {
+            Ok(&[x, y]) => Some((x, y)),
+            _ => None,
+        })
+    } else if let Ok(p) = p.cast::<PyArray1<f64>>() {
+        p.try_readonly().ok().and_then(|r| match r.as_slice() {
+            Ok(&[x, y]) => Some((x as f32, y as f32)),
+            _ => None,
+        })
+    } else {
+        None
+    };
+    Ok(xy.map(|(x, y)| (id, x, y)))
+}
+
 type StepTuple<'py> = (Bound<'py, PyDict>, f64, bool, bool, Bound<'py, PyDict>);
 
 /// A dialog of `(speaker, text)` pairs (speakers checked by name).
@@ -246,6 +283,23 @@ impl EnvCore {
             .as_mut()
             .ok_or_else(|| err(Kind::EpisodeFinished, "call reset() before step()"))
     }
+    /// Steps action id `id` at image point (x, y), both checked here.
+    fn step_id<'py>(
+        &mut self,
+        py: Python<'py>,
+        id: i64,
+        x: f32,
+        y: f32,
+    ) -> PyResult<StepTuple<'py>> {
+        if !(0..=16).contains(&id) {
+            return Err(err(
+                Kind::InvalidAction,
+                format!("unknown action id {id}: valid ids are 0-16 (the 17 follower actions)"),
+            ));
+        }
+        let a = Sim::decode_action(id, x, y).map_err(sim_error)?;
+        self.do_step(py, a)
+    }
     fn do_step<'py>(&mut self, py: Python<'py>, a: Action) -> PyResult<StepTuple<'py>> {
         let frame = self.cfg.obs.needs_frame();
         let ep = self.ep_mut()?;
@@ -425,15 +479,28 @@ impl EnvCore {
     ) -> PyResult<StepTuple<'py>> {
         let allowed = "an action id in 0..=16; see hearth.action_names()";
         let id = int_arg(action, Kind::InvalidAction, "action", allowed)?;
-        if !(0..=16).contains(&id) {
+        self.step_id(py, id, coord_arg(x, "x")?, coord_arg(y, "y")?)
+    }
+
+    /// Takes a Dict action of the plain shape the action space samples: a dict of
+    /// exactly `"action"` (an int or `numpy.int64`) and `"point"` (a float32 or float64
+    /// array of shape (2,)). Any other shape returns None without stepping: the caller
+    /// parses it (and names what is wrong) and calls `step`.
+    fn step_dict<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+    ) -> PyResult<Option<StepTuple<'py>>> {
+        let Some((id, x, y)) = plain_action(py, action)? else {
+            return Ok(None);
+        };
+        if self.ep()?.is_over() {
             return Err(err(
-                Kind::InvalidAction,
-                format!("unknown action id {id}: valid ids are 0-16 (the 17 follower actions)"),
+                Kind::EpisodeFinished,
+                "the episode is over (terminated or truncated); call reset() before step()",
             ));
         }
-        let a =
-            Sim::decode_action(id, coord_arg(x, "x")?, coord_arg(y, "y")?).map_err(sim_error)?;
-        self.do_step(py, a)
+        self.step_id(py, id, x, y).map(Some)
     }
 
     /// Takes flat action `a` (0..flat_n); see `hearth.wrappers.FlatActions`.

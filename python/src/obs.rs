@@ -7,7 +7,7 @@
 //! config's `ObsKeys` and resolution).
 
 use crate::errors::{err, Kind};
-use hearth_env::episode::{EnvConfig, ObsKeys, Observation, MAX_DEPTH, MAX_INSTANCE};
+use hearth_env::episode::{EnvConfig, Observation, MAX_DEPTH, MAX_INSTANCE};
 use hearth_env::ObjectType;
 use numpy::ndarray::{Array, Dimension, IntoDimension};
 use numpy::{Element, PyArray};
@@ -40,53 +40,30 @@ fn concat<T: Copy>(obs: &[Observation], part: impl Fn(&Observation) -> &[T]) -> 
     v
 }
 
-/// A dict of fresh arrays for `obs` (one observation, or a batch with a leading
-/// env axis when `batch`).
-fn arrays<'py>(
-    py: Python<'py>,
-    cfg: &EnvConfig,
-    obs: &[Observation],
-    batch: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let (n, h, w) = (obs.len(), cfg.height, cfg.width);
-    let k: ObsKeys = cfg.obs;
-    let d = PyDict::new(py);
-    // One shape for both forms: the leading axis is dropped for a single observation.
-    let dims = |rest: &[usize]| -> Vec<usize> {
-        let mut s = if batch { vec![n] } else { vec![] };
-        s.extend_from_slice(rest);
-        s
-    };
-    if k.rgb {
-        let a = array(py, dims(&[h, w, 3]), concat(obs, |o| &o.rgb), "rgb")?;
-        d.set_item("rgb", a)?;
-    }
-    if k.depth {
-        let a = array(py, dims(&[h, w]), concat(obs, |o| &o.depth), "depth")?;
-        d.set_item("depth", a)?;
-    }
-    if k.instance {
-        let a = array(py, dims(&[h, w]), concat(obs, |o| &o.instance), "instance")?;
-        d.set_item("instance", a)?;
-    }
-    if k.semantic {
-        let a = array(py, dims(&[h, w]), concat(obs, |o| &o.semantic), "semantic")?;
-        d.set_item("semantic", a)?;
-    }
-    if k.pose {
-        let a = array(py, dims(&[5]), concat(obs, |o| &o.pose[..]), "pose")?;
-        d.set_item("pose", a)?;
-    }
-    Ok(d)
-}
-
-/// A dict of fresh arrays for one observation.
+/// A dict of fresh arrays of observation `o`, whose buffers become the arrays.
 pub fn single<'py>(
     py: Python<'py>,
     cfg: &EnvConfig,
     o: Observation,
 ) -> PyResult<Bound<'py, PyDict>> {
-    arrays(py, cfg, std::slice::from_ref(&o), false)
+    let (h, w, k) = (cfg.height, cfg.width, cfg.obs);
+    let d = PyDict::new(py);
+    if k.rgb {
+        d.set_item("rgb", array(py, [h, w, 3], o.rgb, "rgb")?)?;
+    }
+    if k.depth {
+        d.set_item("depth", array(py, [h, w], o.depth, "depth")?)?;
+    }
+    if k.instance {
+        d.set_item("instance", array(py, [h, w], o.instance, "instance")?)?;
+    }
+    if k.semantic {
+        d.set_item("semantic", array(py, [h, w], o.semantic, "semantic")?)?;
+    }
+    if k.pose {
+        d.set_item("pose", array(py, [5], o.pose.to_vec(), "pose")?)?;
+    }
+    Ok(d)
 }
 
 /// A dict of fresh batched arrays (leading axis = env index).
@@ -95,7 +72,29 @@ pub fn batch<'py>(
     cfg: &EnvConfig,
     obs: &[Observation],
 ) -> PyResult<Bound<'py, PyDict>> {
-    arrays(py, cfg, obs, true)
+    let (n, h, w, k) = (obs.len(), cfg.height, cfg.width, cfg.obs);
+    let d = PyDict::new(py);
+    if k.rgb {
+        let a = array(py, [n, h, w, 3], concat(obs, |o| &o.rgb), "rgb")?;
+        d.set_item("rgb", a)?;
+    }
+    if k.depth {
+        let a = array(py, [n, h, w], concat(obs, |o| &o.depth), "depth")?;
+        d.set_item("depth", a)?;
+    }
+    if k.instance {
+        let a = array(py, [n, h, w], concat(obs, |o| &o.instance), "instance")?;
+        d.set_item("instance", a)?;
+    }
+    if k.semantic {
+        let a = array(py, [n, h, w], concat(obs, |o| &o.semantic), "semantic")?;
+        d.set_item("semantic", a)?;
+    }
+    if k.pose {
+        let a = array(py, [n, 5], concat(obs, |o| &o.pose[..]), "pose")?;
+        d.set_item("pose", a)?;
+    }
+    Ok(d)
 }
 
 /// `{key: (shape, dtype, low, high)}` of one observation, in `ObsKeys::NAMES`

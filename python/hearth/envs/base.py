@@ -68,7 +68,6 @@ class HearthEnv(gym.Env):
         self.observation_space = _common.observation_space(self.config.layout())
         self.action_space = _common.action_space()
         self._started = False
-        self._ended = False
         self.build_ahead = bool(build_ahead)
         # Episode seeds drawn ahead of their resets, with the generator they came from.
         self._peeked: tuple[np.random.Generator, list[int]] | None = None
@@ -101,7 +100,7 @@ class HearthEnv(gym.Env):
         plain = self._plain(opts)
         episode_seed = self._episode_seed(plain)
         obs, info = self._start(episode_seed, opts)
-        self._started, self._ended = True, False
+        self._started = True
         if plain:
             if seed is None:
                 self._ahead_used = True
@@ -169,7 +168,7 @@ class HearthEnv(gym.Env):
         """Starts the episode of an explicit scene seed (e.g. a recorded game's)."""
         opts = _common.parse_options({"floorplan": floorplan, "task": task, "dialog": dialog})
         obs, info = self._core.reset(int(seed), **opts)
-        self._started, self._ended = True, False
+        self._started = True
         return obs, info
 
     def reset_instance(
@@ -184,20 +183,18 @@ class HearthEnv(gym.Env):
         game's record, whose history is replayed); returns ``(obs, info, history)``."""
         opts = _common.parse_options({"dialog": dialog})
         out = self._core.reset_instance(benchmark, instance, game, opts.get("dialog"), frames)
-        self._started, self._ended = True, False
+        self._started = True
         return out
 
     def replay(self, actions: Sequence[tuple[int, float, float]]) -> list[dict[str, Any]]:
         """Steps recorded ``(action, x, y)`` triples without observations."""
         self._check_running()
-        out = self._core.replay([(int(a), float(x), float(y)) for a, x, y in actions])
-        self._ended = self._core.ended
-        return out
+        return self._core.replay([(int(a), float(x), float(y)) for a, x, y in actions])
 
     def _check_running(self) -> None:
         if not self._started:
             raise EpisodeFinishedError("call reset() before step()")
-        if self._ended:
+        if self._core.ended:
             raise EpisodeFinishedError(
                 "the episode is over (terminated or truncated); call reset() before step()"
             )
@@ -206,20 +203,21 @@ class HearthEnv(gym.Env):
         self, action: dict[str, Any]
     ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
         """Takes one action ``{"action": id, "point": (x, y)}``."""
-        a, x, y = _common.parse_action(action)
-        self._check_running()
-        obs, reward, terminated, truncated, info = self._core.step(a, x, y)
-        self._ended = terminated or truncated
-        return obs, reward, terminated, truncated, info
+        # The core takes the plain shape the action space samples in one call (and
+        # returns None for anything else, which is parsed and checked here).
+        out = self._core.step_dict(action)
+        if out is None:
+            a, x, y = _common.parse_action(action)
+            self._check_running()
+            out = self._core.step(a, x, y)
+        return out
 
     def step_flat(
         self, action: int
     ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
         """Takes one flat action (see :class:`hearth.wrappers.FlatActions`)."""
         self._check_running()
-        obs, reward, terminated, truncated, info = self._core.step_flat(action)
-        self._ended = terminated or truncated
-        return obs, reward, terminated, truncated, info
+        return self._core.step_flat(action)
 
     def render(self) -> np.ndarray | str | None:
         """The egocentric view (optionally beside the top-down map), or a text description."""
