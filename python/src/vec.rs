@@ -26,27 +26,54 @@ pub struct VecCore {
     broken: bool,
 }
 
-/// The numeric info columns of the envs' numbers.
-fn numeric_info<'py>(py: Python<'py>, nums: &[Numbers]) -> PyResult<Bound<'py, PyDict>> {
-    let ints = |f: &dyn Fn(&Numbers) -> i64| column(py, nums.iter().map(f).collect::<Vec<i64>>());
+/// The numeric info columns of the envs' numbers, in the vector env's `INFO_KEYS`
+/// order; with `masks` each key is followed by its Gymnasium presence mask `_key`
+/// (every env reports every key, so each mask is all true, a fresh array each).
+fn numeric_info<'py>(
+    py: Python<'py>,
+    nums: &[Numbers],
+    masks: bool,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("floorplan", ints(&|k| i64::from(k.floorplan)))?;
-    d.set_item("steps", ints(&|k| i64::from(k.steps)))?;
-    d.set_item("failures", ints(&|k| i64::from(k.failures)))?;
-    d.set_item("goal_satisfied", ints(&|k| i64::from(k.goal.0)))?;
-    d.set_item("goal_total", ints(&|k| i64::from(k.goal.1)))?;
-    d.set_item("action", ints(&|k| k.action))?;
-    d.set_item("seed", column(py, nums.iter().map(|k| k.seed).collect()))?;
-    d.set_item(
-        "progress",
-        column(py, nums.iter().map(|k| k.progress).collect()),
+    let n = nums.len();
+    let put = |(key, mask): (&str, &str), col: Bound<'py, PyAny>| -> PyResult<()> {
+        d.set_item(key, col)?;
+        if masks {
+            d.set_item(mask, column(py, vec![true; n]))?;
+        }
+        Ok(())
+    };
+    let ints = |f: &dyn Fn(&Numbers) -> i64| {
+        column(py, nums.iter().map(f).collect::<Vec<i64>>()).into_any()
+    };
+    put(
+        ("floorplan", "_floorplan"),
+        ints(&|k| i64::from(k.floorplan)),
     )?;
-    d.set_item(
-        "success",
-        column(py, nums.iter().map(|k| k.success).collect()),
+    put(
+        ("seed", "_seed"),
+        column(py, nums.iter().map(|k| k.seed).collect()).into_any(),
     )?;
-    let ok = nums.iter().map(|k| k.action_success);
-    d.set_item("action_success", column(py, ok.collect()))?;
+    put(("steps", "_steps"), ints(&|k| i64::from(k.steps)))?;
+    put(("failures", "_failures"), ints(&|k| i64::from(k.failures)))?;
+    put(
+        ("goal_satisfied", "_goal_satisfied"),
+        ints(&|k| i64::from(k.goal.0)),
+    )?;
+    put(
+        ("goal_total", "_goal_total"),
+        ints(&|k| i64::from(k.goal.1)),
+    )?;
+    let progress = nums.iter().map(|k| k.progress).collect();
+    put(("progress", "_progress"), column(py, progress).into_any())?;
+    let success = nums.iter().map(|k| k.success).collect();
+    put(("success", "_success"), column(py, success).into_any())?;
+    put(("action", "_action"), ints(&|k| k.action))?;
+    let ok = nums.iter().map(|k| k.action_success).collect();
+    put(
+        ("action_success", "_action_success"),
+        column(py, ok).into_any(),
+    )?;
     Ok(d)
 }
 
@@ -128,14 +155,14 @@ impl VecCore {
                 }
             }
             d.set_item("final_obs", obs::batch(py, &self.cfg, &fo)?)?;
-            d.set_item("final_info", numeric_info(py, &fi)?)?;
+            d.set_item("final_info", numeric_info(py, &fi, false)?)?;
             d.set_item("final", column(py, ended))?;
         }
         d.set_item("obs", obs::batch(py, &self.cfg, &obs)?)?;
         d.set_item("reward", column(py, rew))?;
         d.set_item("terminated", column(py, term))?;
         d.set_item("truncated", column(py, trunc))?;
-        d.set_item("info", numeric_info(py, &nums)?)?;
+        d.set_item("info", numeric_info(py, &nums, true)?)?;
         Ok(d)
     }
 

@@ -40,8 +40,11 @@ INFO_KEYS = (
     "action",
     "action_success",
 )
-# Each info key with the key of its Gymnasium presence mask.
-_INFO_MASK_KEYS = tuple((k, "_" + k) for k in INFO_KEYS)
+
+
+_INT64, _FLOAT32 = np.dtype(np.int64), np.dtype(np.float32)
+#: Episode seeds drawn from an env's generator at a time.
+_SEED_BLOCK = 16
 
 
 class HearthVectorEnv(VectorEnv):
@@ -122,6 +125,8 @@ class HearthVectorEnv(VectorEnv):
         self._rngs: list[np.random.Generator | None] = [None] * self.num_envs
         #: Seeds drawn ahead for same-step autoresets (still to be used).
         self._next_seeds: list[int | None] = [None] * self.num_envs
+        #: Seeds drawn from each env's generator and not yet handed out, in order.
+        self._drawn: list[list[int]] = [[] for _ in range(self.num_envs)]
         self._needs_reset = np.zeros(self.num_envs, dtype=bool)
         self._started = False
 
@@ -141,11 +146,16 @@ class HearthVectorEnv(VectorEnv):
         if seed is not None:
             self._next_seeds[i] = None
             return seed
-        rng = self._rngs[i]
-        if rng is None:
-            rng, _ = seeding.np_random(None)
-            self._rngs[i] = rng
-        return int(rng.integers(0, 2**63))
+        drawn = self._drawn[i]
+        if not drawn:
+            rng = self._rngs[i]
+            if rng is None:
+                rng, _ = seeding.np_random(None)
+                self._rngs[i] = rng
+            # A block of draws is the same sequence as as many single draws.
+            drawn.extend(rng.integers(0, 2**63, size=_SEED_BLOCK).tolist())
+            drawn.reverse()
+        return drawn.pop()
 
     def _peek_seed(self, i: int) -> int:
         """The next episode seed of env ``i``, left for :meth:`_episode_seed` (each env
@@ -184,12 +194,13 @@ class HearthVectorEnv(VectorEnv):
             if mask[i] and (s is not None or self._rngs[i] is None):
                 self._rngs[i], _ = seeding.np_random(s)
                 self._next_seeds[i] = None
+                self._drawn[i] = []
         seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
         out = self._reset_envs(seeds, mask, opts)
         self._needs_reset[mask] = False
         self._started = True
         self._prepare()
-        return out["obs"], self._info(out["info"])
+        return out["obs"], out["info"]
 
     def _prepare(self) -> None:
         """Names each env's next episode seed to the core, whose idle workers then
@@ -198,8 +209,9 @@ class HearthVectorEnv(VectorEnv):
         if self._threads > 1 and not self._custom_autoreset():
             nxt = self._next_seeds
             if None in nxt:
-                for i in range(self.num_envs):
-                    self._peek_seed(i)
+                for i, seed in enumerate(nxt):
+                    if seed is None:
+                        nxt[i] = self._episode_seed(i)
             self._core.prepare(list(nxt))
 
     def _reset_envs(
@@ -214,14 +226,6 @@ class HearthVectorEnv(VectorEnv):
         inside a step always makes a plain start)."""
         return False
 
-    def _info(self, raw: dict[str, np.ndarray]) -> dict[str, Any]:
-        info: dict[str, Any] = {}
-        every = np.ones(self.num_envs, dtype=bool)
-        for k, mask_key in _INFO_MASK_KEYS:
-            info[k] = raw[k]
-            info[mask_key] = every.copy()
-        return info
-
     def _actions(self, actions: Any) -> tuple[np.ndarray, np.ndarray | None]:
         n = self.num_envs
         if self.target_slots > 0:
@@ -232,15 +236,32 @@ class HearthVectorEnv(VectorEnv):
                     f"{getattr(a, 'dtype', type(actions))} {a.shape}"
                 )
             return a.astype(np.int64), None
-        if not isinstance(actions, dict) or set(actions) != {"action", "point"}:
+        if not (
+            isinstance(actions, dict)
+            and len(actions) == 2
+            and "action" in actions
+            and "point" in actions
+        ):
             raise InvalidActionError(
                 f"actions must be a dict {{'action': ({n},) ints, 'point': ({n}, 2) floats}}"
             )
-        a = np.asarray(actions["action"])
+        a, p = actions["action"], actions["point"]
+        # Fast path: what the action space samples (int64 actions, float32 points).
+        if (
+            type(a) is np.ndarray
+            and type(p) is np.ndarray
+            and a.dtype is _INT64
+            and p.dtype is _FLOAT32
+            and a.shape == (n,)
+            and p.shape == (n, 2)
+            and p.flags.c_contiguous
+        ):
+            return a, p
+        a = np.asarray(a)
         if a.shape != (n,) or not np.issubdtype(a.dtype, np.integer):
             raise InvalidActionError(f"actions['action'] must be an int array of shape ({n},)")
         try:
-            p = np.asarray(actions["point"], dtype=np.float32)
+            p = np.asarray(p, dtype=np.float32)
         except (TypeError, ValueError):
             raise InvalidPointError(f"actions['point'] must be floats of shape ({n}, 2)") from None
         if p.shape != (n, 2):
@@ -255,15 +276,17 @@ class HearthVectorEnv(VectorEnv):
             raise InvalidOptionError("call reset() before step()")
         acts, pts = self._actions(actions)
         mask = self._needs_reset.copy()
-        if self._autoreset is AutoresetMode.DISABLED and mask.any():
+        ended = mask.tolist()
+        any_ended = True in ended
+        if self._autoreset is AutoresetMode.DISABLED and any_ended:
             from hearth._core import EpisodeFinishedError
 
             raise EpisodeFinishedError(
                 f"envs {np.flatnonzero(mask).tolist()} have ended; reset them with "
                 "reset(options={'reset_mask': ...}) (autoreset_mode DISABLED)"
             )
-        if mask.any():
-            seeds = [self._episode_seed(i) if mask[i] else 0 for i in range(self.num_envs)]
+        if any_ended:
+            seeds = [self._episode_seed(i) if e else 0 for i, e in enumerate(ended)]
         else:
             seeds = [0] * self.num_envs
         # Same-step autoresets run on the workers in the same call, each with the seed
@@ -271,10 +294,10 @@ class HearthVectorEnv(VectorEnv):
         same = self._autoreset is AutoresetMode.SAME_STEP and not self._custom_autoreset()
         ahead = [self._peek_seed(i) for i in range(self.num_envs)] if same else None
         if pts is None:
-            out = self._core.step_flat(acts, seeds, mask.tolist(), ahead)
+            out = self._core.step_flat(acts, seeds, ended, ahead)
         else:
-            out = self._core.step(acts, pts, seeds, mask.tolist(), ahead)
-        if mask.any() and self._custom_autoreset():
+            out = self._core.step(acts, pts, seeds, ended, ahead)
+        if any_ended and self._custom_autoreset():
             # The core restarted these envs with a plain start: start them again the
             # way this env chooses its starts and take their rows from that output.
             again = self._reset_envs(seeds, mask, {})
@@ -284,7 +307,7 @@ class HearthVectorEnv(VectorEnv):
                 out["info"][k][mask] = v[mask]
         obs, reward = out["obs"], out["reward"]
         terminated, truncated = out["terminated"], out["truncated"]
-        info = self._info(out["info"])
+        info = out["info"]
         done = terminated | truncated
         if same:
             if "final" in out:
@@ -307,12 +330,12 @@ class HearthVectorEnv(VectorEnv):
             seeds = [self._episode_seed(i) if done[i] else 0 for i in range(self.num_envs)]
             again = self._reset_envs(seeds, done, {})
             obs = again["obs"]
-            info = self._info(again["info"])
+            info = again["info"]
             info["final_obs"], info["_final_obs"] = final_obs, done.copy()
             info["final_info"], info["_final_info"] = final_info, done.copy()
             self._needs_reset[:] = False
         else:
-            self._needs_reset = done.copy()
+            self._needs_reset = done  # a fresh array of this step
         self._prepare()
         return obs, reward, terminated, truncated, info
 
