@@ -22,7 +22,6 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBytes, PyDict, PyInt, PyList, PyString, PyType};
 
-/// What `step` returns: `(obs, reward, terminated, truncated, info)`.
 /// `(id, x, y)` of a Dict action of the plain shape (see `EnvCore::step_dict`), or None.
 fn plain_action(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Option<(i64, f32, f32)>> {
     static INT64: PyOnceLock<Py<PyType>> = PyOnceLock::new();
@@ -59,6 +58,7 @@ fn plain_action(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Option<(i64,
     Ok(xy.map(|(x, y)| (id, x, y)))
 }
 
+/// What `step` returns: `(obs, reward, terminated, truncated, info)`.
 type StepTuple<'py> = (Bound<'py, PyDict>, f64, bool, bool, Bound<'py, PyDict>);
 
 /// A dialog of `(speaker, text)` pairs (speakers checked by name).

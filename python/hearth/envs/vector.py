@@ -209,9 +209,8 @@ class HearthVectorEnv(VectorEnv):
         if self._threads > 1 and not self._custom_autoreset():
             nxt = self._next_seeds
             if None in nxt:
-                for i, seed in enumerate(nxt):
-                    if seed is None:
-                        nxt[i] = self._episode_seed(i)
+                for i in [i for i, seed in enumerate(nxt) if seed is None]:
+                    self._peek_seed(i)
             self._core.prepare(list(nxt))
 
     def _reset_envs(
