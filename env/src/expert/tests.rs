@@ -374,3 +374,118 @@ fn usable_pixels_render_only_the_reachable_part_and_lose_nothing() {
         "{views} views, {seen} with usable pixels"
     );
 }
+
+/// `click_order`'s spreading as first written: every pick rescans the distances
+/// to all picks so far.
+fn click_order_rescanning(
+    world: &World,
+    target: ObjectId,
+    place: bool,
+    px: &[view::Pixel],
+    n: usize,
+) -> Vec<view::Pixel> {
+    use crate::catalog::{Affordances, Surface};
+    use crate::geom::Vec3;
+    let o = world.obj(target);
+    let interior = place && matches!(o.kind.info().surface, Surface::Inside | Surface::Basin);
+    let sb = o.support_box();
+    let g = Vec3::new(0.02, 0.02, 0.02);
+    let grown = crate::geom::Aabb {
+        min: sb.min - g,
+        max: sb.max + g,
+    };
+    let inside: Vec<view::Pixel> = px
+        .iter()
+        .copied()
+        .filter(|p| grown.contains(p.hit))
+        .collect();
+    let group = if interior && !inside.is_empty() {
+        inside
+    } else {
+        px.to_vec()
+    };
+    if group.is_empty() {
+        return Vec::new();
+    }
+    let cx = group.iter().map(|p| p.x as f32).sum::<f32>() / group.len() as f32;
+    let cy = group.iter().map(|p| p.y as f32).sum::<f32>() / group.len() as f32;
+    let pack =
+        place && o.kind.has(Affordances::PICKUPABLE) && o.kind.info().surface == Surface::Top;
+    let mid = sb.center();
+    let d2 = |p: &view::Pixel| {
+        if pack {
+            -((p.hit.x - mid.x).abs() + (p.hit.z - mid.z).abs())
+        } else {
+            (p.x as f32 - cx).powi(2) + (p.y as f32 - cy).powi(2)
+        }
+    };
+    let first = group
+        .iter()
+        .copied()
+        .min_by(|a, b| d2(a).total_cmp(&d2(b)).then((a.y, a.x).cmp(&(b.y, b.x))))
+        .unwrap();
+    let mut out = vec![first];
+    while out.len() < n.min(group.len()) {
+        let dist = |a: &view::Pixel| {
+            out.iter()
+                .map(|o| o.x.abs_diff(a.x).pow(2) + o.y.abs_diff(a.y).pow(2))
+                .min()
+        };
+        let far = group
+            .iter()
+            .copied()
+            .max_by(|a, b| dist(a).cmp(&dist(b)).then((b.y, b.x).cmp(&(a.y, a.x))));
+        match far {
+            Some(f) if !out.contains(&f) => out.push(f),
+            _ => break,
+        }
+    }
+    out
+}
+
+#[test]
+fn click_order_spreads_its_picks_as_rescanning_does() {
+    // Real usable pixels of every receptacle and pickupable from poses near them,
+    // shuffled, for Place and Pickup and up to 8 picks.
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut compared = 0;
+    for fp in [3, 205] {
+        let sim = Sim::new(fp, 2).unwrap();
+        let s = nav::search(&sim, &Default::default());
+        let w0 = sim.world();
+        for o in w0.live() {
+            let poses: Vec<_> = s
+                .order
+                .iter()
+                .filter(|q| view::prefilter(w0, **q, o.id))
+                .step_by(4)
+                .take(3)
+                .collect();
+            for q in poses {
+                for p in [0, 30, 60] {
+                    let w = view::world_at(&sim, *q, p);
+                    let mut px = view::usable_pixels(&w, &w.agent, o.id);
+                    if px.is_empty() {
+                        continue;
+                    }
+                    for i in (1..px.len()).rev() {
+                        px.swap(i, rng.random_range(0..=i));
+                    }
+                    for place in [false, true] {
+                        for n in [1, 3, 8] {
+                            assert_eq!(
+                                view::click_order(&w, o.id, place, &px, n),
+                                click_order_rescanning(&w, o.id, place, &px, n),
+                                "{fp} {:?} {q:?} {p} {place} {n}",
+                                o.kind
+                            );
+                            compared += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared > 300, "{compared} orders compared");
+}

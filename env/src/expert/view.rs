@@ -12,7 +12,7 @@ use crate::catalog::{Affordances, Surface};
 use crate::geom::Aabb;
 use crate::geom::Pose;
 use crate::geom::Vec3;
-use crate::render::{box_rect, mesh_bounds, render_region_within, Camera};
+use crate::render::{box_rect, mesh_bounds, with_region_within, Camera};
 use crate::sim::{Sim, TARGET_RES};
 use crate::world::{body_at, Agent, ObjectId, World, REACH};
 
@@ -103,22 +103,24 @@ fn scan_usable(
     // this is out of reach whatever its direction (the slack covers rounding);
     // what lies wholly beyond it cannot change the nearer pixels.
     let deepest = REACH_MARGIN + body.distance(cam.eye) + 0.01;
-    let frame = render_region_within(world, &cam, (x0, y0, x1, y1), deepest);
     let (fwd, _, _) = cam.basis();
     let want = target.instance();
     let r = TARGET_RES as f32;
-    for (i, (v, depth)) in frame.instance.iter().zip(&frame.depth).enumerate() {
-        if *v != want || *depth > deepest {
-            continue;
+    let rays = cam.rays();
+    with_region_within(world, &cam, (x0, y0, x1, y1), deepest, |frame| {
+        for (i, (v, depth)) in frame.instance.iter().zip(&frame.depth).enumerate() {
+            if *v != want || *depth > deepest {
+                continue;
+            }
+            let (x, y) = (x0 + i % frame.width, y0 + i / frame.width);
+            let (o, dir) = rays.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
+            let hit = o + dir * (depth / dir.dot(fwd));
+            if body.distance(hit) <= REACH_MARGIN && f(Pixel { x, y, hit }) {
+                return true;
+            }
         }
-        let (x, y) = (x0 + i % frame.width, y0 + i / frame.width);
-        let (o, dir) = cam.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
-        let hit = o + dir * (depth / dir.dot(fwd));
-        if body.distance(hit) <= REACH_MARGIN && f(Pixel { x, y, hit }) {
-            return true;
-        }
-    }
-    false
+        false
+    })
 }
 
 /// The world as it would be with the agent at `pose` and pitch `pitch`: the
@@ -181,16 +183,15 @@ pub fn click_order(
         min: sb.min - Vec3::new(0.02, 0.02, 0.02),
         max: sb.max + Vec3::new(0.02, 0.02, 0.02),
     };
-    let inside: Vec<Pixel> = px
-        .iter()
-        .copied()
-        .filter(|p| grown.contains(p.hit))
-        .collect();
-    let group = if interior && !inside.is_empty() {
-        inside
+    let inside: Vec<Pixel> = if interior {
+        px.iter()
+            .copied()
+            .filter(|p| grown.contains(p.hit))
+            .collect()
     } else {
-        px.to_vec()
+        Vec::new()
     };
+    let group: &[Pixel] = if inside.is_empty() { px } else { &inside };
     if group.is_empty() {
         return Vec::new();
     }
@@ -219,22 +220,34 @@ pub fn click_order(
     let Some(first) = first else {
         return Vec::new();
     };
-    // Farthest-point spreading for the retries after the first choice.
+    // Farthest-point spreading for the retries after the first choice: each pick
+    // is the pixel farthest from those picked (ties to the lower row, then
+    // column), with every pixel's squared distance to its nearest pick kept.
+    let sq = |a: &Pixel, b: &Pixel| a.x.abs_diff(b.x).pow(2) + a.y.abs_diff(b.y).pow(2);
     let mut out = vec![first];
+    let mut near: Vec<usize> = group.iter().map(|p| sq(&first, p)).collect();
     while out.len() < n.min(group.len()) {
-        let far = group.iter().copied().max_by(|a, b| {
-            let da = out
-                .iter()
-                .map(|o| o.x.abs_diff(a.x).pow(2) + o.y.abs_diff(a.y).pow(2))
-                .min();
-            let db = out
-                .iter()
-                .map(|o| o.x.abs_diff(b.x).pow(2) + o.y.abs_diff(b.y).pow(2))
-                .min();
-            da.cmp(&db).then((b.y, b.x).cmp(&(a.y, a.x)))
-        });
+        let mut far: Option<usize> = None;
+        for (i, (p, &d)) in group.iter().zip(&near).enumerate() {
+            let better = match far {
+                None => true,
+                Some(f) => {
+                    let q = &group[f];
+                    d > near[f] || d == near[f] && (p.y, p.x) < (q.y, q.x)
+                }
+            };
+            if better {
+                far = Some(i);
+            }
+        }
         match far {
-            Some(f) if !out.contains(&f) => out.push(f),
+            Some(f) if near[f] > 0 => {
+                let pick = group[f];
+                for (d, p) in near.iter_mut().zip(group) {
+                    *d = (*d).min(sq(&pick, p));
+                }
+                out.push(pick);
+            }
             _ => break,
         }
     }

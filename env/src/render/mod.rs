@@ -2,8 +2,8 @@
 //! instance ids (u32, `ObjectId::instance`, 0 = nothing) in one pass, plus a
 //! top-down map for people. Pure functions of the world and the camera.
 //!
-//! Pipeline (one call, no allocation beyond the output buffers and a reused
-//! per-thread material list): cull each live, visible object's bounds against
+//! Pipeline (one call, no allocation beyond the output buffers, or none with
+//! [`with_region_within`]'s kept buffer, and a reused per-thread material list): cull each live, visible object's bounds against
 //! the frustum of the requested pixel rectangle, emit its catalog shape as
 //! front-facing faces (`mesh`), rasterize them into a `1 / z` buffer that
 //! records the winning face's material (`raster`), then resolve every pixel
@@ -102,12 +102,43 @@ impl Camera {
     /// The world-space ray (origin, unit direction) through relative image point (x, y),
     /// x = column / width, y = row / height.
     pub fn ray(&self, x: f32, y: f32) -> (Vec3, Vec3) {
+        self.rays().ray(x, y)
+    }
+    /// The camera's constants for casting many rays ([`Rays::ray`] is [`Camera::ray`]).
+    pub fn rays(&self) -> Rays {
         let (fwd, right, up) = self.basis();
-        let t = (self.fov_deg.to_radians() * 0.5).tan();
-        let aspect = self.width as f32 / self.height as f32;
-        let sx = (2.0 * x - 1.0) * t * aspect;
-        let sy = (1.0 - 2.0 * y) * t;
-        (self.eye, (fwd + right * sx + up * sy).normalized())
+        Rays {
+            eye: self.eye,
+            fwd,
+            right,
+            up,
+            t: (self.fov_deg.to_radians() * 0.5).tan(),
+            aspect: self.width as f32 / self.height as f32,
+        }
+    }
+}
+
+/// A camera's basis and field of view, computed once for casting many rays.
+#[derive(Clone, Copy, Debug)]
+pub struct Rays {
+    eye: Vec3,
+    fwd: Vec3,
+    right: Vec3,
+    up: Vec3,
+    t: f32,
+    aspect: f32,
+}
+
+impl Rays {
+    /// The ray (origin, unit direction) through relative image point (x, y).
+    #[inline]
+    pub fn ray(&self, x: f32, y: f32) -> (Vec3, Vec3) {
+        let sx = (2.0 * x - 1.0) * self.t * self.aspect;
+        let sy = (1.0 - 2.0 * y) * self.t;
+        (
+            self.eye,
+            (self.fwd + self.right * sx + self.up * sy).normalized(),
+        )
     }
 }
 
@@ -227,8 +258,22 @@ fn draw(
         depth: vec![0.0; w * h],
         instance: vec![0; w * h],
     };
-    if w == 0 || h == 0 {
-        return frame;
+    draw_into(world, camera, (x0, y0, x1, y1), &mut frame, rgb, far);
+    frame
+}
+
+/// Rasterizes rectangle `rect` (already clipped to the image) into `frame`, whose
+/// buffers are the rectangle's size and zeroed, and resolves it.
+fn draw_into(
+    world: &World,
+    camera: &Camera,
+    (x0, y0, x1, y1): (usize, usize, usize, usize),
+    frame: &mut Frame,
+    rgb: bool,
+    far: f32,
+) {
+    if frame.width == 0 || frame.height == 0 {
+        return;
     }
     let view = View::new(camera);
     let frustum = Frustum::new(&view, x0, y0, x1, y1);
@@ -272,9 +317,52 @@ fn draw(
                 ceiling.max,
             );
         }
-        resolve(&mut frame, &mats, &view, x0, y0, rgb);
+        resolve(frame, &mats, &view, x0, y0, rgb);
     });
-    frame
+}
+
+thread_local! {
+    /// The frame [`with_region_within`] renders into, kept between calls.
+    static SCRATCH: RefCell<Frame> = const {
+        RefCell::new(Frame {
+            width: 0,
+            height: 0,
+            rgb: Vec::new(),
+            depth: Vec::new(),
+            instance: Vec::new(),
+        })
+    };
+}
+
+/// Calls `f` on [`render_region_within`]'s frame, rendered into a buffer this
+/// thread keeps (no allocation once it is large enough). `f` must not render.
+pub fn with_region_within<R>(
+    world: &World,
+    camera: &Camera,
+    (x0, y0, x1, y1): (usize, usize, usize, usize),
+    depth: f32,
+    f: impl FnOnce(&Frame) -> R,
+) -> R {
+    let (x1, y1) = (x1.min(camera.width), y1.min(camera.height));
+    let (w, h) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
+    SCRATCH.with(|cell| {
+        let mut frame = cell.borrow_mut();
+        frame.width = w;
+        frame.height = h;
+        frame.depth.clear();
+        frame.depth.resize(w * h, 0.0);
+        frame.instance.clear();
+        frame.instance.resize(w * h, 0);
+        draw_into(
+            world,
+            camera,
+            (x0, y0, x1, y1),
+            &mut frame,
+            false,
+            depth + DEPTH_MARGIN,
+        );
+        f(&frame)
+    })
 }
 
 /// Texel index of a texture coordinate: adding 1.5 * 2^23 puts the rounded
@@ -370,9 +458,8 @@ struct Run {
 /// A pixel rectangle `[x0, x1) x [y0, y1)` of the camera's image that holds every
 /// pixel where object `id` can be drawn: the projection of the box that bounds
 /// its geometry (the box the renderer culls with), widened by a pixel for vertex
-/// snapping; the whole image when the box reaches behind the near plane (then
-/// clipping can put its outline anywhere). With [`render_region`] the pixels of
-/// `id` in this rectangle are exactly its pixels in the full frame.
+/// snapping. With [`render_region`] the pixels of `id` in this rectangle are
+/// exactly its pixels in the full frame.
 pub fn object_rect(world: &World, camera: &Camera, id: ObjectId) -> (usize, usize, usize, usize) {
     match world.objects.get(id.index()) {
         Some(o) => box_rect(camera, &mesh::bounds(o)),
@@ -381,24 +468,43 @@ pub fn object_rect(world: &World, camera: &Camera, id: ObjectId) -> (usize, usiz
 }
 
 /// The smallest rectangle `[x0, x1) x [y0, y1)` holding every pixel whose centre
-/// sees a point of box `b` (widened by a pixel for vertex snapping); the whole
-/// image when the box reaches behind the near plane.
+/// sees a point of box `b` in front of the near plane (widened by a pixel for
+/// vertex snapping). The rasterizer clips every face at the near plane, so only
+/// the part of the box in front of it can be drawn: that part is a convex solid
+/// whose corners are the box's corners in front of the plane and the points where
+/// the box's edges cross it, and its projection is bounded by theirs. Empty when
+/// the whole box is behind the plane.
 pub fn box_rect(camera: &Camera, b: &crate::geom::Aabb) -> (usize, usize, usize, usize) {
-    let full = (0, 0, camera.width, camera.height);
     let v = View::new(camera);
-    let (mut lx, mut hx, mut ly, mut hy) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
-    for k in 0..8 {
-        let p = Vec3::new(
+    let corners: [[f32; 3]; 8] = std::array::from_fn(|k| {
+        v.cam_of(Vec3::new(
             if k & 1 == 0 { b.min.x } else { b.max.x },
             if k & 2 == 0 { b.min.y } else { b.max.y },
             if k & 4 == 0 { b.min.z } else { b.max.z },
-        );
-        let c = v.cam_of(p);
-        if c[2] < NEAR {
-            return full;
-        }
-        let (sx, sy) = (v.cx + c[0] / c[2] * v.f, v.cy - c[1] / c[2] * v.f);
+        ))
+    });
+    let (mut lx, mut hx, mut ly, mut hy) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+    let mut add = |c: [f32; 3]| {
+        let z = c[2].max(NEAR);
+        let (sx, sy) = (v.cx + c[0] / z * v.f, v.cy - c[1] / z * v.f);
         (lx, hx, ly, hy) = (lx.min(sx), hx.max(sx), ly.min(sy), hy.max(sy));
+    };
+    for (k, &c) in corners.iter().enumerate() {
+        if c[2] < NEAR {
+            continue;
+        }
+        add(c);
+        // The box's edges from this corner that cross the plane (one axis bit flipped).
+        for bit in [1, 2, 4] {
+            let o = corners[k ^ bit];
+            if o[2] < NEAR {
+                let t = (c[2] - NEAR) / (c[2] - o[2]);
+                add([c[0] + (o[0] - c[0]) * t, c[1] + (o[1] - c[1]) * t, NEAR]);
+            }
+        }
+    }
+    if lx > hx {
+        return (0, 0, 0, 0);
     }
     let clamp = |x: f32, n: usize| x.clamp(0.0, n as f32) as usize;
     let (x0, x1) = (clamp(lx - 1.0, camera.width), clamp(hx + 2.0, camera.width));

@@ -331,6 +331,8 @@ fn a_region_within_a_depth_equals_the_full_frame_up_to_that_depth() {
         for depth in [0.3f32, 0.8, 1.5, 2.5, 6.0] {
             for rect in [(0, 0, 120, 120), (30, 50, 90, 110)] {
                 let r = render_region_within(&w, &c, rect, depth);
+                let kept = with_region_within(&w, &c, rect, depth, |f| f.clone());
+                assert_eq!(kept, r, "the kept buffer renders the same frame");
                 let (x0, y0, x1, y1) = rect;
                 for y in y0..y1 {
                     for x in x0..x1 {
@@ -514,4 +516,60 @@ fn regions_are_clipped_to_the_image() {
     assert_eq!(r.instance[0], full.instance[35 * 50 + 45]);
     let e = render_region(&w, &c, 60, 0, 70, 10);
     assert_eq!((e.width, e.height, e.instance.len()), (0, 10, 0));
+}
+
+#[test]
+fn object_rects_hold_every_pixel_of_their_object_even_when_it_reaches_behind_the_eye() {
+    // Cameras inside the room and right against the counter, so that many boxes
+    // cross the near plane: every pixel of every object lies in its rectangle,
+    // which is then clipped to the part in front rather than the whole image.
+    let w = sample_room();
+    let (mut crossing, mut smaller) = (0, 0);
+    for eye in [
+        v(2.0, 1.5, 1.0),
+        v(2.0, 1.2, 3.3),
+        v(1.0, 0.95, 3.5),
+        v(3.2, 1.0, 3.0),
+    ] {
+        for yaw in [0.0, 45.0, 90.0, 200.0, 270.0] {
+            for pitch in [-30.0, 0.0, 30.0, 60.0] {
+                let c = cam(eye, yaw, pitch, 150, 150);
+                let full = render(&w, &c);
+                let view = View::new(&c);
+                for o in w.live() {
+                    let b = mesh::bounds(o);
+                    let behind = (0..8).any(|k| {
+                        let p = Vec3::new(
+                            if k & 1 == 0 { b.min.x } else { b.max.x },
+                            if k & 2 == 0 { b.min.y } else { b.max.y },
+                            if k & 4 == 0 { b.min.z } else { b.max.z },
+                        );
+                        view.cam_of(p)[2] < raster::NEAR
+                    });
+                    let (x0, y0, x1, y1) = object_rect(&w, &c, o.id);
+                    let mut any = false;
+                    for (i, id) in full.instance.iter().enumerate() {
+                        if *id == o.id.instance() {
+                            let (x, y) = (i % 150, i / 150);
+                            assert!(
+                                (x0..x1).contains(&x) && (y0..y1).contains(&y),
+                                "{:?} pixel {x},{y} outside {:?} ({eye:?} {yaw} {pitch})",
+                                o.kind,
+                                (x0, y0, x1, y1)
+                            );
+                            any = true;
+                        }
+                    }
+                    if behind && any {
+                        crossing += 1;
+                        smaller += usize::from((x1 - x0) * (y1 - y0) < 150 * 150);
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        crossing > 20 && smaller > 10,
+        "{crossing} crossing, {smaller} clipped"
+    );
 }

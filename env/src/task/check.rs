@@ -372,6 +372,25 @@ pub fn shared_parts_available(def: &Definition, world: &World) -> bool {
 
 /// Checks `def` with `n` copies asked of each part.
 pub fn check(def: &Definition, world: &World, n: u32) -> Report {
+    check_until(def, world, n, false)
+}
+
+/// Whether `def` (`n` copies of each part) is met: [`check`]'s `success`,
+/// stopping at the first unmet subgoal.
+pub fn is_met(def: &Definition, world: &World, n: u32) -> bool {
+    check_until(def, world, n, true).success
+}
+
+/// [`check`]; with `first_unmet`, it returns at the first unmet subgoal (a
+/// report whose only meaningful field is `success`, then false).
+fn check_until(def: &Definition, world: &World, n: u32, first_unmet: bool) -> Report {
+    let unmet = || Report {
+        success: false,
+        satisfied: 0,
+        total: 0,
+        subgoals: Vec::new(),
+        anchor_satisfied: None,
+    };
     let mut subgoals = Vec::new();
     // Objects of each part that placements use: satisfied, then candidates.
     let mut objects: BTreeMap<&str, Vec<ObjectId>> = BTreeMap::new();
@@ -381,6 +400,9 @@ pub fn check(def: &Definition, world: &World, n: u32) -> Report {
         match (&p.kind, p.det) {
             (PartKind::Objects(o), Determiner::All) => {
                 let out = check_all(world, &p.name, o);
+                if first_unmet && !out.sub.success {
+                    return unmet();
+                }
                 if !out.sub.success || !out.sub.steps.is_empty() {
                     subgoals.push(out.sub);
                 }
@@ -391,6 +413,9 @@ pub fn check(def: &Definition, world: &World, n: u32) -> Report {
             }
             (PartKind::Objects(o), det) => {
                 let out = check_n(world, &p.name, o, times(det, n));
+                if first_unmet && !out.sub.success {
+                    return unmet();
+                }
                 subgoals.push(out.sub);
                 if is_anchor {
                     anchor_satisfied = Some(out.satisfied.clone());
@@ -398,7 +423,10 @@ pub fn check(def: &Definition, world: &World, n: u32) -> Report {
                 objects.insert(&p.name, [out.satisfied, out.candidates].concat());
             }
             (PartKind::Task(d), det) => {
-                let r = check(d, world, times(det, n));
+                let r = check_until(d, world, times(det, n), first_unmet);
+                if first_unmet && !r.success {
+                    return unmet();
+                }
                 let steps = r
                     .subgoals
                     .iter()
@@ -421,7 +449,11 @@ pub fn check(def: &Definition, world: &World, n: u32) -> Report {
         }
     }
     for pl in &def.placements {
-        subgoals.push(check_placement(def, pl, &objects, world, n));
+        let sub = check_placement(def, pl, &objects, world, n);
+        if first_unmet && !sub.success {
+            return unmet();
+        }
+        subgoals.push(sub);
     }
     Report {
         success: subgoals.iter().all(|s| s.success),

@@ -309,6 +309,6 @@ impl Task {
     }
     /// Whether the task is done: every subgoal of [`Task::check`] is met.
     pub fn is_satisfied(&self, world: &World) -> bool {
-        self.check(world).success
+        check::is_met(&self.definition, world, 1)
     }
 }

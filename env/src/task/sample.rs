@@ -23,7 +23,8 @@
 //! and occasional extras (boots, a dumbbell) are left out, so that every
 //! combination of the vocabulary can be drawn in many homes, not two or three.
 //!
-//! Candidates are enumerated in a fixed order, built with [`Task::new`], and
+//! Candidates are enumerated in a fixed order, built with [`Task::new`] (once
+//! per process: each built task is kept and shared), and
 //! kept only if every shared part of the definition has its object in the
 //! scene (the checker's sink, a Knife for slices, the serving spot: nothing can
 //! make one) and the task is not satisfied at the start: that list is
@@ -40,6 +41,8 @@ use crate::scene;
 use crate::world::{Liquid, Object, ObjectId, World};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// Large receptacles that "Put All" tasks target.
 const PUT_TARGETS: &[T] = &[
@@ -134,11 +137,16 @@ impl Bin {
     /// itself, the furniture it is part of (a box that holds `y`'s) and the
     /// objects of class `x` with their contents, which are the ones to be placed.
     fn new(w: &World, y: &Object, x: T) -> Bin {
-        let moving: Vec<ObjectId> = w
-            .live()
-            .filter(|o| o.kind.task_class() == x.task_class())
-            .map(|o| o.id)
-            .collect();
+        // (Listed only when some box stands in the support region.)
+        let moving = std::cell::OnceCell::new();
+        let moving = || {
+            moving.get_or_init(|| {
+                w.live()
+                    .filter(|o| o.kind.task_class() == x.task_class())
+                    .map(|o| o.id)
+                    .collect::<Vec<ObjectId>>()
+            })
+        };
         let support = y.support_box();
         let yb = y.aabb();
         let holds = |b: &Aabb| {
@@ -149,12 +157,14 @@ impl Bin {
                 && b.max.y >= yb.max.y - 0.01
                 && b.max.z >= yb.max.z - 0.01
         };
+        // (The cheap box test first; the filters commute.)
         let taken = w
             .live()
             .filter(|o| o.id != y.id && !matches!(o.kind, T::Floor | T::Wall))
-            .filter(|o| !moving.iter().any(|m| *m == o.id || w.is_inside(o.id, *m)))
-            .map(|o| o.aabb())
-            .filter(|b| b.overlaps(&support, 0.001) && !holds(b))
+            .map(|o| (o.id, o.aabb()))
+            .filter(|(_, b)| b.overlaps(&support, 0.001) && !holds(b))
+            .filter(|(id, _)| !moving().iter().any(|m| m == id || w.is_inside(*id, *m)))
+            .map(|(_, b)| b)
             .collect();
         Bin { support, taken }
     }
@@ -212,7 +222,7 @@ fn strs(v: &[&str]) -> Vec<String> {
 }
 
 /// Candidate parameter lists of `family` in this world, in a fixed order.
-fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
+pub(super) fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
     let s = Scene { w };
     let fillable = [
         T::Bottle,
@@ -459,11 +469,43 @@ fn breakfasts(w: &World) -> Vec<Vec<String>> {
 /// satisfied at the start. [`sample_task`] picks one of them uniformly, so this
 /// list is exactly what can be drawn (empty for an unknown family).
 pub fn drawable_tasks(world: &World, family: &str) -> Vec<Task> {
-    candidates(world, family)
+    drawable(world, family)
         .into_iter()
-        .filter_map(|p| Task::new(family, &p).ok())
+        .map(|t| (*t).clone())
+        .collect()
+}
+
+/// [`drawable_tasks`] as the shared tasks [`built`] keeps.
+fn drawable(world: &World, family: &str) -> Vec<Arc<Task>> {
+    built(family, candidates(world, family))
+        .into_iter()
         .filter(|t| {
             super::check::shared_parts_available(t.definition(), world) && !t.is_satisfied(world)
+        })
+        .collect()
+}
+
+/// The tasks of `family` with these parameter lists, in their order (a list
+/// [`Task::new`] refuses is left out). A task is a pure function of its family
+/// and parameters, so each one is built once per process and shared: sampling
+/// then builds nothing but the task it returns.
+fn built(family: &str, params: Vec<Vec<String>>) -> Vec<Arc<Task>> {
+    type Built = HashMap<String, HashMap<Vec<String>, Arc<Task>>>;
+    static BUILT: Mutex<Option<Built>> = Mutex::new(None);
+    let mut keep = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+    let tasks = keep
+        .get_or_insert_with(HashMap::new)
+        .entry(family.to_string())
+        .or_default();
+    params
+        .into_iter()
+        .filter_map(|p| match tasks.get(&p) {
+            Some(t) => Some(t.clone()),
+            None => {
+                let t = Arc::new(Task::new(family, &p).ok()?);
+                tasks.insert(p, t.clone());
+                Some(t)
+            }
         })
         .collect()
 }
@@ -472,12 +514,12 @@ pub fn drawable_tasks(world: &World, family: &str) -> Vec<Task> {
 /// in it (a uniform pick from [`drawable_tasks`]), or `None` when the family is
 /// infeasible there (or unknown).
 pub fn sample_task(world: &World, family: &str, rng: &mut ChaCha8Rng) -> Option<Task> {
-    let mut tasks = drawable_tasks(world, family);
+    let tasks = drawable(world, family);
     if tasks.is_empty() {
         return None;
     }
     let i = rng.random_range(0..tasks.len());
-    Some(tasks.swap_remove(i))
+    Some((*tasks[i]).clone())
 }
 
 /// Like [`sample_task`], but first stages the initial state TEACh's game setup

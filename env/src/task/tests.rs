@@ -46,6 +46,7 @@ pub(super) fn expect(t: &Task, w: &World, want: (bool, u32, u32)) {
         writeln!(f, "{line}").expect("dump");
     }
     let r = t.check(w);
+    assert_eq!(t.is_satisfied(w), want.0, "the early-exit check disagrees");
     assert_eq!(
         (r.success, r.satisfied, r.total),
         want,
@@ -574,4 +575,38 @@ fn a_whole_object_fills_one_missing_slice() {
     let s = put_in(&mut w, T::TomatoSliced, plate);
     expect(&t, &w, (false, 7, 11));
     let _ = s;
+}
+
+#[test]
+fn drawable_tasks_are_the_fresh_tasks_the_checker_leaves_undone() {
+    // The shared, once-built tasks and the early-exit check give the list that
+    // building every candidate afresh and checking it fully gives.
+    let mut drawn = 0;
+    for fp in [1, 7, 12, 27, 203, 215, 308, 322, 410, 421] {
+        for seed in [0, 5] {
+            let sim = crate::sim::Sim::new(fp, seed).unwrap();
+            let w = sim.world();
+            for f in FAMILIES {
+                let want: Vec<Task> = sample::candidates(w, f)
+                    .into_iter()
+                    .filter_map(|p| Task::new(f, &p).ok())
+                    .filter(|t| {
+                        check::shared_parts_available(t.definition(), w) && !t.check(w).success
+                    })
+                    .collect();
+                let got = drawable_tasks(w, f);
+                assert_eq!(
+                    got.iter().map(|t| t.params()).collect::<Vec<_>>(),
+                    want.iter().map(|t| t.params()).collect::<Vec<_>>(),
+                    "{fp} {seed} {f}"
+                );
+                for (g, t) in got.iter().zip(&want) {
+                    assert_eq!(g.definition(), t.definition());
+                    assert_eq!(g.description(), t.description());
+                }
+                drawn += got.len();
+            }
+        }
+    }
+    assert!(drawn > 500, "{drawn} tasks drawable");
 }
