@@ -12,7 +12,7 @@ use crate::catalog::{Affordances, Surface};
 use crate::geom::Aabb;
 use crate::geom::Pose;
 use crate::geom::Vec3;
-use crate::render::{box_rect, mesh_bounds, with_region_within, Camera};
+use crate::render::{box_rect, mesh_bounds, with_region_within, Camera, Rays};
 use crate::sim::{Sim, TARGET_RES};
 use crate::world::{body_at, Agent, ObjectId, World, REACH};
 
@@ -103,24 +103,130 @@ fn scan_usable(
     // this is out of reach whatever its direction (the slack covers rounding);
     // what lies wholly beyond it cannot change the nearer pixels.
     let deepest = REACH_MARGIN + body.distance(cam.eye) + 0.01;
-    let (fwd, _, _) = cam.basis();
     let want = target.instance();
     let r = TARGET_RES as f32;
     let rays = cam.rays();
     with_region_within(world, &cam, (x0, y0, x1, y1), deepest, |frame| {
+        // The target's pixels within the depth, their hits computed four at a time.
+        let mut queued = [(0usize, 0usize, 0f32); 4];
+        let mut n = 0;
         for (i, (v, depth)) in frame.instance.iter().zip(&frame.depth).enumerate() {
             if *v != want || *depth > deepest {
                 continue;
             }
-            let (x, y) = (x0 + i % frame.width, y0 + i / frame.width);
-            let (o, dir) = rays.ray((x as f32 + 0.5) / r, (y as f32 + 0.5) / r);
-            let hit = o + dir * (depth / dir.dot(fwd));
-            if body.distance(hit) <= REACH_MARGIN && f(Pixel { x, y, hit }) {
+            queued[n] = (x0 + i % frame.width, y0 + i / frame.width, *depth);
+            n += 1;
+            if n == 4 {
+                n = 0;
+                let at = |k: usize| (queued[k].0 as f32 + 0.5) / r;
+                let up = |k: usize| (queued[k].1 as f32 + 0.5) / r;
+                let hits = hits4(
+                    &rays,
+                    [at(0), at(1), at(2), at(3)],
+                    [up(0), up(1), up(2), up(3)],
+                    [queued[0].2, queued[1].2, queued[2].2, queued[3].2],
+                    body,
+                );
+                for (&(x, y, _), (hit, near)) in queued.iter().zip(hits) {
+                    if near && f(Pixel { x, y, hit }) {
+                        return true;
+                    }
+                }
+            }
+        }
+        for &(x, y, depth) in &queued[..n] {
+            let (hit, near) = hit_of(
+                &rays,
+                (x as f32 + 0.5) / r,
+                (y as f32 + 0.5) / r,
+                depth,
+                body,
+            );
+            if near && f(Pixel { x, y, hit }) {
                 return true;
             }
         }
         false
     })
+}
+
+/// The world point under relative image point (`x`, `y`) at planar depth `depth`,
+/// and whether it lies within [`REACH_MARGIN`] of `body`.
+#[inline]
+fn hit_of(rays: &Rays, x: f32, y: f32, depth: f32, body: Vec3) -> (Vec3, bool) {
+    let (o, dir) = rays.ray(x, y);
+    let hit = o + dir * (depth / dir.dot(rays.fwd));
+    (hit, body.distance(hit) <= REACH_MARGIN)
+}
+
+/// [`hit_of`] for four points at once: with SSE2 on x86-64 (every x86-64 has
+/// it), the same IEEE operations in the same order, so the same bits.
+#[inline]
+fn hits4(rays: &Rays, x: [f32; 4], y: [f32; 4], depth: [f32; 4], body: Vec3) -> [(Vec3, bool); 4] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of the x86-64 baseline; the loads and stores are of
+        // local four-lane arrays.
+        unsafe {
+            let s = _mm_set1_ps;
+            let (one, two) = (s(1.0), s(2.0));
+            let (vx, vy) = (_mm_loadu_ps(x.as_ptr()), _mm_loadu_ps(y.as_ptr()));
+            // Rays::ray: sx = (2x - 1) t aspect, sy = (1 - 2y) t, v = fwd + right sx + up sy.
+            let sx = _mm_mul_ps(
+                _mm_mul_ps(_mm_sub_ps(_mm_mul_ps(two, vx), one), s(rays.t)),
+                s(rays.aspect),
+            );
+            let sy = _mm_mul_ps(_mm_sub_ps(one, _mm_mul_ps(two, vy)), s(rays.t));
+            let (f, r, u) = (rays.fwd, rays.right, rays.up);
+            let axis = |fc: f32, rc: f32, uc: f32| {
+                _mm_add_ps(
+                    _mm_add_ps(s(fc), _mm_mul_ps(s(rc), sx)),
+                    _mm_mul_ps(s(uc), sy),
+                )
+            };
+            let (dx, dy, dz) = (
+                axis(f.x, r.x, u.x),
+                axis(f.y, r.y, u.y),
+                axis(f.z, r.z, u.z),
+            );
+            let dot = |a: [__m128; 3], b: [__m128; 3]| {
+                _mm_add_ps(
+                    _mm_add_ps(_mm_mul_ps(a[0], b[0]), _mm_mul_ps(a[1], b[1])),
+                    _mm_mul_ps(a[2], b[2]),
+                )
+            };
+            // normalized(): v * (1 / |v|) where |v| > 0, else v.
+            let len = _mm_sqrt_ps(dot([dx, dy, dz], [dx, dy, dz]));
+            let pos = _mm_cmpgt_ps(len, _mm_setzero_ps());
+            let inv = _mm_div_ps(one, len);
+            let pick =
+                |v: __m128| _mm_or_ps(_mm_and_ps(pos, _mm_mul_ps(v, inv)), _mm_andnot_ps(pos, v));
+            let (nx, ny, nz) = (pick(dx), pick(dy), pick(dz));
+            let k = _mm_div_ps(
+                _mm_loadu_ps(depth.as_ptr()),
+                dot([nx, ny, nz], [s(f.x), s(f.y), s(f.z)]),
+            );
+            let e = rays.eye;
+            let hx = _mm_add_ps(s(e.x), _mm_mul_ps(nx, k));
+            let hy = _mm_add_ps(s(e.y), _mm_mul_ps(ny, k));
+            let hz = _mm_add_ps(s(e.z), _mm_mul_ps(nz, k));
+            let (bx, by, bz) = (
+                _mm_sub_ps(s(body.x), hx),
+                _mm_sub_ps(s(body.y), hy),
+                _mm_sub_ps(s(body.z), hz),
+            );
+            let dist = _mm_sqrt_ps(dot([bx, by, bz], [bx, by, bz]));
+            let near = _mm_movemask_ps(_mm_cmple_ps(dist, s(REACH_MARGIN)));
+            let (mut ox, mut oy, mut oz) = ([0f32; 4], [0f32; 4], [0f32; 4]);
+            _mm_storeu_ps(ox.as_mut_ptr(), hx);
+            _mm_storeu_ps(oy.as_mut_ptr(), hy);
+            _mm_storeu_ps(oz.as_mut_ptr(), hz);
+            std::array::from_fn(|i| (Vec3::new(ox[i], oy[i], oz[i]), near >> i & 1 == 1))
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    std::array::from_fn(|i| hit_of(rays, x[i], y[i], depth[i], body))
 }
 
 /// The world as it would be with the agent at `pose` and pitch `pitch`: the

@@ -121,12 +121,18 @@ impl Camera {
 /// A camera's basis and field of view, computed once for casting many rays.
 #[derive(Clone, Copy, Debug)]
 pub struct Rays {
-    eye: Vec3,
-    fwd: Vec3,
-    right: Vec3,
-    up: Vec3,
-    t: f32,
-    aspect: f32,
+    /// The eye (every ray's origin).
+    pub eye: Vec3,
+    /// Unit forward, right and up axes ([`Camera::basis`]).
+    pub fwd: Vec3,
+    /// See `fwd`.
+    pub right: Vec3,
+    /// See `fwd`.
+    pub up: Vec3,
+    /// Tangent of half the vertical field of view.
+    pub t: f32,
+    /// Width over height.
+    pub aspect: f32,
 }
 
 impl Rays {

@@ -41,7 +41,9 @@ use crate::scene;
 use crate::world::{Liquid, Object, ObjectId, World};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
+use std::cell::RefCell;
 use std::collections::HashMap;
+use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 
 /// Large receptacles that "Put All" tasks target.
@@ -75,11 +77,35 @@ const PUT_TARGETS: &[T] = &[
 /// to gather them could be drawn in a handful of homes only.
 const NOT_PUT: &[T] = &[T::Plunger, T::ScrubBrush];
 
+/// Boxes with the objects they bound.
+type Boxes = Vec<(ObjectId, Aabb)>;
+
 struct Scene<'a> {
     w: &'a World,
+    /// [`standing`] per receptacle instance, listed once per scene.
+    standing: RefCell<HashMap<ObjectId, Rc<Boxes>>>,
 }
 
-impl Scene<'_> {
+impl<'a> Scene<'a> {
+    fn new(w: &'a World) -> Scene<'a> {
+        Scene {
+            w,
+            standing: RefCell::default(),
+        }
+    }
+    /// [`room_for`] with the standing boxes of each instance listed once.
+    fn room_for(&self, ys: &[&Object], x: T, sizes: &[Vec3], one: bool) -> bool {
+        let bin = |y: &Object| {
+            let stand = self
+                .standing
+                .borrow_mut()
+                .entry(y.id)
+                .or_insert_with(|| Rc::new(standing(self.w, y)))
+                .clone();
+            Bin::new(self.w, y, x, &stand)
+        };
+        room_for(ys, sizes, one, bin)
+    }
     fn of(&self, t: T) -> impl Iterator<Item = &Object> + '_ {
         self.w
             .live()
@@ -119,7 +145,7 @@ impl Scene<'_> {
             })
             .collect();
         let class = slices.first().map_or(y, |(t, _)| *t);
-        room_for(self.w, &inst, class, &sizes, true)
+        self.room_for(&inst, class, &sizes, true)
     }
 }
 
@@ -133,10 +159,9 @@ struct Bin {
 }
 
 impl Bin {
-    /// `y` with the boxes of whatever stands in its support region except `y`
-    /// itself, the furniture it is part of (a box that holds `y`'s) and the
-    /// objects of class `x` with their contents, which are the ones to be placed.
-    fn new(w: &World, y: &Object, x: T) -> Bin {
+    /// `y` with the boxes `standing` in its support region ([`standing`]) except
+    /// the objects of class `x` with their contents, which are the ones to be placed.
+    fn new(w: &World, y: &Object, x: T, standing: &[(ObjectId, Aabb)]) -> Bin {
         // (Listed only when some box stands in the support region.)
         let moving = std::cell::OnceCell::new();
         let moving = || {
@@ -147,26 +172,15 @@ impl Bin {
                     .collect::<Vec<ObjectId>>()
             })
         };
-        let support = y.support_box();
-        let yb = y.aabb();
-        let holds = |b: &Aabb| {
-            b.min.x <= yb.min.x + 0.01
-                && b.min.y <= yb.min.y + 0.01
-                && b.min.z <= yb.min.z + 0.01
-                && b.max.x >= yb.max.x - 0.01
-                && b.max.y >= yb.max.y - 0.01
-                && b.max.z >= yb.max.z - 0.01
-        };
-        // (The cheap box test first; the filters commute.)
-        let taken = w
-            .live()
-            .filter(|o| o.id != y.id && !matches!(o.kind, T::Floor | T::Wall))
-            .map(|o| (o.id, o.aabb()))
-            .filter(|(_, b)| b.overlaps(&support, 0.001) && !holds(b))
+        let taken = standing
+            .iter()
             .filter(|(id, _)| !moving().iter().any(|m| m == id || w.is_inside(*id, *m)))
-            .map(|(_, b)| b)
+            .map(|(_, b)| *b)
             .collect();
-        Bin { support, taken }
+        Bin {
+            support: y.support_box(),
+            taken,
+        }
     }
 
     /// Puts a box of `size` (either way round) at the first free spot of a
@@ -203,17 +217,39 @@ impl Bin {
     }
 }
 
-/// Whether objects of these sizes (class `x`) can all be placed on the
-/// instances `ys` (`one`: all on a single one), packed one by one around the
-/// fixtures and objects already there, the way Place finds free spots.
-fn room_for(w: &World, ys: &[&Object], x: T, sizes: &[Vec3], one: bool) -> bool {
+/// The boxes (in world order) of whatever stands in `y`'s support region except
+/// `y` itself, the floor and walls, and the furniture it is part of (a box that
+/// holds `y`'s).
+fn standing(w: &World, y: &Object) -> Boxes {
+    let support = y.support_box();
+    let yb = y.aabb();
+    let holds = |b: &Aabb| {
+        b.min.x <= yb.min.x + 0.01
+            && b.min.y <= yb.min.y + 0.01
+            && b.min.z <= yb.min.z + 0.01
+            && b.max.x >= yb.max.x - 0.01
+            && b.max.y >= yb.max.y - 0.01
+            && b.max.z >= yb.max.z - 0.01
+    };
+    w.live()
+        .filter(|o| o.id != y.id && !matches!(o.kind, T::Floor | T::Wall))
+        .map(|o| (o.id, o.aabb()))
+        .filter(|(_, b)| b.overlaps(&support, 0.001) && !holds(b))
+        .collect()
+}
+
+/// Whether objects of these sizes can all be placed on the instances `ys`
+/// (`one`: all on a single one; `bin` gives an instance's free room), packed one
+/// by one around the fixtures and objects already there, the way Place finds
+/// free spots.
+fn room_for(ys: &[&Object], sizes: &[Vec3], one: bool, bin: impl Fn(&Object) -> Bin) -> bool {
     if one {
         return ys.iter().any(|y| {
-            let mut bin = Bin::new(w, y, x);
+            let mut bin = bin(y);
             sizes.iter().all(|s| bin.put(*s))
         });
     }
-    let mut bins: Vec<Bin> = ys.iter().map(|y| Bin::new(w, y, x)).collect();
+    let mut bins: Vec<Bin> = ys.iter().map(|y| bin(y)).collect();
     sizes.iter().all(|s| bins.iter_mut().any(|b| b.put(*s)))
 }
 
@@ -223,7 +259,7 @@ fn strs(v: &[&str]) -> Vec<String> {
 
 /// Candidate parameter lists of `family` in this world, in a fixed order.
 pub(super) fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
-    let s = Scene { w };
+    let s = Scene::new(w);
     let fillable = [
         T::Bottle,
         T::Bowl,
@@ -292,7 +328,7 @@ pub(super) fn candidates(w: &World, family: &str) -> Vec<Vec<String>> {
                 let sizes: Vec<Vec3> = s.of(*x).map(|o| o.size).collect();
                 for y in ys {
                     let inst: Vec<&Object> = s.of(*y).collect();
-                    if !room_for(w, &inst, *x, &sizes, one) {
+                    if !s.room_for(&inst, *x, &sizes, one) {
                         continue;
                     }
                     let prep = match y.info().surface {
@@ -413,8 +449,8 @@ fn breakfasts(w: &World) -> Vec<Vec<String>> {
             .iter()
             .any(|p| p == &strs(&["1", "1", "1"])),
     ];
-    let plates = Scene { w }.usable(T::Plate);
-    let bowls = Scene { w }.usable(T::Bowl);
+    let scene = Scene::new(w);
+    let (plates, bowls) = (scene.usable(T::Plate), scene.usable(T::Bowl));
     let mut out = vec![];
     for set in 1u32..64 {
         let pick: Vec<u32> = (0..6).map(|i| (set >> i) & 1).collect();
@@ -542,7 +578,7 @@ pub fn sample_task_staged(world: &mut World, family: &str, rng: &mut ChaCha8Rng)
     };
     let ids = match family {
         "Clean All X" => pick(&staged, &|o| o.kind.has(Affordances::DIRTYABLE)),
-        "Water Plant" if Scene { w: &staged }.has(T::HousePlant) => pick(&staged, &|o| {
+        "Water Plant" if Scene::new(&staged).has(T::HousePlant) => pick(&staged, &|o| {
             o.kind.has(Affordances::FILLABLE) && o.state.liquid.is_none()
         }),
         _ => vec![],
