@@ -42,6 +42,11 @@ def test_bench_reports_every_case_in_one_json(tmp_path: Path) -> None:
     assert cases == sorted([*with_dialog, (3, 1, False), (3, 2, False)])
     assert all(v["median_steps_per_s"] > 0 for v in vec.values())
     assert set(results["vector scaling"]) == {"3 envs", "3 envs, no dialog"}
+    # The scaling is the median ratio of 1- and 2-thread runs taken in turns.
+    pairs = results["vector scaling pairs"]
+    assert set(pairs) == set(results["vector scaling"])
+    for key, ratios in pairs.items():
+        assert len(ratios) == 1 and results["vector scaling"][key] == ratios[0] > 0
     run = results["long run"]
     assert run["env_steps"] >= 3000 and run["rss_mib_after"] > 0
 

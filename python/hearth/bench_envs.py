@@ -279,16 +279,19 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
     Keys: ``random play`` (per case: median steps/s, runs, resolution, dialog, and, when
     MiniGrid is installed, its paired runs and the median of the pairs' ratios),
     ``reset`` (median and p99 ms, count),
-    ``step overhead`` (Gymnasium ``env.step`` and ``Sim.step`` steps/s and their ratio),
-    ``vector`` (per (envs, threads): median env steps/s, cpu/wall) and
-    ``vector scaling`` (2 threads over 1 at N envs, with and without dialogs).
+    ``step overhead`` (Gymnasium ``env.step`` and ``Sim.step`` steps/s and the median
+    ratio of runs taken in turns),
+    ``vector`` (per (envs, threads): median env steps/s, cpu/wall),
+    ``vector scaling`` (2 threads over 1 at N envs, with and without dialogs: the
+    median ratio of runs taken in turns) and ``vector scaling pairs`` (those ratios).
     """
     n = num_envs or 8
-    out: dict[str, Any] = {"random play": {}, "vector": {}, "vector scaling": {}}
-
-    def median_of(play: Callable[[int], int]) -> tuple[float, list[float]]:
-        rs = [rate(play, seconds) for _ in range(runs)]
-        return statistics.median(rs), rs
+    out: dict[str, Any] = {
+        "random play": {},
+        "vector": {},
+        "vector scaling": {},
+        "vector scaling pairs": {},
+    }
 
     print("  random actions, resets included (steps/s):", flush=True)
     mg_play = minigrid_player(seed)
@@ -340,31 +343,37 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
 
     print("  stepping alone, no rendering (steps/s):", flush=True)
     play_env, play_sim = step_players(seed)
-    env_rs = [step_rate(play_env, seconds) for _ in range(runs)]
-    sim_rs = [step_rate(play_sim, seconds) for _ in range(runs)]
+    # In turns, so that each pair shares the machine's state; the ratio is the
+    # median of the pairs'.
+    turns = [(step_rate(play_env, seconds), step_rate(play_sim, seconds)) for _ in range(runs)]
+    env_rs, sim_rs = [e for e, _ in turns], [s for _, s in turns]
     e, s = statistics.median(env_rs), statistics.median(sim_rs)
+    ratio = statistics.median(s / e for e, s in turns)
     out["step overhead"] = {
         "gym_env_step_per_s": e,
         "sim_step_per_s": s,
-        "sim_over_env": s / e,
+        "sim_over_env": ratio,
         "runs_env": env_rs,
         "runs_sim": sim_rs,
     }
     _row("Gymnasium env.step (gym.make, pose only)", f"{e:,.0f}")
-    _row("Sim.step (same actions)", f"{s:,.0f}", f"env.step takes {s / e:.2f}x Sim.step's time")
+    _row(
+        "Sim.step (same actions)",
+        f"{s:,.0f}",
+        f"env.step takes {ratio:.2f}x Sim.step's time (median of {runs} paired runs)",
+    )
 
     print(f"  vector env (gym.make_vec), rgb 128x128 (env steps/s), {os.cpu_count()} cores:")
-    cases = [(k, t, True) for k, t in VECTOR_CASES] + [(n, 1, True), (n, 2, True)]
-    cases += [(n, 1, False), (n, 2, False)]
-    for envs, threads, dialog in cases:
-        play, venv = vector_player(envs, threads, 128, seed, dialog)
-        t0 = os.times()
-        med, rs = median_of(play)
-        t1 = os.times()
+
+    def vector_case(
+        envs: int, dialog: bool, venv: HearthVectorEnv, timings: list[tuple[float, float, float]]
+    ) -> None:
+        rs = [r for r, _, _ in timings]
         # CPU time of this process per wall second: below the thread count means the
         # machine was busy with other work (the rates then understate the scaling).
-        busy = (t1.user + t1.system - t0.user - t0.system) / max(t1.elapsed - t0.elapsed, 1e-9)
+        busy = sum(c for _, c, _ in timings) / max(sum(w for _, _, w in timings), 1e-9)
         label = f"{envs} envs, {venv.threads} threads" + ("" if dialog else ", no dialog")
+        med = statistics.median(rs)
         out["vector"][label] = {
             "median_steps_per_s": med,
             "runs": rs,
@@ -374,11 +383,36 @@ def bench_envs(seconds: float, runs: int, seed: int, num_envs: int = 0) -> dict[
             "cpu_per_wall": busy,
         }
         _row(label, f"{med:,.0f}", f"cpu/wall {busy:.2f}")
+
+    def timed(play: Callable[[int], int]) -> tuple[float, float, float]:
+        """One run's rate, this process's CPU seconds and the wall seconds."""
+        t0 = os.times()
+        r = rate(play, seconds)
+        t1 = os.times()
+        return r, t1.user + t1.system - t0.user - t0.system, t1.elapsed - t0.elapsed
+
+    for envs, threads in VECTOR_CASES:
+        play, venv = vector_player(envs, threads, 128, seed, True)
+        vector_case(envs, True, venv, [timed(play) for _ in range(runs)])
         venv.close()
-    for suffix in ("", ", no dialog"):
-        one = out["vector"][f"{n} envs, 1 threads{suffix}"]["median_steps_per_s"]
-        two_key = f"{n} envs, {min(2, n)} threads{suffix}"
-        two = out["vector"][two_key]["median_steps_per_s"]
-        out["vector scaling"][f"{n} envs{suffix}"] = two / one
-        _row(f"2 threads over 1, {n} envs{suffix}", f"{two / one:.2f}x")
+    # The scaling cases: 1 and 2 threads built side by side and run in turns, so
+    # that each pair shares the machine's state; the scaling is the median of the
+    # pairs' ratios.
+    for dialog in (True, False):
+        (p1, v1), (p2, v2) = (vector_player(n, t, 128, seed, dialog) for t in (1, 2))
+        pairs = [(timed(p1), timed(p2)) for _ in range(runs)]
+        vector_case(n, dialog, v1, [a for a, _ in pairs])
+        vector_case(n, dialog, v2, [b for _, b in pairs])
+        v1.close()
+        v2.close()
+        suffix = "" if dialog else ", no dialog"
+        ratios = [b[0] / a[0] for a, b in pairs]
+        out["vector scaling"][f"{n} envs{suffix}"] = statistics.median(ratios)
+        out["vector scaling pairs"][f"{n} envs{suffix}"] = ratios
+        q = np.percentile(ratios, [25, 75])
+        _row(
+            f"2 threads over 1, {n} envs{suffix}",
+            f"{statistics.median(ratios):.2f}x",
+            f"median of {len(ratios)} paired runs (quartiles {q[0]:.2f}-{q[1]:.2f})",
+        )
     return out
