@@ -303,8 +303,8 @@ mod solved {
     use crate::dialog::Utterance;
     use crate::task::Task;
     use crate::world::World;
+    use std::cell::RefCell;
     use std::collections::VecDeque;
-    use std::sync::Mutex;
 
     /// Verdicts kept (the oldest is dropped first).
     const KEPT: usize = 32;
@@ -320,7 +320,11 @@ mod solved {
         Solvable(Option<Vec<Utterance>>),
     }
 
-    static KEEP: Mutex<VecDeque<(Key, Verdict)>> = Mutex::new(VecDeque::new());
+    thread_local! {
+        /// Per thread, not behind a lock: a process forked while another thread
+        /// held such a lock would wait for it forever.
+        static KEEP: RefCell<VecDeque<(Key, Verdict)>> = const { RefCell::new(VecDeque::new()) };
+    }
 
     fn key(task: &Task, world: &World, seed: u64) -> Key {
         debug_assert_eq!(world.seed, seed, "the world of the start's own seed");
@@ -328,17 +332,17 @@ mod solved {
     }
 
     fn recall(k: &Key) -> Option<Verdict> {
-        let keep = KEEP.lock().unwrap_or_else(|e| e.into_inner());
-        keep.iter().find(|(q, _)| q == k).map(|(_, v)| v.clone())
+        KEEP.with_borrow(|keep| keep.iter().find(|(q, _)| q == k).map(|(_, v)| v.clone()))
     }
 
     fn store(k: Key, v: Verdict) {
-        let mut keep = KEEP.lock().unwrap_or_else(|e| e.into_inner());
-        keep.retain(|(q, _)| *q != k);
-        if keep.len() >= KEPT {
-            keep.pop_front();
-        }
-        keep.push_back((k, v));
+        KEEP.with_borrow_mut(|keep| {
+            keep.retain(|(q, _)| *q != k);
+            if keep.len() >= KEPT {
+                keep.pop_front();
+            }
+            keep.push_back((k, v));
+        });
     }
 
     /// [`plan_dialog`] of `task` in `world` (the world of its floorplan and `seed`).

@@ -181,7 +181,14 @@ fn plan(id: u32) -> Result<&'static Plan, SceneError> {
     static PLANS: [OnceLock<Plan>; 4 * FLOORPLANS_PER_ROOM as usize] =
         [const { OnceLock::new() }; 4 * FLOORPLANS_PER_ROOM as usize];
     let i = slot(id)?;
-    Ok(PLANS[i].get_or_init(|| build_plan(id)))
+    if let Some(p) = PLANS[i].get() {
+        return Ok(p);
+    }
+    // Built outside the cell, so that no thread waits on another's build (a
+    // process forked during one would wait forever); a plan is a pure function of
+    // the id, so whichever thread stores it first stores the same plan.
+    let built = build_plan(id);
+    Ok(PLANS[i].get_or_init(|| built))
 }
 
 /// The room extents range (min, max) along x and z of a room type.

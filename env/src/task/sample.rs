@@ -24,7 +24,7 @@
 //! combination of the vocabulary can be drawn in many homes, not two or three.
 //!
 //! Candidates are enumerated in a fixed order, built with [`Task::new`] (once
-//! per process: each built task is kept and shared), and
+//! per thread: each built task is kept and shared), and
 //! kept only if every shared part of the definition has its object in the
 //! scene (the checker's sink, a Knife for slices, the serving spot: nothing can
 //! make one) and the task is not satisfied at the start: that list is
@@ -44,7 +44,7 @@ use rand_chacha::ChaCha8Rng;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::rc::Rc;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// Large receptacles that "Put All" tasks target.
 const PUT_TARGETS: &[T] = &[
@@ -523,27 +523,30 @@ fn drawable(world: &World, family: &str) -> Vec<Arc<Task>> {
 
 /// The tasks of `family` with these parameter lists, in their order (a list
 /// [`Task::new`] refuses is left out). A task is a pure function of its family
-/// and parameters, so each one is built once per process and shared: sampling
-/// then builds nothing but the task it returns.
+/// and parameters, so each one is built once per thread and shared: sampling
+/// then builds nothing but the task it returns. (Per thread, not behind a lock:
+/// a process forked while another thread held such a lock would wait for it
+/// forever.)
 fn built(family: &str, params: Vec<Vec<String>>) -> Vec<Arc<Task>> {
     type Built = HashMap<String, HashMap<Vec<String>, Arc<Task>>>;
-    static BUILT: Mutex<Option<Built>> = Mutex::new(None);
-    let mut keep = BUILT.lock().unwrap_or_else(|e| e.into_inner());
-    let tasks = keep
-        .get_or_insert_with(HashMap::new)
-        .entry(family.to_string())
-        .or_default();
-    params
-        .into_iter()
-        .filter_map(|p| match tasks.get(&p) {
-            Some(t) => Some(t.clone()),
-            None => {
-                let t = Arc::new(Task::new(family, &p).ok()?);
-                tasks.insert(p, t.clone());
-                Some(t)
-            }
-        })
-        .collect()
+    thread_local! {
+        static BUILT: RefCell<Built> = RefCell::default();
+    }
+    BUILT.with(|cell| {
+        let mut keep = cell.borrow_mut();
+        let tasks = keep.entry(family.to_string()).or_default();
+        params
+            .into_iter()
+            .filter_map(|p| match tasks.get(&p) {
+                Some(t) => Some(t.clone()),
+                None => {
+                    let t = Arc::new(Task::new(family, &p).ok()?);
+                    tasks.insert(p, t.clone());
+                    Some(t)
+                }
+            })
+            .collect()
+    })
 }
 
 /// A random task of `family` that `world` supports and that is not satisfied

@@ -61,7 +61,10 @@ class HouseholdEnv(HearthEnv):
     (see ``hearth.envs._family``: the core's own default choice restricted to the
     family). A task given with its floorplan is played even when the expert cannot solve
     it; its dialog is then the task statement alone (``info["dialog_generated"]`` is
-    False).
+    False). Since living rooms, bedrooms and bathrooms support few families besides the
+    Put All ones, about three quarters of the tasks drawn with no options are "Put All X
+    On Y" or "Put All X In One Y" (752 of 1,000 seeded resets); ``family=`` or a ``task``
+    option chooses the mix.
 
     ## Episode End
 
