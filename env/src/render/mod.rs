@@ -3,8 +3,9 @@
 //! top-down map for people. Pure functions of the world and the camera.
 //!
 //! Pipeline (one call, no allocation beyond the output buffers, or none with
-//! [`with_region_within`]'s kept buffer, and a reused per-thread material list): cull each live, visible object's bounds against
-//! the frustum of the requested pixel rectangle, emit its catalog shape as
+//! [`with_region_within`]'s kept buffer, and a reused per-thread material
+//! list): cull each live, visible object's bounds against the frustum of the
+//! requested pixel rectangle, emit its catalog shape as
 //! front-facing faces (`mesh`), rasterize them into a `1 / z` buffer that
 //! records the winning face's material (`raster`), then resolve every pixel
 //! once: planar depth, instance id and, for full frames, the lit, textured
