@@ -110,6 +110,15 @@ pub struct Aabb {
 }
 
 impl Aabb {
+    /// Corner `k` (0..8): bit 0 picks max x, bit 1 max y, bit 2 max z.
+    pub fn corner(&self, k: usize) -> Vec3 {
+        let pick = |bit: usize, lo: f32, hi: f32| if k & bit == 0 { lo } else { hi };
+        Vec3::new(
+            pick(1, self.min.x, self.max.x),
+            pick(2, self.min.y, self.max.y),
+            pick(4, self.min.z, self.max.z),
+        )
+    }
     /// A box from its centre and half extents.
     pub fn from_center(center: Vec3, half: Vec3) -> Aabb {
         Aabb {

@@ -483,13 +483,7 @@ pub fn object_rect(world: &World, camera: &Camera, id: ObjectId) -> (usize, usiz
 /// the whole box is behind the plane.
 pub fn box_rect(camera: &Camera, b: &crate::geom::Aabb) -> (usize, usize, usize, usize) {
     let v = View::new(camera);
-    let corners: [[f32; 3]; 8] = std::array::from_fn(|k| {
-        v.cam_of(Vec3::new(
-            if k & 1 == 0 { b.min.x } else { b.max.x },
-            if k & 2 == 0 { b.min.y } else { b.max.y },
-            if k & 4 == 0 { b.min.z } else { b.max.z },
-        ))
-    });
+    let corners: [[f32; 3]; 8] = std::array::from_fn(|k| v.cam_of(b.corner(k)));
     let (mut lx, mut hx, mut ly, mut hy) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
     let mut add = |c: [f32; 3]| {
         let z = c[2].max(NEAR);

@@ -538,14 +538,7 @@ fn object_rects_hold_every_pixel_of_their_object_even_when_it_reaches_behind_the
                 let view = View::new(&c);
                 for o in w.live() {
                     let b = mesh::bounds(o);
-                    let behind = (0..8).any(|k| {
-                        let p = Vec3::new(
-                            if k & 1 == 0 { b.min.x } else { b.max.x },
-                            if k & 2 == 0 { b.min.y } else { b.max.y },
-                            if k & 4 == 0 { b.min.z } else { b.max.z },
-                        );
-                        view.cam_of(p)[2] < raster::NEAR
-                    });
+                    let behind = (0..8).any(|k| view.cam_of(b.corner(k))[2] < raster::NEAR);
                     let (x0, y0, x1, y1) = object_rect(&w, &c, o.id);
                     let mut any = false;
                     for (i, id) in full.instance.iter().enumerate() {
