@@ -1,21 +1,43 @@
 //! Per-step trace of JARVIS on one generated TfD instance:
 //! `cargo run --release -p hearth-agents --example jarvis_trace -- <family> <floorplan> <seed> [gt|lex]`
+//! or `... -- <id>.tfd [gt|lex]` with TFD=<split>/tfd.jsonl (a dataset instance)
+//! (WHERE=<type>: first print where the objects of that type are)
 use hearth_agents::eval::jarvis_run;
 use hearth_agents::jarvis::{Jarvis, JarvisConfig, PlannerKind};
+use hearth_env::benchmark::edh::TfdInstance;
 use hearth_env::benchmark::generate::generate_game;
+use hearth_env::catalog::ObjectType;
 use hearth_env::episode::{Episode, Instance};
+
+struct Game {
+    tfd: TfdInstance,
+}
 use hearth_env::expert::Mode;
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let fam = a[1].as_str();
-    let fp: u32 = a[2].parse().unwrap();
-    let k: u64 = a[3].parse().unwrap();
-    let g = generate_game("d", fp, k, fam, Mode::HumanLike { seed: k }).expect("game");
+    // A dataset instance by id (`valid_unseen-00011.tfd`, read from the file
+    // TFD names), or a generated game.
+    let (tfd, planner_arg): (TfdInstance, Option<&String>) = if a[1].ends_with(".tfd") {
+        let path = std::env::var("TFD").expect("TFD=<split>/tfd.jsonl");
+        let text = std::fs::read_to_string(path).expect("tfd.jsonl");
+        let inst = text
+            .lines()
+            .map(|l| serde_json::from_str::<TfdInstance>(l).expect("a TfD instance"))
+            .find(|t| t.id == a[1])
+            .expect("no such id");
+        (inst, a.get(2))
+    } else {
+        let fp: u32 = a[2].parse().unwrap();
+        let k: u64 = a[3].parse().unwrap();
+        let g = generate_game("d", fp, k, &a[1], Mode::HumanLike { seed: k }).expect("game");
+        (g.tfd, a.get(4))
+    };
     let mut cfg = JarvisConfig::default();
-    if a.get(4).is_none_or(|s| s == "gt") {
-        cfg.planner = PlannerKind::GroundTruth(g.tfd.future_subgoals.clone());
+    if planner_arg.is_none_or(|s| s == "gt") {
+        cfg.planner = PlannerKind::GroundTruth(tfd.future_subgoals.clone());
     }
+    let g = Game { tfd };
     if std::env::var("DIALOG").is_ok() {
         for u in &g.tfd.dialog {
             println!("  [{:?}] {}", u.speaker, u.text);
@@ -33,6 +55,21 @@ fn main() {
     );
     let tfd = Instance::Tfd(Box::new(g.tfd.clone()));
     let (mut ep, _) = Episode::of_instance(jarvis_run::config(), &tfd, false).unwrap();
+    if let Some(k) = std::env::var("WHERE")
+        .ok()
+        .and_then(|k| ObjectType::from_name(&k))
+    {
+        let w = ep.sim().world();
+        for o in w.objects.iter().filter(|o| o.kind == k) {
+            let parent = o
+                .parent
+                .map(|p| (w.obj(p).kind, w.obj(p).pos, w.obj(p).state.open));
+            println!(
+                "where {:?} {:?} at {:?} dirty={} in {parent:?}",
+                o.kind, o.id, o.pos, o.state.dirty
+            );
+        }
+    }
     let mut last = None;
     while let Some(r) = jarvis_run::step(&mut ep, &mut j, last) {
         last = Some(r.success);

@@ -72,11 +72,57 @@ pub fn repair(plan: &[Subgoal], held: Option<ObjectType>) -> Vec<Subgoal> {
     out
 }
 
+/// The closed containers where a home usually keeps objects of class `c`, most
+/// likely first: cutlery in drawers, dishes and cookware in cabinets, food in the
+/// fridge. Empty for what is never put away (furniture, appliances). The executor
+/// opens these when the object is nowhere in sight, before it has explored the
+/// whole home.
+pub fn kept_in(c: ObjectType) -> &'static [ObjectType] {
+    use ObjectType as T;
+    const CUTLERY: &[T] = &[T::Drawer, T::Cabinet];
+    const DISHES: &[T] = &[T::Cabinet, T::Drawer, T::Fridge, T::Microwave];
+    const FOOD: &[T] = &[T::Fridge, T::Microwave, T::Cabinet];
+    const ANY: &[T] = &[T::Cabinet, T::Drawer, T::Fridge, T::Microwave, T::Safe];
+    match c.task_class() {
+        T::Knife | T::ButterKnife | T::Fork | T::Spoon | T::Spatula | T::Ladle => CUTLERY,
+        T::Apple | T::Tomato | T::Potato | T::Egg | T::Lettuce | T::Bread => FOOD,
+        T::Plate
+        | T::Bowl
+        | T::Cup
+        | T::Mug
+        | T::Pot
+        | T::Pan
+        | T::Kettle
+        | T::SaltShaker
+        | T::PepperShaker
+        | T::Bottle
+        | T::WineBottle
+        | T::DishSponge
+        | T::AluminumFoil => DISHES,
+        t if t.has(Affordances::PICKUPABLE) && !t.info().fixed => ANY,
+        _ => &[],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use ObjectType as T;
     use Verb::*;
+
+    #[test]
+    fn objects_are_looked_for_where_homes_keep_them() {
+        assert_eq!(kept_in(T::Knife)[0], T::Drawer);
+        assert_eq!(kept_in(T::Plate)[0], T::Cabinet);
+        assert_eq!(kept_in(T::Potato)[0], T::Fridge);
+        // Furniture and appliances are never put away.
+        assert!(kept_in(T::CounterTop).is_empty());
+        assert!(kept_in(T::Sink).is_empty());
+        assert!(kept_in(T::Fridge).is_empty());
+        for t in [T::Knife, T::Mug, T::Apple, T::RemoteControl] {
+            assert!(kept_in(t).iter().all(|c| c.has(Affordances::OPENABLE)));
+        }
+    }
 
     #[test]
     fn pickup_of_a_fixed_object_is_removed() {

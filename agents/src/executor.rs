@@ -103,6 +103,12 @@ const PROCESSING: [T; 9] = [
     T::Pan,
     T::CounterTop,
 ];
+/// Steps spent exploring for an object before the containers where it is
+/// usually kept are opened.
+const SEARCH_AFTER: u32 = 30;
+/// Map cells (5 cm) around the point where a container was opened that count as
+/// that container.
+const SEARCHED_RADIUS: i32 = 8;
 /// A placement: (placed instance, its class, receptacle class, receptacle instance, map cell).
 type Placed = (u32, Option<T>, T, u32, (i32, i32));
 
@@ -165,6 +171,10 @@ pub struct Executor {
     field: Option<((u64, usize, i32, u8), DistanceField)>,
     done_instances: BTreeSet<u32>,
     opened: BTreeSet<u32>,
+    /// Map cells of the containers opened (looked into) so far.
+    searched: Vec<(i32, i32)>,
+    /// Moves that failed: (map cell, lattice direction), never tried again.
+    failed_moves: BTreeSet<(i32, i32, i32, i32)>,
     /// (placed instance, its class, receptacle class, receptacle instance, map cell).
     last_place: Option<Placed>,
     /// Where each class's last placed instance went: class -> (instance, map cell).
@@ -217,6 +227,8 @@ impl Executor {
             field: None,
             done_instances: BTreeSet::new(),
             opened: BTreeSet::new(),
+            searched: Vec::new(),
+            failed_moves: BTreeSet::new(),
             last_place: None,
             placed_objects: std::collections::BTreeMap::new(),
             scan_left: 4,
@@ -389,6 +401,8 @@ impl Executor {
                 self.last_failed = Some(k);
                 if let Some(dir) = self.move_dir(k) {
                     self.map.mark_collision(&self.pose, dir);
+                    let (x, z) = self.map.pose_cell(&self.pose);
+                    self.failed_moves.insert((x, z, dir.0, dir.1));
                 }
             }
             return;
@@ -413,6 +427,7 @@ impl Executor {
                 && give_up_instance
             {
                 self.opened.insert(pd.instance);
+                self.searched.extend(pd.hit_cell);
                 self.sub.searching = None;
                 self.sub.tries = 0;
             } else if assume_done {
@@ -452,6 +467,7 @@ impl Executor {
             }
             ActionKind::Open => {
                 self.opened.insert(pd.instance);
+                self.searched.extend(pd.hit_cell);
             }
             ActionKind::Close => {
                 self.opened.remove(&pd.instance);
@@ -459,9 +475,11 @@ impl Executor {
             _ => {}
         }
         if self.sub.searching.is_some() {
-            // A container was opened while searching: look for the target again.
+            // A container was opened while searching: look for the target again,
+            // into it first.
             self.sub.searching = None;
             self.sub.explore_legs = 0;
+            self.sub.looked_here = false;
         } else {
             self.completed = true;
         }
@@ -510,6 +528,9 @@ impl Executor {
             let Some((dx, dz)) = self.move_dir(k) else {
                 continue;
             };
+            if self.failed_moves.contains(&(x, z, dx, dz)) {
+                continue;
+            }
             let clear = (1..=STEP_CELLS).all(|s| self.map.traversable_at(x + dx * s, z + dz * s));
             if clear {
                 options.push(k);
@@ -615,8 +636,21 @@ impl Executor {
         let n = self.sub.visits.entry(here).or_default();
         *n += 1;
         if *n > 4 {
-            // Going in circles: forget the focus and this spot's detections.
+            // Going in circles: forget the focus and this spot's detections, and
+            // widen the collisions of moves that failed near here (what stopped
+            // them is wider than the cells marked, and the path kept leading back).
             self.sub.visits.clear();
+            let (x, z) = self.map.pose_cell(&self.pose);
+            let near: Vec<(i32, i32, i32, i32)> = self
+                .failed_moves
+                .iter()
+                .copied()
+                .filter(|&(fx, fz, _, _)| (fx - x).pow(2) + (fz - z).pow(2) <= 100)
+                .collect();
+            for (fx, fz, dx, dz) in near {
+                self.map.mark_collision_from(fx, fz, (dx, dz), 3);
+            }
+            self.field = None;
             if let Some((fx, fz)) = self.sub.focus.take() {
                 self.sub.failed.extend(cand.as_ref().map(|c| c.instance));
                 self.map.mark_false(&classes, fx, fz, 3);
@@ -625,6 +659,15 @@ impl Executor {
             return self.motion(k);
         }
         let mut cells = self.map.class_cells(&classes);
+        if self.sub.searching.is_some() {
+            cells = self.unsearched(cells);
+            if cells.is_empty() {
+                // Every container of the class in the map was looked into.
+                self.sub.searching = None;
+                self.field = None;
+                return self.motion(ActionKind::TurnLeft);
+            }
+        }
         if let Some((fx, fz)) = self.sub.focus {
             let s = self.map.size() as i32;
             let near: Vec<usize> = cells
@@ -663,7 +706,43 @@ impl Executor {
             self.sub.looked_here = true;
             self.sub.looks.clear();
         }
+        // Lost for a while: open the containers where such objects are kept,
+        // before exploring the rest of the home.
+        if self.sub.searching.is_none() && verb != Verb::Open && self.sub.lost_steps >= SEARCH_AFTER
+        {
+            if let Some(c) = self.kept_container(&classes) {
+                self.sub.searching = Some(c);
+                self.sub.radius = 12;
+                self.sub.explore_goal = None;
+                self.field = None;
+                return self.motion(ActionKind::TurnLeft);
+            }
+        }
         self.explore(verb)
+    }
+
+    /// `cells` less those of containers already opened.
+    pub(super) fn unsearched(&self, mut cells: Vec<usize>) -> Vec<usize> {
+        let s = self.map.size();
+        cells.retain(|&i| {
+            let (x, z) = ((i % s) as i32, (i / s) as i32);
+            self.searched
+                .iter()
+                .all(|&(sx, sz)| (sx - x).pow(2) + (sz - z).pow(2) > SEARCHED_RADIUS.pow(2))
+        });
+        cells
+    }
+
+    /// The most likely kind of container for `classes` with one in the map not
+    /// opened yet.
+    fn kept_container(&self, classes: &[T]) -> Option<T> {
+        let kept = classes
+            .iter()
+            .map(|&c| crate::commonsense::kept_in(c))
+            .find(|k| !k.is_empty())?;
+        kept.iter()
+            .copied()
+            .find(|&k| !self.unsearched(self.map.class_cells(&[k])).is_empty())
     }
 
     /// Instances to avoid and the one to prefer for an interaction.

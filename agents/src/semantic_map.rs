@@ -216,8 +216,14 @@ impl SemanticMap {
     /// around the destination lattice point become collision cells.
     pub fn mark_collision(&mut self, p: &Pose, dir: (i32, i32)) {
         let (x, z) = self.pose_cell(p);
+        self.mark_collision_from(x, z, dir, 1);
+    }
+
+    /// Records a failed move from cell (x, z) in lattice direction (dx, dz) as
+    /// collision cells `half_width` cells either side of the destination point.
+    pub fn mark_collision_from(&mut self, x: i32, z: i32, dir: (i32, i32), half_width: i32) {
         let (cx, cz) = (x + dir.0 * STEP_CELLS, z + dir.1 * STEP_CELLS);
-        for d in -1..=1 {
+        for d in -half_width..=half_width {
             let (tx, tz) = (cx + d * dir.1.abs(), cz + d * dir.0.abs());
             if let Some(i) = self.idx(tx, tz) {
                 if !self.collision[i] {
@@ -643,6 +649,11 @@ mod tests {
         assert!(!m.traversable_at(o, o + 5));
         m.mark_visited(&p);
         assert!(m.traversable_at(o, o));
+        // A widened collision blocks the lattice points beside the destination too.
+        assert!(m.traversable_at(o + 5, o + 5));
+        m.mark_collision_from(o, o, (0, 1), 3);
+        assert!(m.is_collision(m.idx(o + 3, o + 5).unwrap()));
+        assert!(!m.traversable_at(o + 5, o + 5));
         let mut m = SemanticMap::new(60);
         let n = 60 * 60;
         m.classes[ObjectType::Mug.id() as usize] = Some(vec![0; n]);

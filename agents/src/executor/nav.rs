@@ -63,9 +63,34 @@ impl Executor {
         }
         let free = self.free_grid();
         let field = &self.field.as_ref()?.1;
-        let dir = field
+        let mut dir = field
             .next_step(&free, x, z, STEP_CELLS)
             .or_else(|| field.descend(x, z, 12))?;
+        let failed = |d: (i32, i32)| self.failed_moves.contains(&(x, z, d.0, d.1));
+        if failed(dir) {
+            // The way down the field failed from here before (the gradient runs
+            // through a gap the lattice cannot take): the best other clear step,
+            // else a random one.
+            let s = self.map.size() as i32;
+            let after = |d: (i32, i32)| field.at_xz(x + d.0 * STEP_CELLS, z + d.1 * STEP_CELLS);
+            let other = [(0, 1), (1, 0), (0, -1), (-1, 0)]
+                .into_iter()
+                .filter(|&d| !failed(d) && after(d).is_finite())
+                .filter(|&d| {
+                    (1..=STEP_CELLS).all(|k| {
+                        let (cx, cz) = (x + d.0 * k, z + d.1 * k);
+                        cx >= 0 && cz >= 0 && cx < s && cz < s && free[(cz * s + cx) as usize]
+                    })
+                })
+                .min_by(|&a, &b| after(a).total_cmp(&after(b)));
+            match other {
+                Some(d) => dir = d,
+                None => {
+                    let k = self.random_move();
+                    return Some(self.motion(k));
+                }
+            }
+        }
         if self.pose.pitch != 30 {
             let k = if self.pose.pitch > 30 {
                 ActionKind::LookUp
@@ -261,7 +286,7 @@ impl Executor {
         }
         // Nothing left to explore: open the nearest container not opened yet.
         if self.sub.searching.is_none() && verb != Verb::Open {
-            let unopened: Vec<usize> = self.map.class_cells(&CONTAINERS);
+            let unopened = self.unsearched(self.map.class_cells(&CONTAINERS));
             if !unopened.is_empty() {
                 let (x, z) = self.map.pose_cell(&self.pose);
                 let s = self.map.size();

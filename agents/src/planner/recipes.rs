@@ -60,6 +60,8 @@ fn class_members(name: &str, mentioned: &[T]) -> Vec<T> {
     }
 }
 
+/// Washes the held `x` (or fills it): into the sink, the water on and off, and
+/// picked up again.
 fn wash(out: &mut Vec<Subgoal>, x: T) {
     out.extend([
         sg(Verb::Place, T::Sink),
@@ -67,6 +69,16 @@ fn wash(out: &mut Vec<Subgoal>, x: T) {
         sg(Verb::ToggleOff, T::Faucet),
         sg(Verb::Pickup, x),
     ]);
+}
+
+/// Washes the dish `x` before it is used, when `dirty` (the commander spoke of
+/// washing or the sink), and leaves it on the counter.
+fn clean_first(out: &mut Vec<Subgoal>, x: T, dirty: bool) {
+    if dirty {
+        out.push(sg(Verb::Pickup, x));
+        wash(out, x);
+        out.push(sg(Verb::Place, T::CounterTop));
+    }
 }
 
 /// Cooks the held object in the microwave: open, put it in, close, run it, open.
@@ -142,6 +154,16 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
         .any(|w| {
             w.starts_with("wash") || w.starts_with("rins") || w.starts_with("dirt") || w == "filthy"
         });
+    // A dish the task wants clean is washed first when the commander speaks of
+    // washing, the sink, the tap or water: TEACh's commanders say so when the
+    // dish is dirty (and rarely otherwise), and washing a clean one only costs steps.
+    let dirty = wash_words
+        || fill_words
+        || dialog
+            .iter()
+            .filter(|u| u.speaker == Speaker::Commander)
+            .flat_map(|u| words(&u.text))
+            .any(|w| w == "tap" || w.starts_with("water"));
     match task.family {
         "Water Plant" => {
             let c = choose(&mentioned, &WATER_VESSELS, T::Cup);
@@ -203,6 +225,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
             }
         }
         "Plate Of Toast" => {
+            clean_first(&mut out, T::Plate, dirty);
             slice_all(&mut out, &[T::Bread], &mentioned);
             out.push(sg(Verb::Pickup, T::BreadSliced));
             let m: Vec<T> = vec![T::Toaster];
@@ -217,6 +240,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
                 .find(|t| t.info().slices_into.is_some_and(|(q, _)| q == s))
                 .unwrap_or(T::Tomato);
             let y = T::from_name(&p[3]).unwrap_or(T::Plate);
+            clean_first(&mut out, y, dirty);
             slice_all(&mut out, &[src], &mentioned);
             for _ in 0..n(p, 0).max(1) {
                 out.push(sg(Verb::Pickup, s));
@@ -229,6 +253,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
         "Sandwich" | "Salad" => {
             let np = if task.family == "Salad" { n(p, 2) } else { 0 };
             let sandwich = task.family == "Sandwich";
+            clean_first(&mut out, T::Plate, dirty);
             plated(&mut out, sandwich, n(p, 0), n(p, 1), np, &mentioned);
         }
         "Breakfast" => {
@@ -239,12 +264,22 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
             let dish = |i: usize| p.get(i).and_then(|s| T::from_name(s)).unwrap_or(T::Plate);
             // Each item in the order the parameters list them; a dish goes on
             // the serving receptacle before it is filled, as a person would.
+            // A dish is washed on the way when the commander speaks of washing
+            // (the coffee's mug before the machine, not after).
             let serve_it = |out: &mut Vec<Subgoal>, x: T| {
-                out.extend([sg(Verb::Pickup, x), sg(Verb::Place, serve)]);
+                out.push(sg(Verb::Pickup, x));
+                if dirty && x != T::Mug {
+                    wash(out, x);
+                }
+                out.push(sg(Verb::Place, serve));
             };
             for _ in 0..n(p, 0) {
+                out.push(sg(Verb::Pickup, T::Mug));
+                if dirty {
+                    wash(&mut out, T::Mug);
+                    out.push(sg(Verb::Pour, T::Sink));
+                }
                 out.extend([
-                    sg(Verb::Pickup, T::Mug),
                     sg(Verb::Place, T::CoffeeMachine),
                     sg(Verb::ToggleOn, T::CoffeeMachine),
                 ]);
@@ -355,6 +390,23 @@ mod tests {
                 sg(Verb::Place, T::Plate),
             ]
         );
+        // "Rinse the plate first": the dish is washed before it is used.
+        let d = expand(
+            &t,
+            &[say("grab the butter knife"), say("rinse the plate first")],
+        );
+        assert_eq!(
+            d[..6],
+            [
+                sg(Verb::Pickup, T::Plate),
+                sg(Verb::Place, T::Sink),
+                sg(Verb::ToggleOn, T::Faucet),
+                sg(Verb::ToggleOff, T::Faucet),
+                sg(Verb::Pickup, T::Plate),
+                sg(Verb::Place, T::CounterTop),
+            ]
+        );
+        assert_eq!(d[6..], g[..]);
         let w = expand(
             &Task {
                 family: "Water Plant",
@@ -374,5 +426,52 @@ mod tests {
                 sg(Verb::Pour, T::HousePlant)
             ]
         );
+    }
+
+    #[test]
+    fn breakfast_washes_its_dishes_when_told_and_never_the_coffee() {
+        let t = Task {
+            family: "Breakfast",
+            params: [
+                "1",
+                "1",
+                "0",
+                "Plate",
+                "0",
+                "Plate",
+                "0",
+                "1",
+                "1",
+                "0",
+                "1",
+                "1",
+                "1",
+                "DiningTable",
+            ]
+            .map(String::from)
+            .to_vec(),
+        };
+        let plain = expand(&t, &[say("make breakfast: a coffee and a plate of toast")]);
+        let washed = expand(
+            &t,
+            &[
+                say("make breakfast: a coffee and a plate of toast"),
+                say("the plate is dirty, wash it in the sink"),
+            ],
+        );
+        let faucet = |p: &[Subgoal]| {
+            p.iter()
+                .filter(|g| g.verb == Verb::ToggleOn && g.class == T::Faucet)
+                .count()
+        };
+        assert_eq!(faucet(&plain), 0);
+        // The mug before the machine, the plate before it is served.
+        assert_eq!(faucet(&washed), 2);
+        let machine = washed
+            .iter()
+            .position(|g| g.verb == Verb::ToggleOn && g.class == T::CoffeeMachine)
+            .unwrap();
+        assert_eq!(washed[machine + 1], sg(Verb::Pickup, T::Mug));
+        assert_eq!(washed[machine + 2], sg(Verb::Place, T::DiningTable));
     }
 }
