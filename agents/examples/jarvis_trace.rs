@@ -1,6 +1,7 @@
 //! Per-step trace of JARVIS on one generated TfD instance:
 //! `cargo run --release -p hearth-agents --example jarvis_trace -- <family> <floorplan> <seed> [gt|lex]`
-//! or `... -- <id>.tfd [gt|lex]` with TFD=<split>/tfd.jsonl (a dataset instance)
+//! or `... -- <id>.tfd [gt|lex]` with TFD=<split>/tfd.jsonl (a dataset instance),
+//! or `... -- human-<k> [gt|lex]` (a hand-written dialog that is not held out)
 //! (WHERE=<type>: first print where the objects of that type are)
 use hearth_agents::eval::jarvis_run;
 use hearth_agents::jarvis::{Jarvis, JarvisConfig, PlannerKind};
@@ -18,7 +19,15 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     // A dataset instance by id (`valid_unseen-00011.tfd`, read from the file
     // TFD names), or a generated game.
-    let (tfd, planner_arg): (TfdInstance, Option<&String>) = if a[1].ends_with(".tfd") {
+    let (tfd, planner_arg): (TfdInstance, Option<&String>) = if let Some(k) = a[1]
+        .strip_prefix("human-")
+        .and_then(|k| k.parse::<usize>().ok())
+    {
+        let ds = hearth_agents::eval::human_dialogs().expect("fixture");
+        assert!(!ds[k].heldout, "held-out dialogs are kept out of tuning");
+        let inst = hearth_agents::eval::human_instance(k, &ds[k]).expect("instance");
+        (inst, a.get(2))
+    } else if a[1].ends_with(".tfd") {
         let path = std::env::var("TFD").expect("TFD=<split>/tfd.jsonl");
         let text = std::fs::read_to_string(path).expect("tfd.jsonl");
         let inst = text

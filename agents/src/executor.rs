@@ -9,9 +9,12 @@
 //! nearest free lattice cell near it, and once there faces it, tries the camera
 //! pitches and makes small moves around the destination, marking the detection
 //! false after repeated failed look-arounds; if it is not in the map the
-//! [`Explorer`] picks where to go, and when nothing is left to explore, closed
-//! containers are opened one by one. A move that failed is never repeated: a random
-//! non-colliding move is taken instead.
+//! [`Explorer`] picks where to go, and after a while the closed containers where
+//! homes keep such objects ([`crate::commonsense::kept_in`]: cutlery in drawers,
+//! dishes in cabinets, food in the fridge) are opened one by one, each once; when
+//! nothing is left to explore, any other container. A move that failed is never
+//! repeated, at once or later from the same cell: another clear step down the
+//! distance field, or a random non-colliding move, is taken instead.
 //!
 //! Invariant: the executor only reads the observation and its own map; it never
 //! sees object positions.

@@ -528,6 +528,9 @@ impl Jarvis {
     fn swap_vessel(&mut self, g: Subgoal) -> bool {
         use crate::planner::recipes::WATER_VESSELS as VESSELS;
         use ObjectType as O;
+        if self.swap_boil(g) {
+            return true;
+        }
         let rest = &self.plan[self.at..];
         let waters = rest
             .iter()
@@ -554,6 +557,47 @@ impl Jarvis {
                 s.class = next;
             }
         }
+        true
+    }
+
+    /// When the pot (bowl) of a boiling is given up, boils in a bowl in the
+    /// microwave (a pot on the stove) instead, once: a home may have no pot to
+    /// be found, or no bowl. Whether it did.
+    fn swap_boil(&mut self, g: Subgoal) -> bool {
+        use ObjectType as O;
+        let micro = match g.class {
+            O::Pot => true,
+            O::Bowl => false,
+            _ => return false,
+        };
+        if g.verb != Verb::Pickup || self.swapped.iter().any(|c| matches!(c, O::Pot | O::Bowl)) {
+            return false;
+        }
+        // The boiling block from here: the food put into the vessel, and the
+        // switch that ends it.
+        let rest = &self.plan[self.at..];
+        let placed = rest
+            .iter()
+            .position(|s| s.verb == Verb::Place && s.class == g.class);
+        let food = placed
+            .filter(|&i| i > 0)
+            .map(|i| rest[i - 1])
+            .filter(|s| s.verb == Verb::Pickup && s.class != g.class)
+            .map(|s| s.class);
+        let end_class = if micro { O::StoveBurner } else { O::Microwave };
+        let end = rest.iter().position(|s| {
+            s.class == end_class && matches!(s.verb, Verb::ToggleOn | Verb::ToggleOff)
+        });
+        let (Some(x), Some(mut end)) = (food, end) else {
+            return false;
+        };
+        if !micro && rest.get(end + 1).is_some_and(|s| s.verb == Verb::ToggleOff) {
+            end += 1;
+        }
+        self.swapped.push(g.class);
+        let route = crate::planner::recipes::boil(x, micro);
+        let at = self.at;
+        self.plan.splice(at..at + end + 1, route);
         true
     }
 
@@ -717,6 +761,39 @@ mod tests {
         k.reset(&[], &[]);
         assert!(!k.swap_vessel(coffee[0]));
         assert!(!j.swap_vessel(sg(Verb::Place, O::Sink)));
+    }
+
+    #[test]
+    fn a_pot_not_found_for_boiling_becomes_a_bowl_in_the_microwave() {
+        use crate::planner::recipes::boil;
+        use ObjectType as O;
+        let mut plan = vec![sg(Verb::Open, O::Fridge)];
+        plan.extend(boil(O::Potato, false));
+        let mut j = Jarvis::new(JarvisConfig {
+            planner: PlannerKind::GroundTruth(plan.clone()),
+            ..JarvisConfig::default()
+        });
+        j.reset(&[], &[]);
+        assert_eq!(j.plan(), plan.as_slice());
+        j.at = 1;
+        assert!(j.swap_vessel(sg(Verb::Pickup, O::Pot)));
+        let mut want = vec![sg(Verb::Open, O::Fridge)];
+        want.extend(boil(O::Potato, true));
+        assert_eq!(j.plan(), want.as_slice());
+        // Once: the bowl given up too ends the boiling.
+        assert!(!j.swap_vessel(sg(Verb::Pickup, O::Bowl)));
+        // A pot that is not a boiling's vessel is not swapped this way.
+        let water = vec![
+            sg(Verb::Pickup, O::Pot),
+            sg(Verb::Place, O::Sink),
+            sg(Verb::Pour, O::HousePlant),
+        ];
+        let mut k = Jarvis::new(JarvisConfig {
+            planner: PlannerKind::GroundTruth(water.clone()),
+            ..JarvisConfig::default()
+        });
+        k.reset(&[], &[]);
+        assert!(!k.swap_boil(water[0]));
     }
 
     #[test]

@@ -70,7 +70,7 @@ impl Lexicon {
         dialog: &[Utterance],
         history: &[Subgoal],
     ) -> Vec<Subgoal> {
-        let full = recipes::expand(task, dialog);
+        let full = recipes::expand_washing(task, dialog, history.is_empty());
         let rest = drop_done(&full, history);
         if history.is_empty() {
             return rest;

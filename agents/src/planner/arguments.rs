@@ -547,9 +547,14 @@ mod tests {
         // The mug, two toast plates, the bowl, the apple plate and the salad plate are served.
         assert_eq!(g.iter().filter(|x| **x == serve).count(), 6);
         assert_eq!(
-            g[..4],
+            g[..9],
             [
                 sg(Verb::Pickup, T::Mug),
+                sg(Verb::Place, T::Sink),
+                sg(Verb::ToggleOn, T::Faucet),
+                sg(Verb::ToggleOff, T::Faucet),
+                sg(Verb::Pickup, T::Mug),
+                sg(Verb::Pour, T::Sink),
                 sg(Verb::Place, T::CoffeeMachine),
                 sg(Verb::ToggleOn, T::CoffeeMachine),
                 sg(Verb::Pickup, T::Mug),

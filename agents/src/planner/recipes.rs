@@ -19,7 +19,6 @@ pub(crate) fn sg(verb: Verb, class: T) -> Subgoal {
 /// How many instances an "all" recipe handles (the planner cannot count them).
 pub const ALL_REPEAT: usize = 3;
 
-/// The first of `options` the commander mentions, else `default`.
 /// The containers a plant is watered with, in the order a follower tries them
 /// when the one asked for is not to be had.
 pub const WATER_VESSELS: [T; 8] = [
@@ -33,6 +32,7 @@ pub const WATER_VESSELS: [T; 8] = [
     T::WineBottle,
 ];
 
+/// The first of `options` the commander mentions, else `default`.
 fn choose(mentioned: &[T], options: &[T], default: T) -> T {
     mentioned
         .iter()
@@ -71,14 +71,38 @@ fn wash(out: &mut Vec<Subgoal>, x: T) {
     ]);
 }
 
-/// Washes the dish `x` before it is used, when `dirty` (the commander spoke of
-/// washing or the sink), and leaves it on the counter.
-fn clean_first(out: &mut Vec<Subgoal>, x: T, dirty: bool) {
-    if dirty {
+/// Washes the dish `x` before it is used (when `wash_dish`) and leaves it on the
+/// counter.
+fn clean_first(out: &mut Vec<Subgoal>, x: T, wash_dish: bool) {
+    if wash_dish {
         out.push(sg(Verb::Pickup, x));
         wash(out, x);
         out.push(sg(Verb::Place, T::CounterTop));
     }
+}
+
+/// Boils `x`: in a pot of water on a stove burner, or with `micro` in a bowl of
+/// water in the microwave.
+pub(crate) fn boil(x: T, micro: bool) -> Vec<Subgoal> {
+    let c = if micro { T::Bowl } else { T::Pot };
+    let mut out = vec![sg(Verb::Pickup, c)];
+    wash(&mut out, c);
+    if micro {
+        out.extend([sg(Verb::Open, T::Microwave), sg(Verb::Place, T::Microwave)]);
+    } else {
+        out.push(sg(Verb::Place, T::StoveBurner));
+    }
+    out.extend([sg(Verb::Pickup, x), sg(Verb::Place, c)]);
+    if micro {
+        out.extend([
+            sg(Verb::Close, T::Microwave),
+            sg(Verb::ToggleOn, T::Microwave),
+            sg(Verb::ToggleOff, T::Microwave),
+        ]);
+    } else {
+        out.push(sg(Verb::ToggleOn, T::StoveBurner));
+    }
+    out
 }
 
 /// Cooks the held object in the microwave: open, put it in, close, run it, open.
@@ -137,33 +161,43 @@ fn n(p: &[String], i: usize) -> usize {
     p.get(i).and_then(|s| s.parse().ok()).unwrap_or(0)
 }
 
-/// The subgoals of a task.
-pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
-    let mentioned = all_mentions(dialog);
-    let p = &task.params;
-    let mut out = Vec::new();
-    let fill_words = mentioned
+/// Whether the commander speaks of washing, the sink, the tap or water ("rinse
+/// it first", "it needs washing", "put it in the sink", "turn on the tap"; not "a
+/// clean mug": statements say that whether or not it is dirty).
+fn wash_said(dialog: &[Utterance], mentioned: &[T]) -> bool {
+    mentioned
         .iter()
-        .any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet));
-    // "rinse it first", "it needs washing", "the mug might be dirty" (not
-    // "a clean mug": statements say that whether or not it is dirty).
-    let wash_words = dialog
-        .iter()
-        .filter(|u| u.speaker == Speaker::Commander)
-        .flat_map(|u| words(&u.text))
-        .any(|w| {
-            w.starts_with("wash") || w.starts_with("rins") || w.starts_with("dirt") || w == "filthy"
-        });
-    // A dish the task wants clean is washed first when the commander speaks of
-    // washing, the sink, the tap or water: TEACh's commanders say so when the
-    // dish is dirty (and rarely otherwise), and washing a clean one only costs steps.
-    let dirty = wash_words
-        || fill_words
+        .any(|t| matches!(t, T::Sink | T::SinkBasin | T::Faucet))
         || dialog
             .iter()
             .filter(|u| u.speaker == Speaker::Commander)
             .flat_map(|u| words(&u.text))
-            .any(|w| w == "tap" || w.starts_with("water"));
+            .any(|w| {
+                w.starts_with("wash")
+                    || w.starts_with("rins")
+                    || w.starts_with("dirt")
+                    || w.starts_with("water")
+                    || w == "filthy"
+                    || w == "tap"
+            })
+}
+
+/// The subgoals of a whole task (TfD): every dish it wants clean is washed first.
+pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
+    expand_washing(task, dialog, true)
+}
+
+/// The subgoals of a task. A dish it wants clean (the coffee's mug, the plate of
+/// a toast or a salad) is washed before it is used: with `always`, whether or not
+/// anyone says it is dirty (the follower cannot see dirt, people often do not
+/// mention it, and washing a clean dish only costs steps); otherwise (the rest of a
+/// task under way, where the commander tells each step) only when the commander
+/// speaks of washing.
+pub fn expand_washing(task: &Task, dialog: &[Utterance], always: bool) -> Vec<Subgoal> {
+    let mentioned = all_mentions(dialog);
+    let p = &task.params;
+    let mut out = Vec::new();
+    let wash_dish = always || wash_said(dialog, &mentioned);
     match task.family {
         "Water Plant" => {
             let c = choose(&mentioned, &WATER_VESSELS, T::Cup);
@@ -175,7 +209,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
         }
         "Coffee" => {
             out.push(sg(Verb::Pickup, T::Mug));
-            if fill_words || wash_words {
+            if wash_dish {
                 wash(&mut out, T::Mug);
                 out.push(sg(Verb::Pour, T::Sink));
             }
@@ -205,27 +239,10 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
         "Boil X" => {
             let x = T::from_name(&p[0]).unwrap_or(T::Potato);
             let micro = mentioned.contains(&T::Microwave) || mentioned.contains(&T::Bowl);
-            let c = if micro { T::Bowl } else { T::Pot };
-            out.push(sg(Verb::Pickup, c));
-            wash(&mut out, c);
-            if micro {
-                out.extend([sg(Verb::Open, T::Microwave), sg(Verb::Place, T::Microwave)]);
-            } else {
-                out.push(sg(Verb::Place, T::StoveBurner));
-            }
-            out.extend([sg(Verb::Pickup, x), sg(Verb::Place, c)]);
-            if micro {
-                out.extend([
-                    sg(Verb::Close, T::Microwave),
-                    sg(Verb::ToggleOn, T::Microwave),
-                    sg(Verb::ToggleOff, T::Microwave),
-                ]);
-            } else {
-                out.push(sg(Verb::ToggleOn, T::StoveBurner));
-            }
+            out.extend(boil(x, micro));
         }
         "Plate Of Toast" => {
-            clean_first(&mut out, T::Plate, dirty);
+            clean_first(&mut out, T::Plate, wash_dish);
             slice_all(&mut out, &[T::Bread], &mentioned);
             out.push(sg(Verb::Pickup, T::BreadSliced));
             let m: Vec<T> = vec![T::Toaster];
@@ -240,7 +257,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
                 .find(|t| t.info().slices_into.is_some_and(|(q, _)| q == s))
                 .unwrap_or(T::Tomato);
             let y = T::from_name(&p[3]).unwrap_or(T::Plate);
-            clean_first(&mut out, y, dirty);
+            clean_first(&mut out, y, wash_dish);
             slice_all(&mut out, &[src], &mentioned);
             for _ in 0..n(p, 0).max(1) {
                 out.push(sg(Verb::Pickup, s));
@@ -253,7 +270,7 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
         "Sandwich" | "Salad" => {
             let np = if task.family == "Salad" { n(p, 2) } else { 0 };
             let sandwich = task.family == "Sandwich";
-            clean_first(&mut out, T::Plate, dirty);
+            clean_first(&mut out, T::Plate, wash_dish);
             plated(&mut out, sandwich, n(p, 0), n(p, 1), np, &mentioned);
         }
         "Breakfast" => {
@@ -264,18 +281,18 @@ pub fn expand(task: &Task, dialog: &[Utterance]) -> Vec<Subgoal> {
             let dish = |i: usize| p.get(i).and_then(|s| T::from_name(s)).unwrap_or(T::Plate);
             // Each item in the order the parameters list them; a dish goes on
             // the serving receptacle before it is filled, as a person would.
-            // A dish is washed on the way when the commander speaks of washing
-            // (the coffee's mug before the machine, not after).
+            // A dish is washed on its way to the table (the coffee's mug before
+            // the machine, not after).
             let serve_it = |out: &mut Vec<Subgoal>, x: T| {
                 out.push(sg(Verb::Pickup, x));
-                if dirty && x != T::Mug {
+                if wash_dish && x != T::Mug {
                     wash(out, x);
                 }
                 out.push(sg(Verb::Place, serve));
             };
             for _ in 0..n(p, 0) {
                 out.push(sg(Verb::Pickup, T::Mug));
-                if dirty {
+                if wash_dish {
                     wash(&mut out, T::Mug);
                     out.push(sg(Verb::Pour, T::Sink));
                 }
@@ -381,6 +398,13 @@ mod tests {
         assert_eq!(
             g,
             vec![
+                // The plate is washed first, dirty or not.
+                sg(Verb::Pickup, T::Plate),
+                sg(Verb::Place, T::Sink),
+                sg(Verb::ToggleOn, T::Faucet),
+                sg(Verb::ToggleOff, T::Faucet),
+                sg(Verb::Pickup, T::Plate),
+                sg(Verb::Place, T::CounterTop),
                 sg(Verb::Pickup, T::ButterKnife),
                 sg(Verb::Slice, T::Tomato),
                 sg(Verb::Place, T::CounterTop),
@@ -390,23 +414,6 @@ mod tests {
                 sg(Verb::Place, T::Plate),
             ]
         );
-        // "Rinse the plate first": the dish is washed before it is used.
-        let d = expand(
-            &t,
-            &[say("grab the butter knife"), say("rinse the plate first")],
-        );
-        assert_eq!(
-            d[..6],
-            [
-                sg(Verb::Pickup, T::Plate),
-                sg(Verb::Place, T::Sink),
-                sg(Verb::ToggleOn, T::Faucet),
-                sg(Verb::ToggleOff, T::Faucet),
-                sg(Verb::Pickup, T::Plate),
-                sg(Verb::Place, T::CounterTop),
-            ]
-        );
-        assert_eq!(d[6..], g[..]);
         let w = expand(
             &Task {
                 family: "Water Plant",
@@ -429,7 +436,7 @@ mod tests {
     }
 
     #[test]
-    fn breakfast_washes_its_dishes_when_told_and_never_the_coffee() {
+    fn breakfast_washes_its_dishes_and_never_the_coffee() {
         let t = Task {
             family: "Breakfast",
             params: [
@@ -451,22 +458,19 @@ mod tests {
             .map(String::from)
             .to_vec(),
         };
-        let plain = expand(&t, &[say("make breakfast: a coffee and a plate of toast")]);
-        let washed = expand(
-            &t,
-            &[
-                say("make breakfast: a coffee and a plate of toast"),
-                say("the plate is dirty, wash it in the sink"),
-            ],
-        );
+        let washed = expand(&t, &[say("make breakfast: a coffee and a plate of toast")]);
         let faucet = |p: &[Subgoal]| {
             p.iter()
                 .filter(|g| g.verb == Verb::ToggleOn && g.class == T::Faucet)
                 .count()
         };
-        assert_eq!(faucet(&plain), 0);
         // The mug before the machine, the plate before it is served.
         assert_eq!(faucet(&washed), 2);
+        // The rest of a task under way washes only when the commander says so.
+        let plain = expand_washing(&t, &[say("a coffee and a plate of toast")], false);
+        assert_eq!(faucet(&plain), 0);
+        let told = expand_washing(&t, &[say("rinse the plate, it's dirty")], false);
+        assert_eq!(faucet(&told), 2);
         let machine = washed
             .iter()
             .position(|g| g.verb == Verb::ToggleOn && g.class == T::CoffeeMachine)
