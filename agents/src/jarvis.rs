@@ -183,6 +183,9 @@ pub struct Jarvis {
     swapped: Vec<ObjectType>,
     /// A correction heard before the last action's outcome was known.
     correction: Option<(ObjectType, bool)>,
+    /// Whether a commander tells each step as it goes (TATC): the dishes are
+    /// then washed only when it says so, as for the rest of a task under way.
+    told: bool,
 }
 
 impl Jarvis {
@@ -201,6 +204,23 @@ impl Jarvis {
             refilled: false,
             swapped: vec![],
             correction: None,
+            told: false,
+        }
+    }
+
+    /// Sets whether a commander tells each step as it goes (TATC); call before
+    /// [`Jarvis::reset`].
+    pub fn set_told(&mut self, told: bool) {
+        self.told = told;
+    }
+
+    /// The planner's subgoals for the dialog, less those `done`.
+    fn plan_of(&self, dialog: &[Utterance], done: &[Subgoal]) -> Vec<Subgoal> {
+        match &self.cfg.planner {
+            PlannerKind::Lexicon => {
+                Lexicon.plan_washing(dialog, done, done.is_empty() && !self.told)
+            }
+            p => p.plan(dialog, done),
         }
     }
 
@@ -250,7 +270,7 @@ impl Jarvis {
         }
         self.tracker = Tracker::new();
         let hist = extract(history);
-        let raw = self.cfg.planner.plan(dialog, &hist);
+        let raw = self.plan_of(dialog, &hist);
         self.plan = if self.cfg.commonsense {
             wash_in_sink(&commonsense::repair(&raw, held), held)
         } else {
@@ -270,7 +290,7 @@ impl Jarvis {
     /// (dropped from the new plan by the planner).
     pub fn replan(&mut self, dialog: &[Utterance], done: &[Subgoal]) {
         let held = self.exec.held();
-        let raw = self.cfg.planner.plan(dialog, done);
+        let raw = self.plan_of(dialog, done);
         self.plan = if self.cfg.commonsense {
             commonsense::repair(&raw, held)
         } else {
@@ -794,6 +814,35 @@ mod tests {
         });
         k.reset(&[], &[]);
         assert!(!k.swap_boil(water[0]));
+    }
+
+    #[test]
+    fn a_follower_told_each_step_washes_only_when_told() {
+        use hearth_env::dialog::Speaker;
+        let say = |text: &str| Utterance {
+            speaker: Speaker::Commander,
+            text: text.into(),
+            at: 0,
+        };
+        let faucet = |j: &Jarvis| {
+            j.plan()
+                .iter()
+                .filter(|s| s.verb == Verb::ToggleOn && s.class == ObjectType::Faucet)
+                .count()
+        };
+        let coffee = [say("please make me a coffee")];
+        let mut j = Jarvis::new(JarvisConfig::default());
+        j.reset(&coffee, &[]);
+        assert_eq!(faucet(&j), 1, "a whole task washes the mug");
+        let mut told = Jarvis::new(JarvisConfig::default());
+        told.set_told(true);
+        told.reset(&coffee, &[]);
+        assert_eq!(faucet(&told), 0);
+        told.reset(
+            &[say("please make me a coffee"), say("rinse the mug first")],
+            &[],
+        );
+        assert_eq!(faucet(&told), 1);
     }
 
     #[test]

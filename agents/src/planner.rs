@@ -70,7 +70,19 @@ impl Lexicon {
         dialog: &[Utterance],
         history: &[Subgoal],
     ) -> Vec<Subgoal> {
-        let full = recipes::expand_washing(task, dialog, history.is_empty());
+        self.plan_task_washing(task, dialog, history, history.is_empty())
+    }
+
+    /// [`Lexicon::plan_task`], washing the dishes the task wants clean always
+    /// or only when the commander speaks of it ([`recipes::expand_washing`]).
+    pub fn plan_task_washing(
+        &self,
+        task: &Task,
+        dialog: &[Utterance],
+        history: &[Subgoal],
+        wash_always: bool,
+    ) -> Vec<Subgoal> {
+        let full = recipes::expand_washing(task, dialog, wash_always);
         let rest = drop_done(&full, history);
         if history.is_empty() {
             return rest;
@@ -113,12 +125,27 @@ impl Lexicon {
     }
 }
 
-impl Planner for Lexicon {
-    fn plan(&self, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal> {
+impl Lexicon {
+    /// [`Planner::plan`], washing always or only when told (see
+    /// [`Lexicon::plan_task_washing`]).
+    pub fn plan_washing(
+        &self,
+        dialog: &[Utterance],
+        history: &[Subgoal],
+        wash_always: bool,
+    ) -> Vec<Subgoal> {
         match self.task(dialog) {
-            Some(task) => self.plan_task(&task, dialog, history),
+            Some(task) => self.plan_task_washing(&task, dialog, history, wash_always),
             None => vec![],
         }
+    }
+}
+
+impl Planner for Lexicon {
+    /// A whole task (no history) washes its dishes always, the rest of one under
+    /// way only when the commander says so.
+    fn plan(&self, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal> {
+        self.plan_washing(dialog, history, history.is_empty())
     }
 }
 

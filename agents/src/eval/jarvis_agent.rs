@@ -172,6 +172,9 @@ impl JarvisAgent {
     /// every message as it arrives).
     pub fn listen(&mut self) {
         self.listening.on = true;
+        // A commander tells each step: plan again as a follower who is told.
+        self.jarvis.set_told(true);
+        self.jarvis.reset(&self.dialog, &self.records);
     }
 
     /// What the follower said with its last Text action, if anything (taken once).
