@@ -2,7 +2,8 @@
 # Every evaluation table of the README (EDH/TfD seen and unseen, sanity rows, TATC at three
 # commander levels, the ablations, hand-written dialogs, planner accuracy) into DIR (default
 # runs/), with timings in DIR/times.txt. Needs the default dataset (`hearth generate`) and
-# the built extension (`make build`). About 55 minutes on 2 cores (the few-shot table: 35).
+# the built extension (`make build`). About 75 minutes on 2 cores (the few-shot table: 35,
+# TATC on all 600 instances at three levels: 20).
 set -u
 cd "$(dirname "$0")/.."
 D=$(.venv/bin/python -c "import hearth.data; print(hearth.data.data_dir())")
@@ -20,14 +21,16 @@ for a in expert random; do
   t ${a}_tfd_valid_unseen $E --agent $a --benchmark tfd --split valid_unseen --out $R/${a}_tfd_valid_unseen
 done
 for l in full no_segmentation no_location; do
-  t jarvis_tatc_$l $E --agent jarvis --benchmark tatc --split valid_unseen --commander-info $l --limit 120 --out $R/jarvis_tatc_$l
+  t jarvis_tatc_$l $E --agent jarvis --benchmark tatc --split valid_unseen --commander-info $l --out $R/jarvis_tatc_$l
 done
 t expert_tatc_full $E --agent expert --benchmark tatc --split valid_unseen --limit 120 --out $R/expert_tatc_full
 for ab in ideal_executor gt_subgoals gt_subgoals_oracle_success no_exploration no_commonsense; do
   t jarvis_edh_abl_$ab $E --agent jarvis --benchmark edh --split valid_unseen --ablation $ab --limit 300 --out $R/jarvis_edh_abl_$ab
 done
 t jarvis_edh_valid_unseen_300 $E --agent jarvis --benchmark edh --split valid_unseen --limit 300 --out $R/jarvis_edh_valid_unseen_300
-t jarvis_tfd_human $E --agent jarvis --benchmark tfd --split valid_unseen --dialogs human --out $R/jarvis_tfd_human
+for d in human human-generated human-heldout human-heldout-generated; do
+  t jarvis_tfd_$d $E --agent jarvis --benchmark tfd --split valid_unseen --dialogs $d --out $R/jarvis_tfd_$d
+done
 t planner .venv/bin/python -m hearth planner --split valid_unseen --data $D
 # Table 1 (few-shot): trains the few-shot E.T. (about 10 min) and planners (7 min), evaluates on
 # the first 300 instances. The learned planner's rows: scripts/run_planner.sh.
