@@ -63,12 +63,14 @@ def test_frames_are_seeded_and_labelled(frames: dict[str, np.ndarray], dataset: 
     assert np.array_equal(one["rgb"], frames["rgb"][frames["game"] == 0])
 
 
-def _tiny(folder: Path, frames: dict[str, np.ndarray], dataset: Path, steps: int = 300) -> Path:
-    """A tiny U-Net overfit on the first eight frames (seconds)."""
+def _tiny(folder: Path, frames: dict[str, np.ndarray], dataset: Path, steps: int = 500) -> Path:
+    """A tiny U-Net overfit on the first eight frames (seconds). The learning rate is
+    one at which the loss falls smoothly: at 1e-2 it spikes now and then, and a run that
+    ends on a spike is no evidence either way."""
     frames = {k: v[:8] for k, v in frames.items()}
     torch.manual_seed(0)
     model = lperc.build_model(lperc.PerceptionConfig(SIZE, (8, 16)))
-    opt = torch.optim.Adam(model.parameters(), lr=1e-2)
+    opt = torch.optim.Adam(model.parameters(), lr=3e-3)
     x = lperc.to_input(frames["rgb"])
     yc = torch.from_numpy(frames["classes"].astype(np.int64))
     yd = torch.from_numpy(
