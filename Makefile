@@ -4,7 +4,7 @@
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.hearth-setup-v6
+STAMP := $(VENV)/.hearth-setup-v7
 # Release build of the extension by default (benchmarks and the slow tests need it);
 # `make build PROFILE=` gives a quicker debug build while developing.
 PROFILE ?= --release
@@ -21,7 +21,9 @@ $(STAMP):
 	$(BIN)/python -m pip install --quiet "gymnasium==1.4.*" "pettingzoo==1.27.*" \
 		"stable-baselines3==2.9.*" "sb3-contrib==2.9.*" "torch==2.15.*" matplotlib \
 		"onnx==1.23.*" "onnxruntime==1.31.*"
-	$(BIN)/python -m pip install --quiet "ray==2.61.*"
+	# Plain ray with RLlib's dependencies one by one (ray[rllib] pins an older Gymnasium).
+	$(BIN)/python -m pip install --quiet "ray==2.61.*" pandas pyarrow scipy dm_tree lz4 \
+		ormsgpack tensorboardX pydantic pyyaml requests fsspec
 	$(BIN)/python -m pip install --quiet "imageio==2.38.*" "imageio-ffmpeg==0.8.*" pillow
 	$(BIN)/python -m pip install --quiet "mkdocs==1.6.*" "mkdocs-material==9.8.*" \
 		"mkdocstrings==1.0.*" "mkdocstrings-python==2.0.*"

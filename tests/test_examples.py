@@ -63,7 +63,8 @@ def test_the_commander_says_the_task_and_the_next_step(
 
 
 def test_the_rllib_example_trains_a_few_steps(rllib_tatc: ModuleType, dataset: Path) -> Any:
-    pytest.importorskip("ray.rllib", exc_type=ImportError)  # RLlib's dependencies are optional
+    import ray.rllib  # noqa: F401  (make setup installs RLlib's dependencies)
+
     last = rllib_tatc.main(
         ["--iterations", "1", "--batch", "200", "--size", "16", "--data", str(dataset),
          "--env-runners", "0", "--interaction-bonus", "0.01"]
