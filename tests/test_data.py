@@ -227,7 +227,31 @@ def test_bad_generation_arguments_name_what_is_allowed(tmp_path: Path) -> None:
         data.generate(tmp_path / "x", sizes={"train": 1}, families=["Fly"], progress=False)
     with pytest.raises(ValueError, match="'human' or 'shortest'"):
         data.generate(tmp_path / "x", sizes={"train": 1}, expert="robot", progress=False)
+    with pytest.raises(ValueError, match="standard, varied"):
+        data.generate(tmp_path / "x", sizes={"train": 1}, dialogs="fancy", progress=False)
+    with pytest.raises(ValueError, match=r"expected .standard. or .varied."):
+        hearth._core.generate_slots("train", 0, 0, 1, None, "human", 1, "fancy")
     assert not (tmp_path / "x").exists()
+
+
+def test_varied_dialogs_reword_the_same_games(dataset: Path, tmp_path: Path) -> None:
+    root = tmp_path / "varied"
+    data.generate(root, sizes={"valid_unseen": 12}, seed=3, dialogs="varied", progress=False)
+    assert data.read_manifest(root)["request"]["dialogs"] == "varied"
+    assert "dialogs" not in data.read_manifest(dataset)["request"]  # standard: as always
+    standard = {g.id: g for g in data.load("valid_unseen", dataset).games()}
+    varied = list(data.load("valid_unseen", root).games())
+    assert len(varied) == len(standard) == 12
+    reworded = 0
+    for g in varied:
+        s = standard[g.id]
+        assert (g.task, g.actions, g.commander) == (s.task, s.actions, s.commander)
+        assert g.replay() == len(g.actions)
+        reworded += g.dialog != s.dialog
+    assert reworded >= 8, f"{reworded} of 12 dialogs reworded"
+    again = tmp_path / "again"
+    data.generate(again, sizes={"valid_unseen": 12}, seed=3, dialogs="varied", progress=False)
+    assert _files(again) == _files(root)
 
 
 def test_families_and_shortest_expert(tmp_path: Path) -> None:
@@ -253,6 +277,11 @@ def test_the_cli_generates_and_prints_the_tables(
     text = capsys.readouterr().out
     assert "| valid_seen | 2 |" in text and "by family" in text and "by room type" in text
     assert len(data.load("valid_seen", out)) == 2
+    varied = tmp_path / "cli-varied"
+    code = cli.main(["generate", "--out", str(varied), "--splits", "valid_seen", "--size",
+                     "valid_seen=2", "--dialogs", "varied", "--quiet"])  # fmt: skip
+    assert code == 0 and data.read_manifest(varied)["request"]["dialogs"] == "varied"
+    capsys.readouterr()
     with pytest.raises(SystemExit):
         cli.main(["generate", "--size", "dev=3"])
     assert "unknown split 'dev'" in capsys.readouterr().err

@@ -76,6 +76,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
         seed=args.seed,
         families=families,
         expert=args.expert,
+        dialogs=args.dialogs,
         workers=args.workers,
         force=args.force,
         progress=not args.quiet,
@@ -113,6 +114,13 @@ def add_parser(sub: Any) -> None:
         choices=["human", "shortest"],
         default="human",
         help="demonstrations: human-like (default) or shortest",
+    )
+    g.add_argument(
+        "--dialogs",
+        choices=list(data.DIALOG_STYLES),
+        default="standard",
+        help="dialog wording: standard (default) or varied (indirect requests, several "
+        "steps per message, slips, folk object names, unsure hints, late answers)",
     )
     g.add_argument("--workers", type=int, default=0, help="threads (default: one per core)")
     g.add_argument("--force", action="store_true", help="replace an existing dataset")

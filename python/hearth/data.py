@@ -49,6 +49,8 @@ DATASET_VERSION = f"v{DATASET_FORMAT}.{_core.GAME_FORMAT_VERSION}.{_core.GENERAT
 #: Every split name.
 SPLITS: tuple[str, ...] = tuple(_core.SPLITS)
 #: Default games per split, following TEACh (about 1,482 / 181 / 612).
+#: The generator's dialog styles (:func:`generate`'s ``dialogs``).
+DIALOG_STYLES: tuple[str, ...] = ("standard", "varied")
 DEFAULT_SIZES: dict[str, int] = {"train": 1500, "valid_seen": 180, "valid_unseen": 600}
 #: Sizes of the optional test splits (``hearth generate --test``).
 TEST_SIZES: dict[str, int] = {"test_seen": 180, "test_unseen": 600}
@@ -569,12 +571,13 @@ def _generate_split(
     workers: int,
     progress: Progress | None,
     source: Callable[..., Generator[dict[str, Any], None, None]] | None = None,
+    dialogs: str = "standard",
 ) -> tuple[dict[str, Any], dict[str, list[str]]]:
     stats = _new_split_stats(n)
     out: dict[str, list[str]] = {k: [] for k in KINDS}
     start, limit = 0, 4 * n
     if source is not None:  # another backend's slots (ray_backend.slots), in slot order
-        slots = source(name, seed, families, expert, limit, n)
+        slots = source(name, seed, families, expert, limit, n, dialogs)
         try:
             for slot in slots:
                 if stats["counts"]["games"] >= n:
@@ -589,7 +592,8 @@ def _generate_split(
     while stats["counts"]["games"] < n and start < limit:
         # Never much more than the games still needed (small splits stay cheap).
         count = min(_CHUNK, limit - start, max(2 * (n - stats["counts"]["games"]), 2))
-        for slot in _core.generate_slots(name, seed, start, count, families, expert, workers):
+        chunk = _core.generate_slots(name, seed, start, count, families, expert, workers, dialogs)
+        for slot in chunk:
             if stats["counts"]["games"] >= n:
                 break
             _absorb(stats, slot, out)
@@ -650,6 +654,7 @@ def generate(
     seed: int = 0,
     families: Sequence[str] | None = None,
     expert: str = "human",
+    dialogs: str = "standard",
     workers: int = 0,
     force: bool = False,
     progress: bool = True,
@@ -664,6 +669,11 @@ def generate(
         seed: the base seed; every split and slot derives its own from it.
         families: only these TEACh families (default all 12), cycled in order.
         expert: "human" (human-like demonstrations, the default) or "shortest".
+        dialogs: "standard" (the default) or "varied": the same homes, tasks and
+            actions with dialogs worded more as people word them (indirect
+            and two-part task statements, several steps in one message, the
+            commander's slips, TEACh players' object names, unsure hints, late
+            answers). Recorded in the manifest's request when not "standard".
         workers: generator threads (0: one per core); never changes the output.
         force: replace an existing dataset (otherwise an identical one is kept
             and a different one is an error).
@@ -693,7 +703,13 @@ def generate(
             raise _core.InvalidTaskError(
                 f"unknown task families {bad}: expected some of {', '.join(allowed)}"
             )
-    request = {"seed": seed, "expert": expert, "families": fams, "sizes": sizes}
+    if dialogs not in DIALOG_STYLES:
+        raise InvalidOptionError(
+            f"unknown dialog style {dialogs!r}: expected one of {', '.join(DIALOG_STYLES)}"
+        )
+    request: dict[str, Any] = {"seed": seed, "expert": expert, "families": fams, "sizes": sizes}
+    if dialogs != "standard":  # a standard dataset's manifest is as it always was
+        request["dialogs"] = dialogs
     if (target / MANIFEST).exists() and not force:
         try:
             old = read_manifest(target)
@@ -725,7 +741,7 @@ def generate(
         for name in [s for s in SPLITS if s in sizes]:
             bar = Progress(f"{name:<12}", sizes[name], unit="games") if progress else None
             stats, out = _generate_split(
-                name, sizes[name], seed, fams, expert, workers, bar, source
+                name, sizes[name], seed, fams, expert, workers, bar, source, dialogs
             )
             if bar is not None:
                 bar.close()

@@ -279,8 +279,8 @@ def _eval_chunk(spec: dict[str, Any], ids: Sequence[str]) -> list[str]:
 def _slots_chunk(versions: dict[str, Any], args: tuple[Any, ...]) -> list[dict[str, Any]]:
     """One Ray task: generator slots ``start .. start + count`` of a split."""
     _check_versions(versions)
-    name, seed, start, count, families, expert = args
-    return list(_core.generate_slots(name, seed, start, count, families, expert, 1))
+    name, seed, start, count, families, expert, dialogs = args
+    return list(_core.generate_slots(name, seed, start, count, families, expert, 1, dialogs))
 
 
 # ---------------------------------------------------------------------------
@@ -416,7 +416,7 @@ def in_order(lines: Sequence[str], instances: Sequence[Any]) -> list[str]:
 
 def slots(address: str | None, workers: int = 0) -> Any:
     """A slot source for :func:`hearth.data.generate`: ``source(name, seed, families,
-    expert, limit, wanted)`` yields the generator's slots of a split in slot order,
+    expert, limit, wanted, dialogs)`` yields the generator's slots of a split in slot order,
     generated in chunks on the Ray workers (`workers` caps the chunks in flight; 0: twice
     the cluster's CPUs)."""
     ray = connect(address)
@@ -424,11 +424,18 @@ def slots(address: str | None, workers: int = 0) -> Any:
     task = ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(_slots_chunk)
 
     def source(
-        name: str, seed: int, families: list[str] | None, expert: str, limit: int, wanted: int
+        name: str,
+        seed: int,
+        families: list[str] | None,
+        expert: str,
+        limit: int,
+        wanted: int,
+        dialogs: str = "standard",
     ) -> Iterator[dict[str, Any]]:
         size = max(1, min(CHUNK, math.ceil(wanted / window)))
         args = [
-            (name, seed, s, min(size, limit - s), families, expert) for s in range(0, limit, size)
+            (name, seed, s, min(size, limit - s), families, expert, dialogs)
+            for s in range(0, limit, size)
         ]
         done: dict[int, list[dict[str, Any]]] = {}
         nxt = 0

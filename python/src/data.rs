@@ -8,8 +8,8 @@
 use crate::errors::{self, Kind};
 use hearth_env::benchmark::game::{Game, GAME_FORMAT_VERSION};
 use hearth_env::benchmark::generate::{
-    generate_slots as gen_slots, split_floorplans as floorplans, Rejection, Split, SplitConfig,
-    GENERATOR_VERSION,
+    generate_slots as gen_slots, split_floorplans as floorplans, Dialogs, Rejection, Split,
+    SplitConfig, GENERATOR_VERSION,
 };
 use hearth_env::scene;
 use hearth_env::task::{param_names, Task, FAMILIES};
@@ -38,7 +38,7 @@ fn outcome_name(o: &Result<(), Rejection>) -> &'static str {
 
 /// Generates slots `start..start+count` of a split; one dict per slot, in order.
 #[pyfunction]
-#[pyo3(signature = (split, seed, start, count, families = None, expert = "human", workers = 0))]
+#[pyo3(signature = (split, seed, start, count, families = None, expert = "human", workers = 0, dialogs = "standard"))]
 #[allow(clippy::too_many_arguments)]
 fn generate_slots<'py>(
     py: Python<'py>,
@@ -49,6 +49,7 @@ fn generate_slots<'py>(
     families: Option<Vec<String>>,
     expert: &str,
     workers: usize,
+    dialogs: &str,
 ) -> PyResult<Bound<'py, PyList>> {
     let split = split_arg(split)?;
     if let Some(fs) = &families {
@@ -72,10 +73,14 @@ fn generate_slots<'py>(
             ))
         }
     };
+    let dialogs: Dialogs = dialogs
+        .parse()
+        .map_err(|e: String| errors::err(Kind::InvalidOption, e))?;
     let config = SplitConfig {
         families,
         shortest,
         workers,
+        dialogs,
     };
     let slots = py.detach(|| {
         errors::guard("generate_slots", || {

@@ -671,6 +671,23 @@ mod tests {
     }
 
     #[test]
+    fn the_generators_folk_names_read_as_their_types() {
+        // Every name the varied dialogs call a type by is read as that type.
+        let mut named = 0;
+        for t in T::ALL {
+            for name in hearth_env::dialog::names::folk(*t) {
+                assert_eq!(
+                    read(&format!("grab the {name}")),
+                    vec![t.task_class()],
+                    "{name}"
+                );
+                named += 1;
+            }
+        }
+        assert!(named >= 40, "{named}");
+    }
+
+    #[test]
     fn near_words_are_not_names() {
         // Short words are exact; ordinary words near a name are not the name.
         assert_eq!(read("pick it up"), vec![]);

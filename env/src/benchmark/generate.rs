@@ -168,6 +168,53 @@ pub fn mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// How a generated game's dialog is worded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Hash)]
+pub enum Dialogs {
+    /// The dataset's dialogs ([`Style::default`]).
+    #[default]
+    Standard,
+    /// With the varied turns of [`Style::varied`] as well: indirect and
+    /// two-part task statements, several steps in one message, the
+    /// commander's slips, TEACh players' object names, unsure hints and late
+    /// answers. The same homes, tasks and actions; EDH segments, which end at
+    /// dialog acts, follow the reworded turns.
+    Varied,
+}
+
+impl Dialogs {
+    /// Every dialog style, in order.
+    pub const ALL: [Dialogs; 2] = [Dialogs::Standard, Dialogs::Varied];
+
+    /// Its name ("standard", "varied").
+    pub fn name(self) -> &'static str {
+        match self {
+            Dialogs::Standard => "standard",
+            Dialogs::Varied => "varied",
+        }
+    }
+
+    /// The generator's style.
+    pub fn style(self) -> Style {
+        match self {
+            Dialogs::Standard => Style::default(),
+            Dialogs::Varied => Style::varied(),
+        }
+    }
+}
+
+impl FromStr for Dialogs {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Dialogs, String> {
+        Dialogs::ALL
+            .into_iter()
+            .find(|d| d.name() == s)
+            .ok_or_else(|| {
+                format!("unknown dialog style {s:?}: expected \"standard\" or \"varied\"")
+            })
+    }
+}
+
 /// Generates one game of `family` in (floorplan, seed), played by an expert in
 /// `mode`; its id is `id`.
 pub fn generate_game(
@@ -177,10 +224,22 @@ pub fn generate_game(
     family: &str,
     mode: Mode,
 ) -> Result<GeneratedGame, Rejection> {
+    generate_game_with(id, floorplan, seed, family, mode, Dialogs::Standard)
+}
+
+/// [`generate_game`] with dialogs worded as `dialogs` says.
+pub fn generate_game_with(
+    id: &str,
+    floorplan: u32,
+    seed: u64,
+    family: &str,
+    mode: Mode,
+    dialogs: Dialogs,
+) -> Result<GeneratedGame, Rejection> {
     let world = scene::generate(floorplan, seed).map_err(|e| Rejection::Scene(e.to_string()))?;
     let mut rng = ChaCha8Rng::seed_from_u64(mix(seed ^ 0x7a5c));
     let task = sample_task(&world, family, &mut rng).ok_or(Rejection::Infeasible)?;
-    play_task(id, floorplan, seed, task, mode)
+    play_task_with(id, floorplan, seed, task, mode, dialogs)
 }
 
 /// Plays `task` in (floorplan, seed) with an expert in `mode` and records the
@@ -193,6 +252,18 @@ pub fn play_task(
     seed: u64,
     task: Task,
     mode: Mode,
+) -> Result<GeneratedGame, Rejection> {
+    play_task_with(id, floorplan, seed, task, mode, Dialogs::Standard)
+}
+
+/// [`play_task`] with dialogs worded as `dialogs` says.
+pub fn play_task_with(
+    id: &str,
+    floorplan: u32,
+    seed: u64,
+    task: Task,
+    mode: Mode,
+    dialogs: Dialogs,
 ) -> Result<GeneratedGame, Rejection> {
     let mut sim = Sim::new(floorplan, seed).map_err(|e| Rejection::Scene(e.to_string()))?;
     let initial = sim.world().clone();
@@ -256,7 +327,7 @@ pub fn play_task(
         &initial,
         &plan,
         &mut dialog_rng(seed),
-        &Style::default(),
+        &dialogs.style(),
     );
     game.commander = calls;
     let (edh, tfd) = edh::cut(&game, &task).map_err(|e| Rejection::Cut(e.to_string()))?;
@@ -298,6 +369,8 @@ pub struct SplitConfig {
     pub shortest: bool,
     /// Worker threads (0: one per available core). Never changes the output.
     pub workers: usize,
+    /// How the dialogs are worded.
+    pub dialogs: Dialogs,
 }
 
 impl SplitConfig {
@@ -399,7 +472,7 @@ pub fn generate_slot(
         } else {
             Mode::HumanLike { seed: mix(seed) }
         };
-        let result = generate_game(&id, floorplan, seed, &family, mode);
+        let result = generate_game_with(&id, floorplan, seed, &family, mode, config.dialogs);
         let attempt = Attempt {
             floorplan,
             seed,

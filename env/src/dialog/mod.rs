@@ -8,6 +8,12 @@
 //! ([`location::hint`]), follower questions ("where is the knife?", "which
 //! plate?", "what next?"), acknowledgements, occasional corrections ("no, the
 //! other mug", "that's a cup, I need the mug"), fillers, and a closing.
+//! [`Style::varied`] adds the turns people take beyond these: indirect and
+//! two-part task statements, two instructions in one message, slips corrected
+//! at once, TEACh players' object names ([`names::folk`]), unsure hints and
+//! answers after a look. Their rates are 0 in [`Style::default`], and a rate
+//! of 0 draws nothing, so the standard dialogs are draw for draw what they
+//! were without them.
 //!
 //! Invariants: `at` values are non-decreasing and lie in `[0, last step at]`
 //! (0 for an empty plan); the output depends only on the inputs and the rng
@@ -72,6 +78,25 @@ pub struct Style {
     pub correction_rate: f64,
     /// Per step: a filler or acknowledgement.
     pub chatter_rate: f64,
+    /// Per dialog: the task stated indirectly, by a need or a wish ("I'm
+    /// hungry, toast would be great").
+    pub indirect_rate: f64,
+    /// Per dialog (Breakfast, Sandwich, Salad, the Put All families): the task
+    /// named in a word first, its details after the follower asks.
+    pub split_rate: f64,
+    /// Per instruction: the next instructed step said in the same message
+    /// ("Grab the knife, then slice the bread.").
+    pub merge_rate: f64,
+    /// Per instruction naming a type with a confusable one: the commander
+    /// names the wrong one and corrects itself ("Grab the cup. Sorry, mug!").
+    pub slip_rate: f64,
+    /// Per object noun: a TEACh player's name ("coffee cup", "cutting knife").
+    pub folk_rate: f64,
+    /// Per location hint: an unsure one ("I think it's in the fridge").
+    pub hedge_rate: f64,
+    /// Per answer to "where is it?": the commander looks it up first ("One
+    /// sec, let me look.").
+    pub late_rate: f64,
 }
 
 impl Default for Style {
@@ -86,11 +111,35 @@ impl Default for Style {
             question_rate: 0.3,
             correction_rate: 0.06,
             chatter_rate: 0.3,
+            indirect_rate: 0.0,
+            split_rate: 0.0,
+            merge_rate: 0.0,
+            slip_rate: 0.0,
+            folk_rate: 0.0,
+            hedge_rate: 0.0,
+            late_rate: 0.0,
         }
     }
 }
 
 impl Style {
+    /// The default noise and turn rates with the varied turns people take
+    /// beyond them: indirect and two-part task statements, several steps in
+    /// one message, the commander's slips, TEACh players' names, unsure
+    /// hints and answers given after a look.
+    pub fn varied() -> Style {
+        Style {
+            indirect_rate: 0.3,
+            split_rate: 0.35,
+            merge_rate: 0.3,
+            slip_rate: 0.12,
+            folk_rate: 0.2,
+            hedge_rate: 0.3,
+            late_rate: 0.3,
+            ..Style::default()
+        }
+    }
+
     /// The default turn rates with no noise at all.
     pub fn clean() -> Style {
         Style {
@@ -113,6 +162,8 @@ struct Talk<'a> {
     hinted: BTreeSet<ObjectId>,
     /// Objects picked up by an earlier step (no longer where the scene has them).
     moved: BTreeSet<ObjectId>,
+    /// The plan step whose instruction an earlier message already gave.
+    told_ahead: Option<usize>,
 }
 
 impl Talk<'_> {
@@ -129,6 +180,10 @@ impl Talk<'_> {
         self.out.push(Utterance { speaker, text, at });
     }
     fn noun(&mut self, t: T) -> String {
+        let folk = names::folk(t);
+        if !folk.is_empty() && self.chance(self.style.folk_rate) {
+            return self.pick(folk);
+        }
         names::noun(t, self.rng)
     }
     fn loc(&mut self, world: &World, id: ObjectId) -> (String, String) {
@@ -161,13 +216,21 @@ pub fn generate(
         out: vec![],
         hinted: BTreeSet::new(),
         moved: BTreeSet::new(),
+        told_ahead: None,
     };
     let last = plan.iter().map(|s| s.at).max().unwrap_or(0);
     opening(&mut t, task);
     for (i, step) in plan.iter().enumerate() {
         let at = step.at.min(last);
         let next_at = plan.get(i + 1).map_or(last, |s| s.at.min(last));
-        step_talk(&mut t, world, step, at, next_at);
+        // The next step the commander would instruct, for a merged message.
+        let ahead = plan
+            .iter()
+            .enumerate()
+            .skip(i + 1)
+            .find(|(_, s)| s.subgoal.verb != Verb::Navigate)
+            .map(|(j, s)| (j, s, world.obj(s.object).kind));
+        step_talk(&mut t, world, (i, step), ahead, at, next_at);
     }
     closing(&mut t, last);
     t.out
@@ -196,7 +259,18 @@ fn opening(t: &mut Talk, task: &Task) {
         }
         _ => {}
     }
-    let s = statement::statement(task, t.rng);
+    let short = statement::short_templates(task.family());
+    if !short.is_empty() && t.chance(t.style.split_rate) {
+        let first = t.pick(short);
+        t.say(Commander, &first, 0);
+        let ask = t.pick(tp::DETAILS_ASK);
+        t.say(Follower, &ask, 0);
+    }
+    let wording = statement::Wording {
+        indirect: t.chance(t.style.indirect_rate),
+        folk_rate: t.style.folk_rate,
+    };
+    let s = statement::worded(task, t.rng, wording);
     t.say(Commander, &s, 0);
     if t.chance(t.style.chatter_rate) {
         let a = t.pick(tp::ACK);
@@ -204,11 +278,27 @@ fn opening(t: &mut Talk, task: &Task) {
     }
 }
 
-fn step_talk(t: &mut Talk, world: &World, step: &PlanStep, at: u32, next_at: u32) {
+/// The next instructed step after the current one: its index, the step and
+/// its acted-on object's type.
+type Ahead<'p> = Option<(usize, &'p PlanStep, T)>;
+
+fn step_talk(
+    t: &mut Talk,
+    world: &World,
+    (i, step): (usize, &PlanStep),
+    ahead: Ahead,
+    at: u32,
+    next_at: u32,
+) {
     use Speaker::*;
     let verb = step.subgoal.verb;
     if verb == Verb::Navigate {
         return;
+    }
+    // Instructed already, in the previous instruction's message.
+    let told = t.told_ahead == Some(i);
+    if told {
+        t.told_ahead = None;
     }
     let kind = step.subgoal.class;
     let o = t.noun(kind);
@@ -228,18 +318,24 @@ fn step_talk(t: &mut Talk, world: &World, step: &PlanStep, at: u32, next_at: u32
     } else {
         t.style.question_rate * 0.5
     };
-    if t.chance(ask) {
+    if !told && t.chance(ask) {
         if pickup && unmoved {
             let q = t.pick(tp::WHERE).replace("{o}", &o);
             t.say(Follower, &q, at);
+            if t.chance(t.style.late_rate) {
+                let h = t.pick(tp::HOLD_ON);
+                t.say(Commander, &h, at);
+            }
             hint(t, world, step.object, &o, at);
         } else {
             let q = t.pick(tp::NEXT);
             t.say(Follower, &q, at);
-            instruct(t, verb, kind, obj.kind, &o, at);
+            instruct(t, (verb, kind, obj.kind), &o, ahead, at);
         }
-    } else if t.chance(instruction_rate(t.style, verb)) {
-        instruct(t, verb, kind, obj.kind, &o, at);
+    } else if told || t.chance(instruction_rate(t.style, verb)) {
+        if !told {
+            instruct(t, (verb, kind, obj.kind), &o, ahead, at);
+        }
         let fresh = unmoved && !t.hinted.contains(&step.object);
         if pickup && fresh && obj.parent.is_some() && t.chance(t.style.hint_rate) {
             hint(t, world, step.object, &o, at);
@@ -281,13 +377,43 @@ fn instruction_rate(style: &Style, verb: Verb) -> f64 {
     }
 }
 
-/// The commander's instruction for one step; `target` is the acted-on object's type.
-fn instruct(t: &mut Talk, verb: Verb, class: T, target: T, o: &str, at: u32) {
+/// One instruction's text: `verb` on `class` (noun `o`); `target` is the
+/// acted-on object's type.
+fn instruction_text(t: &mut Talk, (verb, class, target): (Verb, T, T), o: &str) -> String {
     let inside = location::holds_inside(target);
     let ins = t.pick(tp::instruction(verb, class));
-    let ins = ins
-        .replace("{o}", o)
-        .replace("{prep}", if inside { "in" } else { "on" });
+    ins.replace("{o}", o)
+        .replace("{prep}", if inside { "in" } else { "on" })
+}
+
+/// The commander's instruction for one step (verb, class, acted-on type),
+/// with the varied style's turns: a slip corrected at once, or the next
+/// instructed step (`ahead`) in the same message.
+fn instruct(t: &mut Talk, step: (Verb, T, T), o: &str, ahead: Ahead, at: u32) {
+    let wrong = tp::confusable(step.1).first().copied();
+    if let Some(w) = wrong.filter(|_| t.chance(t.style.slip_rate)) {
+        let wn = t.noun(w);
+        let ins = instruction_text(t, step, &wn);
+        let fix = t.pick(tp::SELF_CORRECT);
+        let fix = fix.replace("{o}", o).replace("{w}", &wn);
+        t.say(Speaker::Commander, &format!("{ins} {fix}"), at);
+        return;
+    }
+    let mut ins = instruction_text(t, step, o);
+    if let Some((j, next, target)) = ahead.filter(|_| t.chance(t.style.merge_rate)) {
+        let (verb, class) = (next.subgoal.verb, next.subgoal.class);
+        let no = t.noun(class);
+        let second = instruction_text(t, (verb, class, target), &no);
+        // "Now ...", "Then ..." lose their lead after the joining words.
+        let second = ["Now ", "Then ", "First ", "Next ", "And "]
+            .iter()
+            .find_map(|lead| second.strip_prefix(lead))
+            .unwrap_or(&second);
+        let join = t.pick(tp::THEN);
+        let first = ins.trim_end_matches(['.', '!']);
+        ins = format!("{first}{join}{}", statement::lower_first(second));
+        t.told_ahead = Some(j);
+    }
     t.say(Speaker::Commander, &ins, at);
 }
 
@@ -295,7 +421,12 @@ fn instruct(t: &mut Talk, verb: Verb, class: T, target: T, o: &str, at: u32) {
 fn hint(t: &mut Talk, world: &World, id: ObjectId, o: &str, at: u32) {
     t.hinted.insert(id);
     let (loc, np) = t.loc(world, id);
-    let h = t.pick(tp::HINT);
+    let table = if t.chance(t.style.hedge_rate) {
+        tp::HEDGED_HINT
+    } else {
+        tp::HINT
+    };
+    let h = t.pick(table);
     let h = h
         .replace("{o}", o)
         .replace("{loc}", &loc)

@@ -86,6 +86,47 @@ pub fn split_camel(name: &str) -> String {
     out
 }
 
+/// The names TEACh players use beyond the plain synonyms ("coffee cup" for a
+/// mug, "cutting knife", "spud", "the red fruit"), for the varied dialogs;
+/// empty for types people call by their plain names.
+pub fn folk(t: T) -> &'static [&'static str] {
+    match t.task_class() {
+        T::Mug => &["coffee cup", "coffee mug", "tea cup"],
+        T::Cup => &["tumbler"],
+        T::Knife => &[
+            "cutting knife",
+            "kitchen knife",
+            "bread knife",
+            "sharp knife",
+        ],
+        T::ButterKnife => &["table knife", "dinner knife"],
+        T::Potato => &["spud"],
+        T::Apple => &["red fruit"],
+        T::Pan => &["frying pan", "skillet", "fry pan"],
+        T::Pot => &["cooking pot", "saucepan"],
+        T::Kettle => &["tea kettle", "teapot"],
+        T::Bowl => &["cereal bowl", "mixing bowl"],
+        T::Plate => &["dinner plate"],
+        T::Bread => &["loaf of bread", "baguette"],
+        T::Lettuce => &["head of lettuce", "greens"],
+        T::RemoteControl => &["tv remote", "clicker", "remote control"],
+        T::CellPhone => &["mobile phone", "smartphone"],
+        T::PaperTowelRoll => &["kitchen roll"],
+        T::SoapBottle => &["dish soap", "hand soap"],
+        T::DishSponge => &["scrub sponge"],
+        T::Cloth => &["dish cloth", "dishcloth", "washcloth"],
+        T::Newspaper => &["paper"],
+        T::Pillow => &["cushion"],
+        T::CreditCard => &["bank card"],
+        T::KeyChain => &["key ring"],
+        T::TissueBox => &["box of tissues"],
+        T::Book => &["novel"],
+        T::Statue => &["figurine"],
+        T::Spatula => &["turner"],
+        _ => &[],
+    }
+}
+
 /// The plain name of a type (its first synonym).
 pub fn plain(t: T) -> String {
     synonyms(t).swap_remove(0)
@@ -110,6 +151,7 @@ pub fn plural(noun: &str) -> String {
     }
     let p = match last {
         "knife" => "knives".to_string(),
+        "loaf" => "loaves".to_string(),
         "shelf" => "shelves".to_string(),
         "lettuce" | "bread" | "toast" | "soap" | "salt" | "pepper" | "spray" | "toilet paper"
         | "tissues" | "keys" | "paper towels" | "shelves" | "water" | "trash" => last.to_string(),

@@ -152,6 +152,105 @@ pub fn templates(family: &str) -> &'static [&'static str] {
     }
 }
 
+/// Indirect task statements of a family, for the varied dialogs: a need or
+/// a wish first ("I'm hungry, toast would be great"), with the same slots and
+/// the same invariant as [`templates`] (the key objects are named).
+pub fn indirect_templates(family: &str) -> &'static [&'static str] {
+    match family {
+        "Water Plant" => &[
+            "The plant looks thirsty.",
+            "My poor plant is drying out, it needs some water.",
+            "The house plant hasn't been watered in days.",
+            "I think the plant is dying... could you give it some water?",
+        ],
+        "Coffee" => &[
+            "I could really use a coffee.",
+            "I'm so sleepy, a mug of coffee would be great.",
+            "Coffee would save my morning. In a clean mug please.",
+            "I can't wake up without my coffee. Clean mug please.",
+        ],
+        "Clean All X" => &[
+            "The {xs} are all dirty.",
+            "There are dirty {xs} everywhere, they all need a wash.",
+            "I hate dirty {xs}... could you rinse every one of them?",
+            "Guests are coming and the {xs} are filthy. All of them need washing.",
+        ],
+        "Put All X On Y" => &[
+            "I can never find the {xs}. They should all be {prep} a {y}.",
+            "The {xs} are all over the place, I want every one {prep} {ays}.",
+            "It would be nice if all the {xs} were {prep} a {y}.",
+            "Why are the {xs} everywhere? Every {x} belongs {prep} a {y}.",
+        ],
+        "Put All X In One Y" => &[
+            "I want all my {xs} together {prep} one {y}.",
+            "The {xs} are scattered, could they all go {prep} a single {y}?",
+            "I'd like to keep every {x} {prep} the same {y}.",
+            "Can't keep track of the {xs}. Gather them all {prep} one {y}.",
+        ],
+        "Boil X" => &[
+            "I'm in the mood for a boiled {x}.",
+            "A boiled {x} would be great right now.",
+            "I'm hungry, could you boil me a {x}?",
+            "I feel like eating a {x}, boiled.",
+        ],
+        "Plate Of Toast" => &[
+            "I'm hungry, toast would be great.",
+            "I'd love some toast on a clean plate.",
+            "Toast sounds good right now. On a plate please.",
+            "I'm starving. Could I get a slice of toast on a clean plate?",
+        ],
+        "N Slices Of X In Y" | "N Cooked Slices Of X In Y" => &[
+            "I'm hungry. {slices} {prep} a clean {y} would be perfect.",
+            "I could eat {slices}. Serve them {prep} {ay}?",
+            "A snack would be nice: {slices} {prep} a clean {y}.",
+            "I'm peckish, {slices} {prep} the {y} please.",
+        ],
+        "Sandwich" => &[
+            "I'm starving, a sandwich with {parts} would be great.",
+            "Lunch time! I feel like a sandwich: toast with {parts}.",
+            "I could go for a sandwich. Toasted bread, {parts}, on a plate.",
+        ],
+        "Salad" => &[
+            "I want to eat healthy today. A salad with {parts} please.",
+            "Something light for lunch: a salad, {parts}.",
+            "I'm in the mood for salad. {parts} on a clean plate.",
+        ],
+        _ => &[
+            "Good morning! I'd love breakfast: {parts}, all on the {y}.",
+            "I'm starving and guests are coming. Breakfast please: {parts} on the {y}.",
+            "Breakfast would make my day. {parts}, served on the {y}.",
+        ],
+    }
+}
+
+/// The task named in a word, before its details (for the families whose
+/// details can wait for the follower's question); empty for the others.
+pub fn short_templates(family: &str) -> &'static [&'static str] {
+    match family {
+        "Breakfast" => &[
+            "Let's make breakfast.",
+            "Breakfast time!",
+            "Can you make breakfast?",
+        ],
+        "Sandwich" => &[
+            "Let's make a sandwich.",
+            "I'd like a sandwich.",
+            "Sandwich time.",
+        ],
+        "Salad" => &[
+            "Let's make a salad.",
+            "Salad time.",
+            "Can you make a salad?",
+        ],
+        "Put All X On Y" | "Put All X In One Y" => &[
+            "Let's tidy up a bit.",
+            "Time to tidy up.",
+            "Can you help me tidy the room?",
+        ],
+        _ => &[],
+    }
+}
+
 fn class_of(name: &str) -> Class {
     match name {
         "Tables" => Class::Set("Tables", crate::catalog::classes::TABLES),
@@ -231,13 +330,43 @@ fn breakfast_parts(p: &[String], rng: &mut ChaCha8Rng) -> String {
     join(&parts)
 }
 
+/// How a statement is worded beyond its template table.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wording {
+    /// An indirect statement ([`indirect_templates`]) instead of a plain one.
+    pub indirect: bool,
+    /// Per X / Y noun: a TEACh player's name for it ([`names::folk`]).
+    pub folk_rate: f64,
+}
+
 /// A task statement for `task` (sentence case, before noise).
 pub fn statement(task: &Task, rng: &mut ChaCha8Rng) -> String {
+    worded(task, rng, Wording::default())
+}
+
+/// A class noun, a folk name at `folk_rate` (no draw at rate 0).
+fn noun_of(c: &Class, rng: &mut ChaCha8Rng, folk_rate: f64) -> String {
+    if let Class::Type(t) = c {
+        let f = names::folk(*t);
+        if folk_rate > 0.0 && !f.is_empty() && rng.random_bool(folk_rate.min(1.0)) {
+            return f[rng.random_range(0..f.len())].to_string();
+        }
+    }
+    class_noun(c, rng)
+}
+
+/// A task statement worded as `w` says; with the default wording it is
+/// [`statement`], draw for draw.
+pub fn worded(task: &Task, rng: &mut ChaCha8Rng, w: Wording) -> String {
     let fam = task.family();
     let p = task.params();
-    let ts = templates(fam);
+    let ts = if w.indirect {
+        indirect_templates(fam)
+    } else {
+        templates(fam)
+    };
     let mut s = ts[rng.random_range(0..ts.len())].to_string();
-    if rng.random_bool(0.35) && !s.starts_with("Today") {
+    if !w.indirect && rng.random_bool(0.35) && !s.starts_with("Today") {
         let lead = LEADS[rng.random_range(0..LEADS.len())];
         if !lead.ends_with("! ") {
             s = lower_first(&s);
@@ -252,11 +381,11 @@ pub fn statement(task: &Task, rng: &mut ChaCha8Rng) -> String {
         _ => (None, None, None),
     };
     if let Some(i) = xi {
-        let x = class_noun(&class_of(&p[i]), rng);
+        let x = noun_of(&class_of(&p[i]), rng, w.folk_rate);
         s = s.replace("{xs}", &plural(&x)).replace("{x}", &x);
     }
     if let Some(i) = yi {
-        let y = class_noun(&class_of(&p[i]), rng);
+        let y = noun_of(&class_of(&p[i]), rng, w.folk_rate);
         let ay = format!("{} {y}", article(&y));
         s = s
             .replace("{ays}", &ay)
@@ -317,7 +446,8 @@ const TAILS: &[&str] = &[
     " Thanks in advance.",
 ];
 
-fn lower_first(s: &str) -> String {
+/// Lower-cases the first letter (not of "I" and "I'd").
+pub fn lower_first(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {
         // Keep "I" and "I'd" upper case.

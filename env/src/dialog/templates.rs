@@ -258,6 +258,58 @@ pub const COMMANDER_CLOSE: &[&str] = &[
 /// Follower's goodbye.
 pub const BYE: &[&str] = &["Bye!", "Cool.", "Thanks!", "Yay.", "Great, bye."];
 
+/// The commander correcting its own slip of the tongue, said right after an
+/// instruction that named the wrong type `{w}` ("Grab the cup. Sorry, I mean
+/// the mug.").
+pub const SELF_CORRECT: &[&str] = &[
+    "Sorry, I mean the {o}.",
+    "Oops, not the {w}, the {o}.",
+    "Wait, no, the {o}.",
+    "I mean the {o}, sorry.",
+    "Sorry, {o}!",
+    "No wait, I meant the {o}.",
+];
+
+/// Location hints the commander is unsure of.
+pub const HEDGED_HINT: &[&str] = &[
+    "I think the {o} is {loc}.",
+    "It might be {loc}.",
+    "Maybe {loc}? Not sure.",
+    "Probably {loc}.",
+    "Try {np}, I think it's there.",
+    "Not sure, maybe {loc}.",
+    "Should be {loc}, I think.",
+];
+
+/// The commander before an answer it has to look up.
+pub const HOLD_ON: &[&str] = &[
+    "One sec, let me look.",
+    "Hold on, checking.",
+    "Let me see.",
+    "Hmm, give me a second.",
+    "Looking...",
+    "Wait, let me check.",
+];
+
+/// The follower asking for the details of a task named in a word.
+pub const DETAILS_ASK: &[&str] = &[
+    "What do you want in it?",
+    "Ok, what exactly?",
+    "Sure, what do you need?",
+    "What should go where?",
+    "Sounds good. Details?",
+    "Which ones?",
+];
+
+/// Joins two instructions said in one message (the second one lower-cased).
+pub const THEN: &[&str] = &[
+    ", then ",
+    " and then ",
+    ". After that, ",
+    ". Next, ",
+    " and ",
+];
+
 /// Types easily mistaken for `t`, for "that's a cup, I need the mug".
 pub fn confusable(t: T) -> &'static [T] {
     match t {

@@ -206,3 +206,35 @@ fn generation_is_deterministic_whatever_the_number_of_workers() {
     let two = generate_game("g", 1, 5, "Coffee", Mode::HumanLike { seed: 2 });
     assert_eq!(one, two);
 }
+
+#[test]
+fn varied_dialogs_change_only_the_texts() {
+    let with = |dialogs| SplitConfig {
+        families: Some(vec![
+            "Sandwich".into(),
+            "Put All X On Y".into(),
+            "Coffee".into(),
+        ]),
+        dialogs,
+        ..SplitConfig::default()
+    };
+    let a = generate_slots(Split::ValidUnseen, 5, 0, 3, &with(Dialogs::Standard));
+    let b = generate_slots(Split::ValidUnseen, 5, 0, 3, &with(Dialogs::Varied));
+    let mut differ = 0;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.attempts, y.attempts);
+        let (Some(x), Some(y)) = (&x.game, &y.game) else {
+            panic!("slot {} gave no game", x.index)
+        };
+        assert_eq!(x.task, y.task);
+        assert_eq!(x.game.actions, y.game.actions);
+        assert_eq!(x.game.commander, y.game.commander);
+        assert_eq!(x.game.final_state, y.game.final_state);
+        assert_eq!(x.edh.len(), y.edh.len());
+        differ += (x.game.dialog != y.game.dialog) as usize;
+    }
+    assert!(differ >= 2, "{differ} of 3 dialogs differ");
+    assert_eq!("varied".parse::<Dialogs>(), Ok(Dialogs::Varied));
+    let err = "fancy".parse::<Dialogs>().unwrap_err();
+    assert!(err.contains("standard") && err.contains("varied"), "{err}");
+}

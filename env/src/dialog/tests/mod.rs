@@ -2,6 +2,7 @@
 //! timing invariants, determinism, noise control and measured diversity.
 
 mod plan;
+mod varied;
 
 use super::*;
 use crate::catalog::Affordances;
