@@ -180,11 +180,8 @@ impl Talk<'_> {
         self.out.push(Utterance { speaker, text, at });
     }
     fn noun(&mut self, t: T) -> String {
-        let folk = names::folk(t);
-        if !folk.is_empty() && self.chance(self.style.folk_rate) {
-            return self.pick(folk);
-        }
-        names::noun(t, self.rng)
+        names::folk_name(t, self.rng, self.style.folk_rate)
+            .unwrap_or_else(|| names::noun(t, self.rng))
     }
     fn loc(&mut self, world: &World, id: ObjectId) -> (String, String) {
         let h = location::hint(world, id);
@@ -296,10 +293,7 @@ fn step_talk(
         return;
     }
     // Instructed already, in the previous instruction's message.
-    let told = t.told_ahead == Some(i);
-    if told {
-        t.told_ahead = None;
-    }
+    let told = t.told_ahead.take_if(|j| *j == i).is_some();
     let kind = step.subgoal.class;
     let o = t.noun(kind);
     let obj = world.obj(step.object);

@@ -127,6 +127,16 @@ pub fn folk(t: T) -> &'static [&'static str] {
     }
 }
 
+/// One of [`folk`]'s names for `t`, drawn at `rate` (`None` otherwise, and for
+/// types without one; no draw at rate 0).
+pub fn folk_name(t: T, rng: &mut ChaCha8Rng, rate: f64) -> Option<String> {
+    let f = folk(t);
+    if rate > 0.0 && !f.is_empty() && rng.random_bool(rate.min(1.0)) {
+        return Some(f[rng.random_range(0..f.len())].to_string());
+    }
+    None
+}
+
 /// The plain name of a type (its first synonym).
 pub fn plain(t: T) -> String {
     synonyms(t).swap_remove(0)

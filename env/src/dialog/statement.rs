@@ -347,9 +347,8 @@ pub fn statement(task: &Task, rng: &mut ChaCha8Rng) -> String {
 /// A class noun, a folk name at `folk_rate` (no draw at rate 0).
 fn noun_of(c: &Class, rng: &mut ChaCha8Rng, folk_rate: f64) -> String {
     if let Class::Type(t) = c {
-        let f = names::folk(*t);
-        if folk_rate > 0.0 && !f.is_empty() && rng.random_bool(folk_rate.min(1.0)) {
-            return f[rng.random_range(0..f.len())].to_string();
+        if let Some(f) = names::folk_name(*t, rng, folk_rate) {
+            return f;
         }
     }
     class_noun(c, rng)
