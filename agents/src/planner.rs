@@ -6,7 +6,8 @@
 //! and indirect phrasing tolerated, see [`lexicon`]), expands them with a
 //! per-family recipe ([`recipes`]), and drops the prefix the history shows done.
 //! With a history (EDH) it stops after the last step the latest instruction
-//! asks for (a message can ask for several: [`lexicon::instructions`]).
+//! asks for (a message can ask for several: [`lexicon::instructions`]), and
+//! passes over the steps of that instruction the history shows just done.
 //! [`GroundTruth`] returns given subgoals (the "ground-truth subgoals" ablation).
 //! [`learned::LearnedPlanner`] is a trained sequence-to-sequence network run
 //! through ONNX Runtime.
@@ -17,6 +18,7 @@ pub mod lexicon;
 pub mod recipes;
 pub mod vocab;
 
+use hearth_env::catalog::ObjectType;
 use hearth_env::dialog::{Speaker, Utterance};
 use hearth_env::subgoal::{Subgoal, Verb};
 use lexicon::{instructions, Task};
@@ -87,42 +89,79 @@ impl Lexicon {
         if history.is_empty() {
             return rest;
         }
-        // EDH: stop after the last step the latest commander instruction asks
-        // for ("grab the knife and slice the bread": after the slicing).
-        let steps = dialog
-            .iter()
-            .rev()
-            .filter(|u| u.speaker == Speaker::Commander)
-            .map(|u| instructions(&u.text))
-            .find(|s| !s.is_empty())
-            .unwrap_or_default();
-        let Some(&(verb, class)) = steps.first() else {
-            return rest;
-        };
-        let find = |from: usize, verb: Verb, class: Option<hearth_env::catalog::ObjectType>| {
-            let tail = &rest[from.min(rest.len())..];
-            tail.iter()
-                .position(|g| g.verb == verb && class.is_none_or(|c| g.class == c))
-                .or_else(|| tail.iter().position(|g| g.verb == verb))
-                .map(|k| from + k)
-        };
-        match (find(0, verb, class), class) {
-            (Some(k), _) => {
-                // Each later step of the message is looked for after the one before.
-                let mut end = k;
-                for &(v, c) in &steps[1..] {
-                    if let Some(j) = find(end + 1, v, c) {
-                        end = j;
-                    }
-                }
-                rest[..=end].to_vec()
+        edh_segment(rest, dialog, history)
+    }
+}
+
+/// Whether a subgoal's class is `c` or a slice of it (a "bread slice" step
+/// reads as Bread).
+fn is_class(g: &Subgoal, c: Option<ObjectType>) -> bool {
+    c.is_none_or(|c| g.class == c || g.class.slice_source() == Some(c))
+}
+
+/// The part of `rest` (the recipe less what is done) that the latest
+/// commander instruction asks for: through its last step ("grab the knife and
+/// slice the bread": through the slicing), passing over the steps the history
+/// just did; all of `rest` when it asks for nothing left.
+fn edh_segment(rest: Vec<Subgoal>, dialog: &[Utterance], history: &[Subgoal]) -> Vec<Subgoal> {
+    let steps = dialog
+        .iter()
+        .rev()
+        .filter(|u| u.speaker == Speaker::Commander)
+        .map(|u| instructions(&u.text))
+        .find(|s| !s.is_empty())
+        .unwrap_or_default();
+    let done: Vec<&Subgoal> = history
+        .iter()
+        .filter(|h| h.verb != Verb::Navigate)
+        .collect();
+    // Steps the history's last interactions already did ("open the cabinet
+    // and grab the plate" with the cabinet open) are passed over.
+    let tail = &done[done.len().saturating_sub(steps.len() + 1)..];
+    let mut at = 0;
+    let mut skip = 0;
+    for &(v, c) in &steps {
+        match (at..tail.len()).find(|&k| tail[k].verb == v && is_class(tail[k], c)) {
+            Some(k) => {
+                at = k + 1;
+                skip += 1;
             }
-            // An instruction the recipe does not foresee (open this drawer):
-            // the segment is that step.
-            (None, Some(c)) => vec![Subgoal { verb, class: c }],
-            (None, None) => rest,
+            None => break,
         }
     }
+    let steps = &steps[skip..];
+    let Some(&(verb, class)) = steps.first() else {
+        // All done: the follower goes on with the task.
+        return rest;
+    };
+    match (reach(&rest, steps), class) {
+        (Some(end), _) => rest[..=end].to_vec(),
+        // An instruction the recipe does not foresee (open this drawer):
+        // the segment is that step.
+        (None, Some(c)) => vec![Subgoal { verb, class: c }],
+        (None, None) => rest,
+    }
+}
+
+/// Where in `rest` the last of `steps` is done: the first step is looked for
+/// from the start (its class, else its verb alone), each later one after the
+/// one before; `None` when the first is not there.
+fn reach(rest: &[Subgoal], steps: &[(Verb, Option<ObjectType>)]) -> Option<usize> {
+    let find = |from: usize, verb: Verb, class: Option<ObjectType>| {
+        let tail = &rest[from.min(rest.len())..];
+        tail.iter()
+            .position(|g| g.verb == verb && is_class(g, class))
+            .or_else(|| tail.iter().position(|g| g.verb == verb))
+            .map(|k| from + k)
+    };
+    let (&(verb, class), later) = steps.split_first()?;
+    let mut end = find(0, verb, class)?;
+    for &(v, c) in later {
+        if let Some(j) = find(end + 1, v, c) {
+            end = j;
+        }
+    }
+    Some(end)
 }
 
 impl Lexicon {
@@ -212,6 +251,42 @@ mod tests {
                 sg(Verb::Slice, T::Bread),
                 sg(Verb::Place, T::CounterTop),
             ]
+        );
+    }
+
+    #[test]
+    fn edh_passes_over_the_steps_the_history_just_did() {
+        let d = [
+            say("make coffee in a clean mug."),
+            say("open the cabinet and you'll need the mug."),
+        ];
+        // The cabinet is open: the segment is the mug.
+        let h = [sg(Verb::Navigate, T::Cabinet), sg(Verb::Open, T::Cabinet)];
+        assert_eq!(Lexicon.plan(&d, &h), vec![sg(Verb::Pickup, T::Mug)]);
+        // Not open yet: the opening, a step the recipe does not hold.
+        let p = Lexicon.plan(&d, &[sg(Verb::Navigate, T::Cabinet)]);
+        assert_eq!(p, vec![sg(Verb::Open, T::Cabinet)]);
+        // Both done: the follower goes on with the rest of the task.
+        let h = [sg(Verb::Open, T::Cabinet), sg(Verb::Pickup, T::Mug)];
+        let p = Lexicon.plan(&d, &h);
+        assert_eq!(p.first(), Some(&sg(Verb::Place, T::CoffeeMachine)));
+        assert!(p.contains(&sg(Verb::ToggleOn, T::CoffeeMachine)));
+    }
+
+    #[test]
+    fn a_slice_step_reads_the_slice_of_its_food() {
+        let d = [
+            say("make a plate of toast."),
+            say("now grab the slice of bread."),
+        ];
+        let h = [
+            sg(Verb::Pickup, T::Knife),
+            sg(Verb::Slice, T::Bread),
+            sg(Verb::Place, T::CounterTop),
+        ];
+        assert_eq!(
+            Lexicon.plan(&d, &h).first(),
+            Some(&sg(Verb::Pickup, T::BreadSliced))
         );
     }
 }

@@ -250,7 +250,20 @@ pub fn arguments(family: &'static str, text: &str, dialog: &[Utterance]) -> Opti
                 .unwrap_or_else(|| "Dishware".into())]
         }
         "Put All X On Y" | "Put All X In One Y" => {
-            let (x, prep, y) = xy(text);
+            let (mut x, prep, mut y) = xy(text);
+            // The place named first ("pick one shelf and put all the keys on
+            // it"): the thing to move is the one that can be carried.
+            let carried = |n: &String| T::from_name(n).is_some_and(|t| t.has(A::PICKUPABLE));
+            if y.is_none() && x.as_ref().is_some_and(|n| !carried(n)) {
+                if let Some(t) = corrected_mentions(text)
+                    .into_iter()
+                    .map(|(_, t)| t)
+                    .find(|t| t.has(A::PICKUPABLE))
+                {
+                    y = x.take();
+                    x = Some(t.name().to_string());
+                }
+            }
             let x = x.or_else(|| {
                 corrected_mentions(&context)
                     .into_iter()

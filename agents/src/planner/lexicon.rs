@@ -108,6 +108,7 @@ pub(crate) fn singular(w: &str) -> String {
         "dishes" => "dish".into(),
         "glasses" => "glass".into(),
         "boxes" => "box".into(),
+        "cds" => "cd".into(),
         _ if w.len() > 4
             && ["ches", "shes", "xes", "sses"]
                 .iter()
@@ -251,8 +252,8 @@ pub fn count_word(w: &str) -> Option<u32> {
         return Some(p as u32);
     }
     // A near spelling ("thre", "fuor"), unless it is an ordinary word ("fine",
-    // "tree", "won" are not numbers).
-    if super::vocab::is_common_word(w) {
+    // "tree", "won" are not numbers) or one misspelt ("thee" is "the").
+    if super::vocab::is_common_word(w) || squeezed(w) == "the" {
         return None;
     }
     N.iter()
@@ -260,8 +261,46 @@ pub fn count_word(w: &str) -> Option<u32> {
         .map(|p| p as u32)
 }
 
+/// `w` with each run of one letter written once ("thhe" -> "the", "armm" -> "arm").
+pub(crate) fn squeezed(w: &str) -> String {
+    let mut out = String::with_capacity(w.len());
+    for c in w.chars() {
+        if !out.ends_with(c) {
+            out.push(c);
+        }
+    }
+    out
+}
+
 fn has(ws: &[String], k: &str) -> bool {
     ws.iter().any(|w| word_matches(w, k))
+}
+
+/// Whether some word of `ws` is verb `k`: as spelled, with an ending ("takes",
+/// "sliced", "opening"), or misspelled, but not another word the lexicon knows
+/// ("plate" is not "place", "oven" is not "open", "cool" is not "cook").
+fn said(ws: &[String], k: &str) -> bool {
+    let stem = k.strip_suffix('e').unwrap_or(k);
+    ws.iter().any(|w| {
+        w == k
+            || ["s", "d", "ed", "ing"]
+                .iter()
+                .any(|e| w.strip_suffix(e).is_some_and(|r| r == k || r == stem))
+            || (word_matches(w, k) || SHORT_VERBS.contains(&k) && short_typo(w, k))
+                && !super::vocab::is_known_word(w)
+    })
+}
+
+/// Three-letter verbs whose misspellings [`said`] reads.
+const SHORT_VERBS: [&str; 5] = ["put", "set", "get", "cut", "run"];
+
+/// A misspelt three-letter word: one letter doubled, dropped or changed, the
+/// first kept ("putt", "pt", "sett" for "put" and "set").
+fn short_typo(w: &str, k: &str) -> bool {
+    k.len() == 3
+        && (2..=4).contains(&w.len())
+        && w.chars().next() == k.chars().next()
+        && edit_distance(w, k) <= 1
 }
 
 /// Sliceable foods by name.
@@ -384,7 +423,8 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
             w.starts_with("boil") || (w != "bowl" && w.len() >= 3 && edit_distance(w, "boil") <= 1)
         }) {
             "Boil X"
-        } else if toast && (!slice || has(&ws, "plate") || food(text) == Some(T::Bread)) {
+        } else if toast && (!slice || has(&ws, "plate") || food(text).is_none_or(|f| f == T::Bread))
+        {
             "Plate Of Toast"
         } else if slice && food(text).is_some() {
             if has(&ws, "cooked") || cooking(&ws) {
@@ -400,7 +440,7 @@ pub fn family_cue(text: &str) -> Option<&'static str> {
             || stem(&ws, "rinse")
             || stem(&ws, "wash")
             || stem(&ws, "scrub"))
-            && all
+            && (all || plural_x || ws.iter().any(|w| w == "dishes"))
         {
             "Clean All X"
         } else if all && (one_receptacle(&ws) || has(&ws, "single") || has(&ws, "same")) {
@@ -456,7 +496,9 @@ pub fn commander_text(dialog: &[Utterance]) -> String {
 }
 
 /// Words that take back what was just said ("the mug, sorry, i mean the cup").
-const CORRECTIONS: &[&str] = &["sorry", "mean", "actually", "rather", "instead", "oops"];
+const CORRECTIONS: &[&str] = &[
+    "sorry", "mean", "meant", "actually", "rather", "instead", "oops",
+];
 
 /// [`mentions`] less the names the speaker takes back: a name negated ("the
 /// mug, not a cup": the cup) and a name corrected by a later one of the same
@@ -497,7 +539,7 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
     let m = corrected_mentions(text);
     let first = m.first().map(|(_, t)| t.task_class());
     let last = m.last().map(|(_, t)| t.task_class());
-    let w = |k: &str| has(&ws, k);
+    let w = |k: &str| said(&ws, k);
     let on = w("on") || w("start");
     let off = w("off");
     if w("wash")
@@ -518,32 +560,43 @@ pub fn instruction(text: &str) -> Option<(Verb, Option<T>)> {
         return Some((Verb::ToggleOn, first));
     }
     // "slice the bread" asks to slice; "put a slice on the plate" does not.
+    // "thhe", "te": a misspelt article.
+    let article = |w: &str| {
+        (2..=4).contains(&w.len())
+            && w.starts_with('t')
+            && edit_distance(w, "the") <= 1
+            && !super::vocab::is_known_word(w)
+    };
     let noun = |k: usize| {
-        k > 0
-            && matches!(
-                ws[k - 1].as_str(),
-                "a" | "an"
-                    | "the"
-                    | "one"
-                    | "two"
-                    | "three"
-                    | "each"
-                    | "that"
-                    | "this"
-                    | "another"
-                    | "other"
-                    | "second"
-                    | "first"
-                    | "third"
-                    | "cooked"
-                    | "toasted"
-                    | "of"
-            )
+        let Some(before) = k.checked_sub(1).map(|j| ws[j].as_str()) else {
+            return false;
+        };
+        matches!(
+            before,
+            "a" | "an"
+                | "the"
+                | "one"
+                | "two"
+                | "three"
+                | "each"
+                | "that"
+                | "this"
+                | "another"
+                | "other"
+                | "second"
+                | "first"
+                | "third"
+                | "cooked"
+                | "toasted"
+                | "of"
+        ) || article(before)
+            // "the potato slice", "apple slices"
+            || FOODS.iter().any(|(f, _)| word_matches(before, f))
     };
     let slicing = ws
         .iter()
         .enumerate()
-        .any(|(k, x)| word_matches(x, "slice") && !noun(k));
+        .any(|(k, x)| said(std::slice::from_ref(x), "slice") && !noun(k));
     if slicing || w("cut") {
         return Some((
             Verb::Slice,
@@ -606,23 +659,30 @@ pub fn steps(text: &str) -> Vec<String> {
 /// slice the bread, then put a slice on the plate" -> (Pickup, Knife),
 /// (Slice, Bread), (Place, Plate). A part that names an object but no verb
 /// ("the mug, sorry i mean the cup") corrects the step before it; a step that
-/// names no verb is dropped.
+/// names no verb is dropped. The correcting word may stand in a part of its
+/// own: "slice the apple. no wait, the tomato", "oops, not the mug, the cup".
 pub fn instructions(text: &str) -> Vec<(Verb, Option<T>)> {
     let mut out: Vec<(Verb, Option<T>)> = vec![];
+    let mut correcting = false;
     for part in steps(text) {
         match instruction(&part) {
-            Some(step) => out.push(step),
+            Some(step) => {
+                out.push(step);
+                correcting = false;
+            }
             None => {
-                // An object alone takes the place of the last step's object
-                // when it is of the same kind.
+                // An object alone takes the place of the last step's object.
                 let m = corrected_mentions(&part);
-                if let (Some(last), Some(&(_, t))) = (out.last_mut(), m.last()) {
-                    let fixes = words(&part)
+                let fixes = correcting
+                    || words(&part)
                         .iter()
-                        .any(|w| CORRECTIONS.contains(&w.as_str()) || w == "no");
-                    if fixes && last.1.is_some() {
+                        .any(|w| CORRECTIONS.contains(&w.as_str()) || w == "no" || w == "not");
+                match (out.last_mut(), m.last()) {
+                    (Some(last), Some(&(_, t))) if fixes && last.1.is_some() => {
                         last.1 = Some(t.task_class());
+                        correcting = false;
                     }
+                    _ => correcting |= fixes,
                 }
             }
         }

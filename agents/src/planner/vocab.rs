@@ -381,6 +381,20 @@ pub fn is_common_word(w: &str) -> bool {
     .contains(w)
 }
 
+/// Whether `w` is a word the lexicon knows as spelled: a word of an object
+/// name or an ordinary word. Such a word is not a typo of another word ("plate"
+/// is not a near spelling of "place", nor "oven" of "open").
+pub fn is_known_word(w: &str) -> bool {
+    static NAMES: OnceLock<BTreeSet<String>> = OnceLock::new();
+    let names = NAMES.get_or_init(|| {
+        entries()
+            .iter()
+            .flat_map(|e| e.words.iter().cloned())
+            .collect()
+    });
+    names.contains(w) || names.contains(&singular(w)) || is_common_word(w)
+}
+
 /// How a dialog word fits a vocabulary word.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Fit {
@@ -407,6 +421,10 @@ pub fn fit(w: &str, k: &str, key: &str) -> Fit {
     let m = k.chars().count();
     let near = |s: &str| {
         let n = s.chars().count();
+        // A three-letter name with one letter doubled ("armm", "cupp").
+        if m == 3 {
+            return n == 4 && doubled(s, k);
+        }
         if n < 4 || m < 4 {
             return false;
         }

@@ -100,6 +100,60 @@ fn single_step_instructions() {
     assert_eq!(count_word("3"), Some(3));
 }
 
+#[test]
+fn a_verb_is_not_read_into_a_name_spelt_like_it() {
+    // "plate" is one letter from "place", "oven" from "open".
+    assert_eq!(
+        instruction("grab the plate"),
+        Some((Verb::Pickup, Some(T::Plate)))
+    );
+    assert_eq!(
+        instruction("you'll need the plate"),
+        Some((Verb::Pickup, Some(T::Plate)))
+    );
+    assert_eq!(
+        instruction("put it in the oven").map(|s| s.0),
+        Some(Verb::Place)
+    );
+    // Misspelt verbs still read, the short ones too.
+    for (text, verb) in [
+        ("plcae it on the plate", Verb::Place),
+        ("sett it on the plate", Verb::Place),
+        ("pt it on the plate", Verb::Place),
+        ("putt it in the sink", Verb::Place),
+        ("opne the fridge", Verb::Open),
+        ("ct the potato", Verb::Slice),
+        ("slcie te lettuce", Verb::Slice),
+    ] {
+        assert_eq!(instruction(text).map(|s| s.0), Some(verb), "{text}");
+    }
+    // A misspelt noun is not a short verb ("tat" is not "tap").
+    assert_eq!(
+        instruction("now put tat on the plate"),
+        Some((Verb::Place, Some(T::Plate)))
+    );
+}
+
+#[test]
+fn a_slice_named_after_its_food_is_a_thing() {
+    assert_eq!(
+        instruction("the potato slice should be on the table."),
+        None
+    );
+    assert_eq!(
+        instruction("now grabb the apple slice").map(|s| s.0),
+        Some(Verb::Pickup)
+    );
+    assert_eq!(
+        instruction("get thhe slice of potato"),
+        Some((Verb::Pickup, Some(T::PotatoSliced)))
+    );
+    assert_eq!(
+        instruction("slice the apple").map(|s| s.0),
+        Some(Verb::Slice)
+    );
+}
+
 fn c(text: &str) -> Utterance {
     Utterance {
         speaker: Speaker::Commander,
@@ -145,6 +199,25 @@ fn corrections_take_names_back() {
     assert_eq!(
         instructions("grab the mug, sorry I mean the cup"),
         vec![(Verb::Pickup, Some(T::Cup))]
+    );
+    // The correcting word in a part of its own.
+    for text in [
+        "Slice the apple. No wait, I meant the tomato.",
+        "Slice the apple. Oops, not the apple, the tomato.",
+        "Slice the apple. Wait, no, the tomato.",
+        "Slice the apple. Sorry, tomato!",
+        "Slice the apple. I mean the tomato, sorry.",
+    ] {
+        assert_eq!(
+            instructions(text),
+            vec![(Verb::Slice, Some(T::Tomato))],
+            "{text}"
+        );
+    }
+    // Without one, a name alone changes nothing.
+    assert_eq!(
+        instructions("slice the apple. the knife is on the table"),
+        vec![(Verb::Slice, Some(T::Apple))]
     );
     let kept = |t: &str| -> Vec<T> { corrected_mentions(t).into_iter().map(|m| m.1).collect() };
     assert_eq!(kept("Use the mug, not a cup."), vec![T::Mug]);
@@ -345,6 +418,53 @@ fn counts_read_as_people_give_them() {
         c("no tomato. put it all on a plate"),
     ];
     assert_eq!(task(&d), Some(("Sandwich", p(&["2", "0"]))));
+    // "thee" is a misspelt "the", not three.
+    assert_eq!(count_word("thee"), None);
+    let d = [
+        c("serve 2 slices of cooked potato on a clean plate. thanks"),
+        c("cook it in thee microwave."),
+    ];
+    assert_eq!(
+        task(&d),
+        Some((
+            "N Cooked Slices Of X In Y",
+            p(&["2", "PotatoSliced", "on", "Plate"])
+        ))
+    );
+}
+
+#[test]
+fn tasks_people_word_their_own_way() {
+    let task = |d: &[Utterance]| detect(d).map(|t| (t.family, t.params));
+    let p = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    // A slice of toast is toast, before the bread is named.
+    let d = [c("make a slice of toast."), c("slice the bread please")];
+    assert_eq!(task(&d), Some(("Plate Of Toast", vec![])));
+    // The place named before the things.
+    let d = [c("Pick one cabinet and put all teh pepper in it.")];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X In One Y", p(&["PepperShaker", "in", "Cabinet"])))
+    );
+    // A doubled letter in a short name; a plural of a two-letter one.
+    let d = [c("alright, find all books and place them on an armm chair")];
+    assert_eq!(
+        task(&d),
+        Some(("Put All X On Y", p(&["Book", "on", "ArmChair"])))
+    );
+    let d = [c("collect all the cds adn put them on a desk.")];
+    assert_eq!(task(&d), Some(("Put All X On Y", p(&["CD", "on", "Desk"]))));
+    // Washing things named in the plural is washing all of them.
+    let d = [
+        c("We need to wash the cups."),
+        c("put it in the basin pls."),
+    ];
+    assert_eq!(task(&d), Some(("Clean All X", p(&["Cup"]))));
+    let d = [
+        c("we need to washh the dishes"),
+        c("Run it under the faucet."),
+    ];
+    assert_eq!(task(&d), Some(("Clean All X", p(&["Dishware"]))));
 }
 
 #[test]
