@@ -162,6 +162,27 @@ def _browse(exe: str, page: Path, profile: Path, *args: str) -> subprocess.Compl
     )
 
 
+def _black_band(img: np.ndarray) -> tuple[int, int, int]:
+    """(x0, x1, bottom) of the topmost band of near-black pixels at least 200 wide and 10
+    rows high in a screenshot (the strip under a video frame's three views)."""
+    dark = img.sum(axis=2) < 60
+    streak: list[tuple[int, int]] = []
+    for y in range(dark.shape[0]):
+        row = np.concatenate(([0], dark[y].astype(np.int8), [0]))
+        edges = np.flatnonzero(np.diff(row))
+        starts, ends = edges[::2], edges[1::2]
+        k = int(np.argmax(ends - starts)) if len(starts) else -1
+        run = (int(starts[k]), int(ends[k])) if k >= 0 and ends[k] - starts[k] >= 200 else None
+        if run is not None and (not streak or abs(run[0] - streak[-1][0]) <= 2):
+            streak.append(run)
+        elif len(streak) >= 10:
+            break
+        else:
+            streak = [run] if run is not None else []
+    assert len(streak) >= 10, "no black band of a video frame on the page"
+    return streak[-1][0], streak[-1][1], y
+
+
 @pytest.mark.slow
 def test_eval_videos_and_the_report_page_in_a_browser(dataset, tmp_path, capsys):
     exe = _chromium()
@@ -210,8 +231,21 @@ def test_eval_videos_and_the_report_page_in_a_browser(dataset, tmp_path, capsys)
     _browse(exe, page, tmp_path / "profile", "--window-size=1280,1400", f"--screenshot={shot}")
     img = np.asarray(Image.open(shot).convert("RGB")).astype(int)
     assert img.shape == (1400, 1280, 3)
-    # The page's background is light; the video posters (dark) and the tables'
-    # text make the page far from uniform.
+    # The page's background is light and far from uniform with the tables and plots.
     assert img.std() > 25
-    dark = (img.sum(axis=2) < 150).mean()
-    assert 0.05 < dark < 0.6, f"{dark:.2f} of the page is dark: the video frames are shown"
+    # The video shows its still: find the video by the black band at the bottom of its
+    # frames (the widest run of black pixels on the page), and compare the picture above
+    # the player's controls with the poster file.
+    (v,) = index
+    x0, x1, y1 = _black_band(img)
+    poster = Image.open(folder / "videos" / v["poster"]).convert("RGB")
+    w = x1 - x0
+    h = round(w * poster.height / poster.width)
+    assert w > 200 and y1 - h >= 0, (x0, x1, y1)
+    want = np.asarray(poster.resize((w, h))).astype(int)
+    shown = img[y1 - h : y1, x0:x1]
+    top = int(h * 0.6)
+    diff = np.abs(shown[:top] - want[:top]).mean()
+    assert diff < 20, f"the page shows something else where the video is ({diff:.1f})"
+    background = np.abs(img[:top, -w:] - want[:top]).mean()
+    assert background > 3 * diff, "the poster stands out from the page"
