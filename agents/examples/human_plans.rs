@@ -41,30 +41,7 @@ fn main() {
             .as_ref()
             .map(|t| format!("{} {:?}", t.family, t.params))
             .unwrap_or_else(|| "-".into());
-        // Parameters that do not change the task compare equal: a product
-        // and its source, "in" and "on", the details of an item asked 0 times.
-        let norm = |p: &[String]| -> Vec<String> {
-            let mut v: Vec<String> = p
-                .iter()
-                .map(|s| match s.as_str() {
-                    "in" => "on".to_string(),
-                    s => s.trim_end_matches("Sliced").to_string(),
-                })
-                .collect();
-            if v.len() == 14 {
-                for (count, details) in [(2, 3..4), (4, 5..6), (6, 7..9), (9, 10..13)] {
-                    if v[count] == "0" {
-                        for i in details {
-                            v[i] = "*".into();
-                        }
-                    }
-                }
-            }
-            v
-        };
-        let ok = task
-            .as_ref()
-            .is_some_and(|t| t.family == d.family && norm(&t.params) == norm(&d.params));
+        let ok = task.as_ref().is_some_and(|t| t.is(&d.family, &d.params));
         n += 1;
         right += usize::from(ok);
         println!(

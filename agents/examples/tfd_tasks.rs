@@ -1,31 +1,11 @@
 //! How often the lexicon reads a TfD dialog's task exactly (family and
-//! parameters; "in"/"on" and a slice/its food compare equal, as do the
-//! details of a breakfast item asked 0 times).
+//! parameters, as [`Task::is`](hearth_agents::planner::lexicon::Task::is)
+//! compares them).
 //! `cargo run --release -p hearth-agents --example tfd_tasks -- FILE` (FILE a
 //! `tfd.jsonl`); `SHOW=1` prints each miss with the dialog's first messages.
 
 use hearth_agents::planner::Lexicon;
 use hearth_env::benchmark::edh::TfdInstance;
-
-fn norm(p: &[String]) -> Vec<String> {
-    let mut v: Vec<String> = p
-        .iter()
-        .map(|s| match s.as_str() {
-            "in" => "on".to_string(),
-            s => s.trim_end_matches("Sliced").to_string(),
-        })
-        .collect();
-    if v.len() == 14 {
-        for (count, details) in [(2, 3..4), (4, 5..6), (6, 7..9), (9, 10..13)] {
-            if v[count] == "0" {
-                for i in details {
-                    v[i] = "*".into();
-                }
-            }
-        }
-    }
-    v
-}
 
 fn main() {
     let Some(path) = std::env::args().nth(1) else {
@@ -40,7 +20,7 @@ fn main() {
         let got = Lexicon.task(&i.dialog);
         let ok = got
             .as_ref()
-            .is_some_and(|t| t.family == i.task.family && norm(&t.params) == norm(&i.task.params));
+            .is_some_and(|t| t.is(&i.task.family, &i.task.params));
         n += 1;
         right += usize::from(ok);
         if show && !ok {

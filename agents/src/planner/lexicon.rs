@@ -35,6 +35,34 @@ pub struct Task {
     pub params: Vec<String>,
 }
 
+impl Task {
+    /// Whether this is the task `family` with `params`, the parameters that
+    /// do not change the task compared equal: a slice product and its food,
+    /// "in" and "on", and the details of a breakfast item asked 0 times.
+    pub fn is(&self, family: &str, params: &[String]) -> bool {
+        fn norm(p: &[String]) -> Vec<String> {
+            let mut v: Vec<String> = p
+                .iter()
+                .map(|s| match s.as_str() {
+                    "in" => "on".to_string(),
+                    s => s.trim_end_matches("Sliced").to_string(),
+                })
+                .collect();
+            if v.len() == 14 {
+                for (count, details) in [(2, 3..4), (4, 5..6), (6, 7..9), (9, 10..13)] {
+                    if v[count] == "0" {
+                        for i in details {
+                            v[i] = "*".into();
+                        }
+                    }
+                }
+            }
+            v
+        }
+        self.family == family && norm(&self.params) == norm(params)
+    }
+}
+
 /// The lexicon's original names beyond the split type name (the
 /// vocabulary's first entries; see [`trained_phrases`]).
 const SYNONYMS: &[(&str, T)] = &[

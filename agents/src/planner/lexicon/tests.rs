@@ -20,6 +20,44 @@ fn typos_plurals_and_synonyms_match() {
 }
 
 #[test]
+fn tasks_compare_by_what_they_ask() {
+    let p = |x: &[&str]| x.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let t = Task {
+        family: "N Slices Of X In Y",
+        params: p(&["2", "AppleSliced", "in", "Bowl"]),
+    };
+    assert!(t.is("N Slices Of X In Y", &p(&["2", "Apple", "on", "Bowl"])));
+    assert!(!t.is("N Slices Of X In Y", &p(&["3", "Apple", "on", "Bowl"])));
+    assert!(!t.is(
+        "N Cooked Slices Of X In Y",
+        &p(&["2", "Apple", "on", "Bowl"])
+    ));
+    // A breakfast item asked 0 times: its details do not matter.
+    let b = |coffee: &str, cup: &str| {
+        let mut v = p(&["0", "1", coffee, cup]);
+        v.extend(p(&[
+            "0",
+            "Plate",
+            "0",
+            "1",
+            "1",
+            "0",
+            "1",
+            "1",
+            "1",
+            "CounterTop",
+        ]));
+        v
+    };
+    let t = Task {
+        family: "Breakfast",
+        params: b("0", "Plate"),
+    };
+    assert!(t.is("Breakfast", &b("0", "Bowl")));
+    assert!(!t.is("Breakfast", &b("1", "Plate")));
+}
+
+#[test]
 fn family_cues() {
     assert_eq!(
         family_cue("Your task: can you water the plant?"),
